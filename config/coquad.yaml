@@ -1,0 +1,43 @@
+# coquad: one ROS 2 parameters file for every node of the graph.
+# '/**' holds what several nodes share (the vehicle description); each node has its section.
+# Units are in the names; frames: world NED, body FRD. See docs/parameters.md.
+/**:
+  ros__parameters:
+    # [kg] mass of one agent (quadrotor)
+    vehicle.quad.mass_kg: 0.65
+    # [kg m^2] principal inertia (Ixx, Iyy, Izz) of one agent, agent FRD frame
+    vehicle.quad.inertia_kg_m2: [0.0075, 0.0075, 0.013]
+    # [m] rotor arm length l (eq. 9, 21)
+    vehicle.quad.arm_length_m: 0.23
+    # [N s^2] rotor thrust coefficient b: T = b Omega^2 (eq. 13)
+    vehicle.quad.thrust_coeff_n_s2: 3.13e-05
+    # [N m s^2] rotor drag coefficient d: Q = d Omega^2 (eq. 9)
+    vehicle.quad.drag_coeff_nm_s2: 7.5e-07
+    # [kg m^2] rotor inertia J_r (eq. 10, 16)
+    vehicle.quad.rotor_inertia_kg_m2: 6.0e-5
+    # [rad/s] minimum rotor speed
+    vehicle.quad.rotor_speed_min_rad_s: 0.0
+    # [rad/s] maximum rotor speed
+    vehicle.quad.rotor_speed_max_rad_s: 450.0
+    # [s] first-order motor lag on rotor speed; 0 disables it
+    vehicle.quad.motor_time_constant_s: 0.0
+    # [kg] payload (beam) mass m_p
+    vehicle.payload.mass_kg: 1.0
+    # [m] beam width w (along y, eq. 3)
+    vehicle.payload.width_m: 0.05
+    # [m] beam height h (along z, eq. 3)
+    vehicle.payload.height_m: 0.05
+    # [m] beam length L (along x, eq. 3)
+    vehicle.payload.length_m: 1.5
+    # [m] payload CG from the beam's geometric centre, structure FRD frame
+    vehicle.payload.cg_offset_m: [0.0, 0.0, 0.0]
+    # [m] agent CG x in the structure frame (beam centre, FRD), one per agent
+    vehicle.agent_x_m: [0.5, -0.5]
+    # [m] agent CG y in the structure frame, one per agent
+    vehicle.agent_y_m: [0.0, 0.0]
+    # [m] agent CG z in the structure frame (down), one per agent
+    vehicle.agent_z_m: [-0.06, -0.06]
+    # [rad] relative yaw psi_j of each agent frame in the body frame (eq. 14)
+    vehicle.agent_yaw_rad: [0.0, 0.0]
+    # [m/s^2] gravitational acceleration
+    vehicle.gravity_m_s2: 9.81

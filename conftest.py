@@ -1,0 +1,61 @@
+"""Shared pytest fixtures: ROS 2 isolation for every test that touches the graph.
+
+Every ROS test gets its own ROS_DOMAIN_ID (claimed with a lock file, so parallel and repeated
+runs never share one) and localhost-only discovery; ``ros_context`` gives it a fresh rclpy
+Context on that domain.
+"""
+
+from __future__ import annotations
+
+import fcntl
+import os
+from pathlib import Path
+
+import pytest
+
+_LOCK_DIR = Path(os.environ.get("COQUAD_DOMAIN_LOCK_DIR", "/tmp/coquad-domains"))
+# Fast DDS derives ports from the domain id; 1..100 keeps clear of 0 (the default) and of
+# the ephemeral port range.
+_DOMAIN_RANGE = range(1, 101)
+
+
+def _claim_domain() -> tuple[int, int]:
+    _LOCK_DIR.mkdir(parents=True, exist_ok=True)
+    start = os.getpid() % len(_DOMAIN_RANGE)
+    for i in range(len(_DOMAIN_RANGE)):
+        domain = _DOMAIN_RANGE[(start + i) % len(_DOMAIN_RANGE)]
+        fd = os.open(_LOCK_DIR / f"{domain}.lock", os.O_CREAT | os.O_RDWR, 0o666)
+        try:
+            fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+            return domain, fd
+        except BlockingIOError:
+            os.close(fd)
+    raise RuntimeError(f"no free ROS_DOMAIN_ID in {_DOMAIN_RANGE} (locks in {_LOCK_DIR})")
+
+
+@pytest.fixture
+def ros_domain(monkeypatch) -> int:
+    """A ROS_DOMAIN_ID of this test's own, localhost-only discovery, set in os.environ."""
+    domain, fd = _claim_domain()
+    monkeypatch.setenv("ROS_DOMAIN_ID", str(domain))
+    monkeypatch.setenv("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
+    monkeypatch.delenv("ROS_STATIC_PEERS", raising=False)
+    try:
+        yield domain
+    finally:
+        fcntl.flock(fd, fcntl.LOCK_UN)
+        os.close(fd)
+
+
+@pytest.fixture
+def ros_context(ros_domain):
+    """A fresh, initialised rclpy Context on the test's own domain."""
+    import rclpy
+    from rclpy.context import Context
+
+    ctx = Context()
+    rclpy.init(context=ctx, domain_id=ros_domain)
+    try:
+        yield ctx
+    finally:
+        ctx.try_shutdown()

@@ -1,0 +1,1 @@
+"""Central Tracking-LQR and PD controllers and the eq. 17 allocator."""

@@ -1,0 +1,23 @@
+from setuptools import find_packages, setup
+
+PACKAGE = "coquad_control"
+
+setup(
+    name=PACKAGE,
+    version="0.1.0",
+    packages=find_packages(exclude=["test"]),
+    data_files=[
+        ("share/ament_index/resource_index/packages", ["resource/" + PACKAGE]),
+        ("share/" + PACKAGE, ["package.xml"]),
+    ],
+    install_requires=["setuptools"],
+    zip_safe=True,
+    maintainer="coquad maintainers",
+    maintainer_email="maintainers@coquad.org",
+    description="Central Tracking-LQR and PD controllers and the eq. 17 allocator.",
+    license="Apache-2.0",
+    entry_points={"console_scripts": [
+        "controller = coquad_control.controller_node:main",
+        "allocator = coquad_control.allocator_node:main",
+    ]},
+)

@@ -1,0 +1,1 @@
+"""Paparazzi reference generators, reference PD and missions."""

@@ -1,0 +1,132 @@
+"""The vehicle parameters as ROS 2 parameters, and the one parameters file.
+
+``VEHICLE_PARAMETERS`` is the schema (name, default, description) every node that needs the
+vehicle declares, so that the sim, controller and allocator read the same description from
+the same YAML file (``config/coquad.yaml``). Pure python: nodes turn the schema into
+``declare_parameter`` calls; tests and benchmarks use ``load_node_parameters``.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import yaml
+
+from coquad_model.vehicle import (
+    AgentPlacement,
+    PayloadSpec,
+    QuadrotorSpec,
+    VehicleConfigError,
+    VehicleDescription,
+)
+
+
+@dataclass(frozen=True)
+class ParameterSpec:
+    """One declared parameter: dotted name, default value (fixes its type), description."""
+
+    name: str
+    default: Any
+    description: str
+
+
+_Q = QuadrotorSpec()
+_P = PayloadSpec()
+_V = VehicleDescription()
+
+VEHICLE_PARAMETERS: tuple[ParameterSpec, ...] = (
+    ParameterSpec("vehicle.quad.mass_kg", _Q.mass_kg, "[kg] mass of one agent (quadrotor)"),
+    ParameterSpec("vehicle.quad.inertia_kg_m2", list(_Q.inertia_kg_m2),
+                  "[kg m^2] principal inertia (Ixx, Iyy, Izz) of one agent, agent FRD frame"),
+    ParameterSpec("vehicle.quad.arm_length_m", _Q.arm_length_m,
+                  "[m] rotor arm length l (eq. 9, 21)"),
+    ParameterSpec("vehicle.quad.thrust_coeff_n_s2", _Q.thrust_coeff_n_s2,
+                  "[N s^2] rotor thrust coefficient b: T = b Omega^2 (eq. 13)"),
+    ParameterSpec("vehicle.quad.drag_coeff_nm_s2", _Q.drag_coeff_nm_s2,
+                  "[N m s^2] rotor drag coefficient d: Q = d Omega^2 (eq. 9)"),
+    ParameterSpec("vehicle.quad.rotor_inertia_kg_m2", _Q.rotor_inertia_kg_m2,
+                  "[kg m^2] rotor inertia J_r (eq. 10, 16)"),
+    ParameterSpec("vehicle.quad.rotor_speed_min_rad_s", _Q.rotor_speed_min_rad_s,
+                  "[rad/s] minimum rotor speed"),
+    ParameterSpec("vehicle.quad.rotor_speed_max_rad_s", _Q.rotor_speed_max_rad_s,
+                  "[rad/s] maximum rotor speed"),
+    ParameterSpec("vehicle.quad.motor_time_constant_s", _Q.motor_time_constant_s,
+                  "[s] first-order motor lag on rotor speed; 0 disables it"),
+    ParameterSpec("vehicle.payload.mass_kg", _P.mass_kg, "[kg] payload (beam) mass m_p"),
+    ParameterSpec("vehicle.payload.width_m", _P.width_m, "[m] beam width w (along y, eq. 3)"),
+    ParameterSpec("vehicle.payload.height_m", _P.height_m, "[m] beam height h (along z, eq. 3)"),
+    ParameterSpec("vehicle.payload.length_m", _P.length_m, "[m] beam length L (along x, eq. 3)"),
+    ParameterSpec("vehicle.payload.cg_offset_m", list(_P.cg_offset_m),
+                  "[m] payload CG from the beam's geometric centre, structure FRD frame"),
+    ParameterSpec("vehicle.agent_x_m", [a.position_m[0] for a in _V.agents],
+                  "[m] agent CG x in the structure frame (beam centre, FRD), one per agent"),
+    ParameterSpec("vehicle.agent_y_m", [a.position_m[1] for a in _V.agents],
+                  "[m] agent CG y in the structure frame, one per agent"),
+    ParameterSpec("vehicle.agent_z_m", [a.position_m[2] for a in _V.agents],
+                  "[m] agent CG z in the structure frame (down), one per agent"),
+    ParameterSpec("vehicle.agent_yaw_rad", [a.yaw_rad for a in _V.agents],
+                  "[rad] relative yaw psi_j of each agent frame in the body frame (eq. 14)"),
+    ParameterSpec("vehicle.gravity_m_s2", _V.gravity_m_s2, "[m/s^2] gravitational acceleration"),
+)
+
+
+def vehicle_from_parameters(values: dict[str, Any]) -> VehicleDescription:
+    """Build (and so validate) a ``VehicleDescription`` from dotted parameter values.
+
+    Missing names take the schema defaults. Raises ``VehicleConfigError`` naming the
+    parameter when a value is invalid.
+    """
+    v = {p.name: p.default for p in VEHICLE_PARAMETERS}
+    unknown = [k for k in values if k.startswith("vehicle.") and k not in v]
+    if unknown:
+        raise VehicleConfigError(f"{unknown[0]}: unknown vehicle parameter")
+    v.update({k: values[k] for k in values if k in v})
+    columns = [list(v[f"vehicle.agent_{c}"]) for c in ("x_m", "y_m", "z_m", "yaw_rad")]
+    for c, name in zip(columns[1:], ("y_m", "z_m", "yaw_rad")):
+        if len(c) != len(columns[0]):
+            raise VehicleConfigError(f"vehicle.agent_{name}: needs one entry per agent "
+                                     f"({len(columns[0])}, as vehicle.agent_x_m), got {len(c)}")
+    try:
+        quad = QuadrotorSpec(**{k.split(".")[-1]: _tuple(v[k]) for k in v
+                                if k.startswith("vehicle.quad.")})
+        payload = PayloadSpec(**{k.split(".")[-1]: _tuple(v[k]) for k in v
+                                 if k.startswith("vehicle.payload.")})
+    except TypeError as exc:   # wrong type in YAML, e.g. a string
+        raise VehicleConfigError(f"vehicle: {exc}") from exc
+    agents = tuple(AgentPlacement((float(x), float(y), float(z)), float(psi))
+                   for x, y, z, psi in zip(*columns))
+    return VehicleDescription(quad=quad, payload=payload, agents=agents,
+                              gravity_m_s2=float(v["vehicle.gravity_m_s2"]))
+
+
+def _tuple(value: Any) -> Any:
+    return tuple(float(x) for x in value) if isinstance(value, (list, tuple)) else value
+
+
+def flatten(tree: dict[str, Any], prefix: str = "") -> dict[str, Any]:
+    """Nested YAML mapping -> dotted names, as ROS 2 reads a parameters file."""
+    out: dict[str, Any] = {}
+    for key, value in tree.items():
+        name = f"{prefix}{key}"
+        if isinstance(value, dict):
+            out.update(flatten(value, name + "."))
+        else:
+            out[name] = value
+    return out
+
+
+def load_node_parameters(path: str | Path, node_name: str) -> dict[str, Any]:
+    """Parameters a node named ``node_name`` gets from a ROS 2 parameters YAML file.
+
+    Applies the ``/**`` wildcard section first, then the node's own section (``name`` or
+    ``/name``), as rcl does for a node without namespace.
+    """
+    with open(path, encoding="utf-8") as f:
+        doc = yaml.safe_load(f) or {}
+    out: dict[str, Any] = {}
+    for key in ("/**", node_name, f"/{node_name}"):
+        section = doc.get(key, {})
+        out.update(flatten(section.get("ros__parameters", {})))
+    return out

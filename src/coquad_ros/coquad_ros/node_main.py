@@ -1,0 +1,48 @@
+"""The entry-point idiom every coquad node uses (principle 7)."""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+import sys
+
+import rclpy
+from rclpy.executors import ExternalShutdownException
+from rclpy.node import Node
+
+from coquad_model.vehicle import VehicleConfigError
+
+
+def run_node(make_node: Callable[[], Node], args: list[str] | None = None) -> int:
+    """Init rclpy, build the node, spin it until shutdown; return a process exit code.
+
+    A configuration error (invalid parameter) is reported in one line naming the parameter
+    and exits with code 2 instead of a traceback. Spins on the EventsExecutor, which
+    sustains 1 kHz message rates here where the SingleThreadedExecutor does not.
+    """
+    rclpy.init(args=args if args is not None else sys.argv)
+    node = None
+    code = 0
+    try:
+        node = make_node()
+        executor = _executor()
+        executor.add_node(node)
+        executor.spin()
+    except (KeyboardInterrupt, ExternalShutdownException):
+        pass
+    except (VehicleConfigError, ValueError) as exc:
+        print(f"[FATAL] {exc}", file=sys.stderr, flush=True)
+        code = 2
+    finally:
+        if node is not None:
+            node.destroy_node()
+        rclpy.try_shutdown()
+    return code
+
+
+def _executor():
+    try:
+        from rclpy.experimental import EventsExecutor
+        return EventsExecutor()
+    except ImportError:  # pragma: no cover - older rclpy
+        from rclpy.executors import SingleThreadedExecutor
+        return SingleThreadedExecutor()

@@ -1,0 +1,35 @@
+"""QoS profiles of the coquad graph, named once (principle 5).
+
+Everything on the lockstep path is RELIABLE: a lost state or command would stall the step
+(lockstep) or silently hold an old command (real time), and the flight record must lose
+nothing. Depths cover a few control periods of jitter without unbounded memory.
+"""
+
+from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
+
+#: state, references, system command, per-agent commands: reliable, keep last 10.
+CONTROL = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=10,
+                     reliability=ReliabilityPolicy.RELIABLE,
+                     durability=DurabilityPolicy.VOLATILE)
+
+#: telemetry for tools (odometry, markers, tracking errors, diagnostics): reliable too, so that
+#: the recorder loses nothing and RViz/Foxglove's default (reliable) subscriptions match.
+TELEMETRY = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=10,
+                       reliability=ReliabilityPolicy.RELIABLE,
+                       durability=DurabilityPolicy.VOLATILE)
+
+#: /clock: reliable keep-last 10; rclpy's time source subscribes best-effort, which matches.
+CLOCK = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=10,
+                   reliability=ReliabilityPolicy.RELIABLE,
+                   durability=DurabilityPolicy.VOLATILE)
+
+#: goals: reliable, transient-local so that a goal published just before the guidance
+#: subscribed is still delivered once.
+GOAL = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1,
+                  reliability=ReliabilityPolicy.RELIABLE,
+                  durability=DurabilityPolicy.TRANSIENT_LOCAL)
+
+#: recorder subscriptions: deep queue so that a burst while writing loses nothing.
+RECORDER = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1000,
+                      reliability=ReliabilityPolicy.RELIABLE,
+                      durability=DurabilityPolicy.VOLATILE)

@@ -1,0 +1,36 @@
+"""Topic and service names of the coquad graph (the contract is docs/interfaces.md).
+
+Names are relative so that the whole graph can run under a namespace; with no namespace they
+resolve to ``/coquad/state``, ``/agent_1/cmd`` and so on. ``/clock`` is absolute because
+rclpy's time source always listens there.
+"""
+
+STATE = "coquad/state"                      # coquad_interfaces/SystemState, NED
+ODOMETRY = "coquad/odom"                    # nav_msgs/Odometry, REP-103 ENU/FLU
+MARKERS = "coquad/markers"                  # visualization_msgs/MarkerArray, ENU
+REFERENCE = "coquad/reference"              # coquad_interfaces/AttitudeReference
+POSITION_REFERENCE = "coquad/position_reference"   # coquad_interfaces/PositionReference
+SYSTEM_COMMAND = "coquad/system_command"    # coquad_interfaces/SystemCommand
+TRACKING_ERROR = "coquad/tracking_error"    # coquad_interfaces/TrackingError
+GOAL = "coquad/goal"                        # geometry_msgs/PointStamped, ENU
+SET_GOAL = "coquad/set_goal"                # coquad_interfaces/srv/SetGoal (service), NED
+START = "coquad/start"                      # std_srvs/srv/Trigger (service): sim starts flying
+DIAGNOSTICS = "diagnostics"                 # diagnostic_msgs/DiagnosticArray
+CLOCK = "/clock"                            # rosgraph_msgs/Clock
+
+WORLD_FRAME_NED = "ned"
+WORLD_FRAME_ENU = "map"
+BODY_FRAME_FLU = "base_link"
+BODY_FRAME_FRD = "base_frd"
+
+
+def agent_command(j: int) -> str:
+    """Command topic of agent ``j`` (1-based): ``agent_j/cmd``, coquad_interfaces/AgentCommand."""
+    if j < 1:
+        raise ValueError(f"agent index is 1-based, got {j}")
+    return f"agent_{j}/cmd"
+
+
+def agent_frame(j: int) -> str:
+    """Frame id of agent ``j`` (its own FRD frame)."""
+    return f"agent_{j}"

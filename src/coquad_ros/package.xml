@@ -1,0 +1,20 @@
+<?xml version="1.0"?>
+<?xml-model href="http://download.ros.org/schema/package_format3.xsd" schematypens="http://www.w3.org/2001/XMLSchema"?>
+<package format="3">
+  <name>coquad_ros</name>
+  <version>0.1.0</version>
+  <description>ROS-side helpers shared by the coquad nodes: topic names, QoS, parameters, conversions.</description>
+  <maintainer email="maintainers@coquad.org">coquad maintainers</maintainer>
+  <license>Apache-2.0</license>
+
+  <exec_depend>rclpy</exec_depend>
+  <exec_depend>coquad_interfaces</exec_depend>
+  <exec_depend>coquad_model</exec_depend>
+  <exec_depend>rcl_interfaces</exec_depend>
+  <exec_depend>python3-numpy</exec_depend>
+  <test_depend>python3-pytest</test_depend>
+
+  <export>
+    <build_type>ament_python</build_type>
+  </export>
+</package>

@@ -1,0 +1,1 @@
+"""Plant simulator of N quadrotors rigidly holding a payload; owns /clock."""

@@ -1,0 +1,37 @@
+"""Principle 1: every core module imports with rclpy (and every message package) unavailable.
+
+Convention: node modules are named ``*_node.py``; coquad_ros is the ROS glue. Everything else
+in the coquad packages is pure.
+"""
+
+from pathlib import Path
+import subprocess
+import sys
+
+SRC = Path(__file__).resolve().parents[1] / "src"
+PACKAGES = ["coquad_model", "coquad_sim", "coquad_control", "coquad_guidance"]
+BLOCKED = ["rclpy", "coquad_interfaces", "builtin_interfaces", "std_msgs", "nav_msgs",
+           "geometry_msgs", "rcl_interfaces", "coquad_ros"]
+
+
+def core_modules():
+    for pkg in PACKAGES:
+        for f in sorted((SRC / pkg / pkg).rglob("*.py")):
+            if f.stem.endswith("_node"):
+                continue
+            rel = f.relative_to(SRC / pkg).with_suffix("")
+            yield ".".join(p for p in rel.parts if p != "__init__")
+
+
+def test_core_modules_import_without_rclpy():
+    modules = list(core_modules())
+    assert "coquad_model.mixing" in modules
+    code = "\n".join([
+        "import sys",
+        *(f"sys.modules[{m!r}] = None" for m in BLOCKED),
+        "import importlib",
+        f"for m in {modules!r}: importlib.import_module(m)",
+        "print('imported', len(" + repr(modules) + "))",
+    ])
+    r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
+    assert r.returncode == 0, r.stderr
