@@ -3,6 +3,8 @@
 # Units are in the names; frames: world NED, body FRD. See docs/parameters.md.
 /**:
   ros__parameters:
+    # [Hz] control rate: the sim's step and /clock rate, the controller's and guidance's dt
+    control_rate_hz: 250.0
     # [kg] mass of one agent (quadrotor)
     vehicle.quad.mass_kg: 0.65
     # [kg m^2] principal inertia (Ixx, Iyy, Izz) of one agent, agent FRD frame
@@ -41,3 +43,27 @@
     vehicle.agent_yaw_rad: [0.0, 0.0]
     # [m/s^2] gravitational acceleration
     vehicle.gravity_m_s2: 9.81
+
+sim:
+  ros__parameters:
+    # (sim section: owned by coquad_sim, see src/coquad_sim/README.md)
+    mode: "lockstep"
+
+guidance:
+  ros__parameters:
+    use_sim_time: true
+    # (guidance section: owned by coquad_guidance, see src/coquad_guidance/README.md)
+
+controller:
+  ros__parameters:
+    use_sim_time: true
+    # (controller section: owned by coquad_control, see src/coquad_control/README.md)
+
+allocator:
+  ros__parameters:
+    use_sim_time: true
+    # (allocator section: owned by coquad_control, see src/coquad_control/README.md)
+
+recorder:
+  ros__parameters:
+    use_sim_time: true
