@@ -1,0 +1,126 @@
+#!/usr/bin/env python3
+"""recorder: write every topic of the coquad graph to an MCAP file (ros2msg schemas, CDR).
+
+Subscribes to every topic it discovers (including /clock and every /agent_j/cmd), taking the
+serialized bytes as they come (no deserialisation in the hot path), and writes them with the
+full message definitions, so that Foxglove, PlotJuggler and ``ros2 bag`` open the file.
+``log_time`` is the node's ROS time (sim time with ``use_sim_time``) at receipt.
+
+    coquad_record.py --out run.mcap [--topics-regex '.*'] [ROS args]
+
+On SIGINT it flushes and closes the file and prints one line per topic with its count.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+from pathlib import Path
+import re
+import sys
+
+from mcap.writer import CompressionType, Writer
+import rclpy
+from rclpy.node import Node
+
+from coquad_ros import qos
+from coquad_ros.msgdefs import message_definition
+from coquad_ros.node_main import run_node
+
+# Discovery is periodic: topics that appear later (a node started late) are still recorded.
+DISCOVERY_PERIOD_S = 0.2
+SKIP = ("/rosout", "/parameter_events")
+
+
+class Recorder(Node):
+    def __init__(self, out: Path, topics_regex: str, **kwargs):
+        super().__init__("recorder", **kwargs)
+        self._pattern = re.compile(topics_regex)
+        self._file = open(out, "wb")
+        self._writer = Writer(self._file, compression=CompressionType.ZSTD)
+        self._writer.start(profile="ros2", library="coquad_record")
+        self._channels: dict[str, int] = {}
+        self._schemas: dict[str, int] = {}
+        self.counts: dict[str, int] = {}
+        self._subs = []
+        self._clock = self.get_clock()
+        self.create_timer(DISCOVERY_PERIOD_S, self._discover,
+                          clock=rclpy.clock.Clock())  # wall clock: discovery before /clock runs
+        self._discover()
+
+    def _discover(self) -> None:
+        for name, types in self.get_topic_names_and_types():
+            if name in self._channels or name.endswith(SKIP) or not self._pattern.fullmatch(name):
+                continue
+            if not self.count_publishers(name):
+                continue
+            self._add(name, types[0])
+
+    def _add(self, topic: str, type_name: str) -> None:
+        if type_name not in self._schemas:
+            self._schemas[type_name] = self._writer.register_schema(
+                name=type_name, encoding="ros2msg",
+                data=message_definition(type_name).encode())
+        channel = self._writer.register_channel(
+            topic=topic, message_encoding="cdr", schema_id=self._schemas[type_name],
+            metadata={"offered_qos_profiles": ""})
+        self._channels[topic] = channel
+        self.counts[topic] = 0
+        msg_type = _import_type(type_name)
+        write = self._writer.add_message
+        now = self._clock.now
+        counts = self.counts
+
+        def on_message(data: bytes, channel=channel, topic=topic) -> None:
+            t = now().nanoseconds
+            write(channel_id=channel, log_time=t, publish_time=t, data=data,
+                  sequence=counts[topic])
+            counts[topic] += 1
+
+        self._subs.append(self.create_subscription(msg_type, topic, on_message, qos.RECORDER,
+                                                   raw=True))
+
+    def close(self) -> None:
+        if self._file.closed:
+            return
+        self._writer.finish()
+        self._file.close()
+
+    def destroy_node(self) -> None:
+        self.close()
+        super().destroy_node()
+
+
+def _import_type(type_name: str):
+    import importlib
+    pkg, kind, name = type_name.split("/")
+    return getattr(importlib.import_module(f"{pkg}.{kind}"), name)
+
+
+def main(argv: list[str] | None = None) -> int:
+    argv = list(sys.argv if argv is None else argv)
+    ros_args = rclpy.utilities.remove_ros_args(argv)
+    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    parser.add_argument("--out", required=True, type=Path, help="MCAP file to write")
+    parser.add_argument("--topics-regex", default=".*", help="record topics matching this")
+    parser.add_argument("--summary", type=Path, help="write per-topic counts (JSON) here")
+    args = parser.parse_args(ros_args[1:])
+    args.out.parent.mkdir(parents=True, exist_ok=True)
+    holder = {}
+
+    def make():
+        holder["node"] = Recorder(args.out, args.topics_regex)
+        return holder["node"]
+
+    code = run_node(make, argv)
+    rec = holder.get("node")
+    if rec is not None:
+        if args.summary:
+            args.summary.write_text(json.dumps(rec.counts, indent=1, sort_keys=True))
+        print("recorded: " + ", ".join(f"{t} {n}" for t, n in sorted(rec.counts.items())),
+              flush=True)
+    return code
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,91 @@
+"""The graph contract as data: nodes, topics, types, QoS, who publishes and who subscribes.
+
+The same facts as the tables of docs/interfaces.md (test/test_contract.py checks that the
+document, this module and the running graph agree). The launcher uses it to know when the
+graph is connected.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from coquad_ros import topics
+
+
+@dataclass(frozen=True)
+class NodeSpec:
+    name: str
+    package: str
+    executable: str
+
+
+@dataclass(frozen=True)
+class TopicSpec:
+    name: str                   # relative (or absolute for /clock)
+    type: str                   # pkg/msg/Type
+    qos: str                    # name of the profile in coquad_ros.qos
+    publishers: tuple[str, ...]
+    subscribers: tuple[str, ...]
+
+
+@dataclass(frozen=True)
+class ServiceSpec:
+    name: str
+    type: str
+    server: str
+
+
+NODES = (
+    NodeSpec("sim", "coquad_sim", "sim"),
+    NodeSpec("guidance", "coquad_guidance", "guidance"),
+    NodeSpec("controller", "coquad_control", "controller"),
+    NodeSpec("allocator", "coquad_control", "allocator"),
+    NodeSpec("recorder", "", "coquad_record.py"),
+)
+NODE_NAMES = tuple(n.name for n in NODES)
+_RT = ("guidance", "controller", "allocator", "recorder")
+
+
+def topic_specs(n_agents: int) -> tuple[TopicSpec, ...]:
+    """Every topic of the graph for ``n_agents`` agents (agent topics expanded)."""
+    fixed = (
+        TopicSpec(topics.CLOCK, "rosgraph_msgs/msg/Clock", "CLOCK", ("sim",), _RT),
+        TopicSpec(topics.STATE, "coquad_interfaces/msg/SystemState", "CONTROL", ("sim",),
+                  ("guidance", "controller", "recorder")),
+        TopicSpec(topics.ODOMETRY, "nav_msgs/msg/Odometry", "TELEMETRY", ("sim",),
+                  ("recorder",)),
+        TopicSpec(topics.MARKERS, "visualization_msgs/msg/MarkerArray", "TELEMETRY", ("sim",),
+                  ("recorder",)),
+        TopicSpec(topics.REFERENCE, "coquad_interfaces/msg/AttitudeReference", "CONTROL",
+                  ("guidance",), ("controller", "recorder")),
+        TopicSpec(topics.POSITION_REFERENCE, "coquad_interfaces/msg/PositionReference",
+                  "TELEMETRY", ("guidance",), ("recorder",)),
+        TopicSpec(topics.GOAL, "geometry_msgs/msg/PointStamped", "GOAL", (), ("guidance",)),
+        TopicSpec(topics.SYSTEM_COMMAND, "coquad_interfaces/msg/SystemCommand", "CONTROL",
+                  ("controller",), ("allocator", "recorder")),
+        TopicSpec(topics.TRACKING_ERROR, "coquad_interfaces/msg/TrackingError", "TELEMETRY",
+                  ("controller",), ("recorder",)),
+        TopicSpec(topics.DIAGNOSTICS, "diagnostic_msgs/msg/DiagnosticArray", "TELEMETRY",
+                  ("sim", "guidance", "controller", "allocator"), ("recorder",)),
+    )
+    agents = tuple(
+        TopicSpec(topics.agent_command(j), "coquad_interfaces/msg/AgentCommand", "CONTROL",
+                  ("allocator",), ("sim", "recorder"))
+        for j in range(1, n_agents + 1))
+    return fixed + agents
+
+
+SERVICES = (
+    ServiceSpec(topics.START, "std_srvs/srv/Trigger", "sim"),
+    ServiceSpec(topics.SET_GOAL, "coquad_interfaces/srv/SetGoal", "guidance"),
+)
+
+
+def resolve(name: str, namespace: str = "") -> str:
+    """Fully qualified name of a relative topic under ``namespace`` ('' or '/ns')."""
+    if name.startswith("/"):
+        return name
+    ns = namespace.rstrip("/")
+    if ns and not ns.startswith("/"):
+        ns = "/" + ns
+    return f"{ns}/{name}"
