@@ -366,8 +366,8 @@ def fly(args: argparse.Namespace) -> int:
             if (c := dead_child()) is not None:
                 raise NodeDiedError(c)
             if time.monotonic() > deadline:
-                lines = "\n    ".join(missing)
-                say(f"graph not connected after {args.connect_timeout:.0f} s; missing:\n    {lines}")
+                lines = "".join(f"\n    {m}" for m in missing)
+                say(f"graph not connected after {args.connect_timeout:.0f} s; missing:{lines}")
                 raise LaunchAbortedError(EXIT_CONNECT, "graph never connected")
             if time.monotonic() > next_report:
                 say("waiting for: " + "; ".join(missing[:6])
