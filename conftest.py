@@ -10,6 +10,8 @@ from __future__ import annotations
 import fcntl
 import os
 from pathlib import Path
+import shutil
+import subprocess
 
 import pytest
 
@@ -59,3 +61,17 @@ def ros_context(ros_domain):
         yield ctx
     finally:
         ctx.try_shutdown()
+
+
+def _clean_fastdds_shm() -> None:
+    """Killed processes leave Fast DDS shared-memory segments behind; drop the zombies only."""
+    tool = shutil.which("fastdds")
+    if tool:
+        subprocess.run([tool, "shm", "clean"], capture_output=True, timeout=60, check=False)
+
+
+@pytest.fixture(scope="session", autouse=True)
+def fastdds_shm_hygiene():
+    _clean_fastdds_shm()
+    yield
+    _clean_fastdds_shm()

@@ -120,13 +120,13 @@ def flatten(tree: dict[str, Any], prefix: str = "") -> dict[str, Any]:
 def load_node_parameters(path: str | Path, node_name: str) -> dict[str, Any]:
     """Parameters a node named ``node_name`` gets from a ROS 2 parameters YAML file.
 
-    Applies the ``/**`` wildcard section first, then the node's own section (``name`` or
-    ``/name``), as rcl does for a node without namespace.
+    Applies the ``/**`` wildcard section first, then the node's own section (``/**/name``,
+    ``name`` or ``/name``), as rcl does for a node without namespace.
     """
     with open(path, encoding="utf-8") as f:
         doc = yaml.safe_load(f) or {}
     out: dict[str, Any] = {}
-    for key in ("/**", node_name, f"/{node_name}"):
+    for key in ("/**", f"/**/{node_name}", node_name, f"/{node_name}"):
         section = doc.get(key, {})
         out.update(flatten(section.get("ros__parameters", {})))
     return out

@@ -1,0 +1,52 @@
+"""Run the launcher from a test: a subprocess on the test's own domain, bounded in time."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+import json
+import os
+from pathlib import Path
+import subprocess
+import sys
+
+ROOT = Path(__file__).resolve().parents[1]
+LAUNCHER = ROOT / "scripts" / "coquad_launch.py"
+
+
+@dataclass
+class LaunchResult:
+    code: int
+    output: str
+    out: Path
+
+    @property
+    def metrics(self) -> dict:
+        path = self.out / "metrics.json"
+        assert path.exists(), f"no metrics.json in {self.out}; launcher said:\n{self.output}"
+        return json.loads(path.read_text())
+
+    @property
+    def run_info(self) -> dict:
+        return json.loads((self.out / "run.json").read_text())
+
+
+def launcher_cmd(out: Path, domain: int, *args: str) -> list[str]:
+    return [sys.executable, str(LAUNCHER), "--out", str(out), "--domain-id", str(domain),
+            "--quiet", *args]
+
+
+def launch(out: Path, domain: int, *args: str, timeout_s: float = 300.0) -> LaunchResult:
+    """Fly one mission to the end; fails the test with the launcher's output on timeout."""
+    try:
+        r = subprocess.run(launcher_cmd(out, domain, *args), capture_output=True, text=True,
+                           timeout=timeout_s, env=dict(os.environ))
+    except subprocess.TimeoutExpired as exc:
+        raise AssertionError(f"launcher {' '.join(args)} did not finish in {timeout_s} s:\n"
+                             f"{exc.stdout}\n{exc.stderr}") from exc
+    return LaunchResult(r.returncode, r.stdout + r.stderr, out)
+
+
+def start_launcher(out: Path, domain: int, *args: str) -> subprocess.Popen:
+    """Start the launcher in the background (the test interacts with the graph)."""
+    return subprocess.Popen(launcher_cmd(out, domain, *args), stdout=subprocess.PIPE,
+                            stderr=subprocess.STDOUT, text=True, env=dict(os.environ))
