@@ -1,0 +1,242 @@
+"""Control allocation: system command ``U`` -> one 4-vector per agent (eq. 17-18; errata 9-11).
+
+``U = A u`` (eq. 14, ``coquad_model`` mixing, NED/FRD) with ``u = (u_1, ..., u_N)``,
+``u_j = (T_j, Mx_j, My_j, Mz_j)`` in agent j's frame. Eq. 17-18 is ``u = D U`` with ``D`` the
+weighted minimum-norm right-inverse of ``A`` for one special layout (errata 9). Here:
+
+* ``mode: weighted`` (default): ``D = W^-1 A^T (A W^-1 A^T)^-1`` for any N and placement,
+  ``W = blockdiag_j(w_F, w_M, w_M, w_M)``; only the ratio ``w_M / w_F`` (the paper's
+  ``omega_Mxy / omega_F``) matters. The yaw moment appears only in ``U_Mz = sum Mz_j`` and no
+  agent force contributes to it, so the z weight of ``W`` does not change ``D``.
+* ``mode: paper``: eq. 17 in closed form with the signs corrected for NED/FRD (errata 7, 9) and
+  the thrust split by mass share with the payload share ``m_pj`` from the lever rule about the
+  payload CG (errata 10). Valid for exactly two agents on the body x axis, balanced about the
+  CG; any other layout is refused with the reason.
+
+Default ratio from equal rotor effort: minimising ``sum Omega_i^2`` squared over the rotors of
+all agents is the weighted problem with ``W_j = (G G^T)^-1``; for the cross layout
+``G G^T = diag(4 b^2, 2 l^2 b^2, 2 l^2 b^2, 4 d^2)``, so ``w_M / w_F = 2 / l^2``
+(37.8 for l = 0.23 m): an agent's own moment is worth a lever arm of ``l / sqrt(2)``.
+
+Saturation (errata 11): every rotor's ``Omega^2 = G^-1 u_j`` must lie in
+``[Omega_min^2, Omega_max^2]``. The command is split into its thrust, roll/pitch and yaw parts;
+when infeasible, the yaw part is scaled by the largest feasible factor in [0, 1] (exact, from the
+linear constraints), then the roll/pitch part, and as a last resort the rotor speeds are
+clipped (thrust). Priorities: thrust and roll/pitch before yaw.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+import math
+
+import numpy as np
+
+from coquad_model.model import VehicleModel
+
+MODES = ("weighted", "paper")
+
+
+class AllocationError(ValueError):
+    """An allocator setting is invalid for this vehicle; the message names the parameter."""
+
+
+def equal_effort_ratio(arm_length_m: float) -> float:
+    """``w_M / w_F = 2 / l^2``: the ratio that minimises the sum of squared rotor thrusts."""
+    return 2.0 / arm_length_m**2
+
+
+def weighted_right_inverse(a: np.ndarray, ratio: float) -> np.ndarray:
+    """``D = W^-1 A^T (A W^-1 A^T)^-1`` (errata 9), ``W = blockdiag(1, r, r, r)``; (4N, 4)."""
+    if not (math.isfinite(ratio) and ratio > 0.0):
+        raise AllocationError(f"moment_force_weight_ratio: must be > 0, got {ratio}")
+    n = a.shape[1] // 4
+    w_inv = np.tile([1.0, 1.0 / ratio, 1.0 / ratio, 1.0 / ratio], n)
+    awa = (a * w_inv) @ a.T
+    return (w_inv[:, None] * a.T) @ np.linalg.inv(awa)
+
+
+def paper_thrust_share(model: VehicleModel) -> np.ndarray:
+    """Eq. 17's ``u_F`` (errata 10): ``(m_j + m_pj) / M`` per agent, (N,).
+
+    ``m_pj = m_p |x_other - x_p| / |x_1 - x_2|`` is the lever rule about the payload CG ``x_p``
+    (eq. 17 prints ``m_p (1 - |x_j / (x_1 - x_2)|)``, the same only for ``x_p = 0``).
+    Two agents on the x axis with the payload CG between them.
+    """
+    v = model.vehicle
+    if v.n_agents != 2:
+        raise AllocationError(f"mode: 'paper' is eq. 17 for 2 agents, this vehicle has "
+                              f"{v.n_agents}; use mode 'weighted'")
+    x1, x2 = (float(p[0]) for p in model.mass.agent_positions_m)
+    xp = float(model.mass.payload_position_m[0])
+    span = abs(x1 - x2)
+    if span == 0.0 or not min(x1, x2) <= xp <= max(x1, x2):
+        raise AllocationError("mode: 'paper' needs the payload CG between the two agents")
+    m, mp, total = v.quad.mass_kg, v.payload.mass_kg, model.mass.mass_kg
+    mp1, mp2 = mp * abs(x2 - xp) / span, mp * abs(x1 - xp) / span
+    return np.array([(m + mp1) / total, (m + mp2) / total])
+
+
+def paper_closed_form(model: VehicleModel, ratio: float) -> np.ndarray:
+    """Eq. 17-18 with corrected signs (errata 7, 9, 10): ``D_paper`` of shape (8, 4).
+
+    Columns ``u_F, u_Mx, u_My, u_Mz``; agent j's block is ``(T, Mx, My, Mz)``:
+    ``u_Mx_j = (-r y_j, c psi_j, -s psi_j, 0) / (r sum y^2 + 2)``,
+    ``u_My_j = (+r x_j, s psi_j, c psi_j, 0) / (r sum x^2 + 2)``, ``u_Mz_j = (0, 0, 0, 1/2)``,
+    with positions about the system CG. Raises ``AllocationError`` when the layout is not the
+    one eq. 17 is exact for (the closed form would not be a right-inverse of the mixing).
+    """
+    share = paper_thrust_share(model)
+    pos = model.mass.agent_positions_m
+    if np.any(np.abs(pos[:, 1]) > 1e-9):
+        raise AllocationError("mode: 'paper' needs both agents on the body x axis "
+                              "(vehicle.agent_y_m = 0); use mode 'weighted'")
+    yaws = [a.yaw_rad for a in model.vehicle.agents]
+    sx, sy = float(np.sum(pos[:, 0]**2)), float(np.sum(pos[:, 1]**2))
+    d = np.zeros((8, 4))
+    for j in range(2):
+        x, y = pos[j, 0], pos[j, 1]
+        c, s = math.cos(yaws[j]), math.sin(yaws[j])
+        d[4 * j, 0] = share[j]
+        d[4 * j: 4 * j + 4, 1] = np.array([-ratio * y, c, -s, 0.0]) / (ratio * sy + 2.0)
+        d[4 * j: 4 * j + 4, 2] = np.array([ratio * x, s, c, 0.0]) / (ratio * sx + 2.0)
+        d[4 * j + 3, 3] = 0.5
+    residual = np.abs(model.mixing @ d - np.eye(4)).max()
+    if residual > 1e-9:
+        raise AllocationError(
+            f"mode: eq. 17 is not a right-inverse for this layout (|A D - I| = {residual:.3g}: "
+            f"agents not balanced about the CG, x_1 + x_2 = {pos[0, 0] + pos[1, 0]:.4g} m); "
+            "use mode 'weighted'")
+    return d
+
+
+def feasible_scale(base: np.ndarray, direction: np.ndarray, lo: float, hi: float) -> float:
+    """Largest ``s`` in [0, 1] with ``lo <= base + s direction <= hi`` elementwise.
+
+    Returns ``-1.0`` if ``base`` itself is infeasible (no ``s`` works). Exact: each constraint
+    bounds ``s`` by ``(hi - base) / direction`` or ``(lo - base) / direction``.
+    """
+    if base.min() < lo - 1e-9 * hi or base.max() > hi * (1.0 + 1e-12):
+        return -1.0
+    s = 1.0
+    with np.errstate(divide="ignore", invalid="ignore"):
+        up = np.where(direction > 0.0, (hi - base) / direction, np.inf)
+        dn = np.where(direction < 0.0, (lo - base) / direction, np.inf)
+    s = min(s, float(up.min()), float(dn.min()))
+    return max(s, 0.0)
+
+
+@dataclass(frozen=True)
+class AllocatorConfig:
+    """Allocator settings. ``moment_force_weight_ratio <= 0`` means ``2 / l^2`` (equal effort)."""
+
+    mode: str = "weighted"
+    moment_force_weight_ratio: float = 0.0
+
+    def __post_init__(self) -> None:
+        if self.mode not in MODES:
+            raise AllocationError(f"mode: must be one of {MODES}, got {self.mode!r}")
+        if not math.isfinite(self.moment_force_weight_ratio):
+            raise AllocationError("moment_force_weight_ratio: must be finite")
+
+
+@dataclass
+class AllocationResult:
+    """Output of one allocation (arrays reused between calls by ``Allocator``).
+
+    Attributes:
+        u: (N, 4) agent commands ``(T, Mx, My, Mz)``, agent frames.
+        saturated: (N,) bool, True where agent j's command differs from the unconstrained one.
+        yaw_scale, roll_pitch_scale: factors applied to those parts (1.0 = not reduced).
+        thrust_clipped: True if the rotor speeds had to be clipped (last resort).
+    """
+
+    u: np.ndarray
+    saturated: np.ndarray
+    yaw_scale: float = 1.0
+    roll_pitch_scale: float = 1.0
+    thrust_clipped: bool = False
+
+    @property
+    def any_saturated(self) -> bool:
+        return bool(self.saturated.any())
+
+
+class Allocator:
+    """``u = D U`` with per-agent rotor limits (see module docstring).
+
+    Precomputes ``D`` and, per column, the squared rotor speeds it produces, so one allocation
+    is three (4N,)-vector combinations and a few bounds.
+    """
+
+    def __init__(self, model: VehicleModel, config: AllocatorConfig = AllocatorConfig()) -> None:
+        self.model, self.config = model, config
+        self.n_agents = model.n_agents
+        q = model.vehicle.quad
+        self.ratio = (config.moment_force_weight_ratio if config.moment_force_weight_ratio > 0
+                      else equal_effort_ratio(q.arm_length_m))
+        if config.mode == "paper":
+            self.d = paper_closed_form(model, self.ratio)
+        else:
+            self.d = weighted_right_inverse(model.mixing, self.ratio)
+        n = self.n_agents
+        g_inv = model.rotor_matrix_inv
+        # rotor-speed-squared response of every rotor to each column of D: (4N, 4)
+        self._w2 = np.vstack([g_inv @ self.d[4 * j: 4 * j + 4] for j in range(n)])
+        self._lo = q.rotor_speed_min_rad_s**2
+        self._hi = q.rotor_speed_max_rad_s**2
+        self._g = model.rotor_matrix
+        self._u = np.zeros((n, 4))
+        self._u_free = np.zeros((n, 4))
+        self._sat = np.zeros(n, bool)
+        self.result = AllocationResult(self._u, self._sat)
+
+    @property
+    def thrust_max_n(self) -> float:
+        """[N] largest system thrust (all rotors at maximum speed)."""
+        return self.n_agents * self.model.vehicle.quad.thrust_max_n
+
+    def unconstrained(self, command: np.ndarray) -> np.ndarray:
+        """``D @ U`` reshaped to (N, 4): eq. 18 without limits."""
+        return (self.d @ np.asarray(command, float)).reshape(self.n_agents, 4)
+
+    def allocate(self, command: np.ndarray) -> AllocationResult:
+        """Allocate ``U = (U_F, U_Mx, U_My, U_Mz)`` within the rotor limits.
+
+        Returns the reused ``AllocationResult`` (copy it to keep it). Non-finite input raises
+        ``ValueError``: the caller decides what to do (never mix NaN into rotor commands).
+        """
+        c = np.asarray(command, float)
+        if not np.all(np.isfinite(c)):
+            raise ValueError(f"system command is not finite: {c.tolist()}")
+        w2 = self._w2
+        base = w2[:, 0] * c[0]
+        rp = w2[:, 1] * c[1] + w2[:, 2] * c[2]
+        yaw = w2[:, 3] * c[3]
+        res = self.result
+        res.yaw_scale = res.roll_pitch_scale = 1.0
+        res.thrust_clipped = False
+        lo, hi = self._lo, self._hi
+        s_yaw = feasible_scale(base + rp, yaw, lo, hi)
+        if s_yaw >= 0.0:
+            omega2 = base + rp + s_yaw * yaw
+            res.yaw_scale = s_yaw
+        else:
+            res.yaw_scale = 0.0
+            s_rp = feasible_scale(base, rp, lo, hi)
+            if s_rp >= 0.0:
+                omega2 = base + s_rp * rp
+                res.roll_pitch_scale = s_rp
+            else:
+                res.roll_pitch_scale = 0.0
+                omega2 = np.clip(base, lo, hi)
+                res.thrust_clipped = True
+        u = self._u
+        u[:] = (omega2.reshape(self.n_agents, 4) @ self._g.T)
+        if res.yaw_scale == 1.0 and res.roll_pitch_scale == 1.0 and not res.thrust_clipped:
+            self._sat[:] = False
+        else:
+            self._u_free[:] = self.unconstrained(c)
+            np.greater(np.abs(u - self._u_free).max(axis=1),
+                       1e-9 * max(1.0, float(np.abs(self._u_free).max())), out=self._sat)
+        return res

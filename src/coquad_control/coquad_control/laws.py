@@ -1,0 +1,138 @@
+"""The control laws: Tracking LQR (eq. 34) and PD (eq. 22-24), with the missing gravity term.
+
+Both laws are the same linear feedback on the same tracking errors, with different gains:
+
+    e_att = (phi - phi_d, phi_dot - phi_dot_d, theta - ..., wrap(psi - psi_d), psi_dot - ...)
+    e_alt = (z - z_d, z_dot - z_dot_d)                      (NED: z down)
+    (U2, U3, U4) = -K_att e_att + I * euler_accel_d         (eq. 34 + feed-forward)
+    U1_level     = M (g - z_dd_d) - K_alt e_alt             (eq. 34 + errata 12)
+    U1           = U1_level / max(cos(phi) cos(theta), c_min),  clipped to [0, U_F,max]
+
+Derivation of the altitude line (errata 12). Eq. 16/19: ``z_dd = g - U1 cos(phi) cos(theta) / M``.
+Write ``U1 cos(phi) cos(theta) = M (g - z_dd_d) + u``; then the error obeys
+``e_dd = z_dd - z_dd_d = -u / M``, which is exactly eq. 33 (``B = (0, -1/M)``) acting on the
+thrust *deviation* ``u``. The LQR of eq. 33 gives ``u = -K_alt e_alt`` with ``K_alt < 0``
+(because ``B`` is negative): a positive ``z`` error (the vehicle is *below* its reference,
+z is down) raises the thrust. Dividing by ``cos(phi) cos(theta)`` keeps the vertical component
+of the thrust at ``U1_level`` when tilted; ``c_min`` bounds that correction.
+
+Attitude feed-forward: eq. 27 is ``I euler_dd = U``; adding ``I euler_accel_d`` makes the error
+dynamics ``I e_dd = -K e`` exactly, so a reference that comes with consistent rates and
+accelerations (the attitude reference generator's) is tracked without the lag of the feedback
+poles. It can be switched off (``tlqr.accel_feedforward``) to fly eq. 34 as printed.
+
+PD (eq. 22-24): ``U2,3,4 = Kp (X_d - X) + Kd (X_dot_d - X_dot)`` is ``K_att`` with blocks
+``(Kp, Kd)``. Eq. 24 counts altitude ``h = -z`` up:
+``U1 = Kp_z (h_d - h) + Kd_z (h_dot_d - h_dot) = Kp_z (z - z_d) + Kd_z (z_dot - z_dot_d)``,
+i.e. ``K_alt = (-Kp_z, -Kd_z)``, plus the same
+hover and acceleration feed-forward (which the paper omits, errata 12).
+
+The hot path uses plain floats (the gains are block-diagonal 2-vectors per axis: the models
+are decoupled and the weights diagonal, which ``FeedbackLaw`` checks once).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+import math
+
+import numpy as np
+
+from coquad_control import reference as rf
+from coquad_control.lqr_design import TlqrGains
+from coquad_model import state as st
+
+TWO_PI = 2.0 * math.pi
+
+
+@dataclass(frozen=True)
+class PdGains:
+    """Gains of eq. 23-24, order (roll, pitch, yaw, altitude).
+
+    ``kp`` in N m/rad (attitude) and N/m (altitude); ``kd`` in N m s/rad and N s/m.
+    Altitude gains act on altitude up (eq. 24), see the module docstring.
+    """
+
+    kp: tuple[float, float, float, float]
+    kd: tuple[float, float, float, float]
+
+    def __post_init__(self) -> None:
+        for name in ("kp", "kd"):
+            v = getattr(self, name)
+            if len(v) != 4 or not all(math.isfinite(g) and g >= 0.0 for g in v):
+                raise ValueError(f"pd.{name}: needs 4 finite values >= 0 (roll, pitch, yaw, "
+                                 f"altitude), got {list(v)}")
+
+    def matrices(self) -> tuple[np.ndarray, np.ndarray]:
+        """``(K_att (3, 6), K_alt (1, 2))`` of the equivalent ``U = -K e`` law."""
+        k_att = np.zeros((3, 6))
+        for i in range(3):
+            k_att[i, 2 * i: 2 * i + 2] = self.kp[i], self.kd[i]
+        return k_att, np.array([[-self.kp[3], -self.kd[3]]])
+
+
+class FeedbackLaw:
+    """``U = -K (X - X_d) + feed-forward`` on the attitude and altitude errors (see module).
+
+    Args:
+        k_att: (3, 6) attitude gain, block-diagonal (axis i uses columns 2i, 2i+1).
+        k_alt: (1, 2) altitude gain on ``(z - z_d, z_dot - z_dot_d)``, NED.
+        inertia_kg_m2: (3,) ``I_X, I_Y, I_Z`` (attitude feed-forward).
+        mass_kg, gravity_m_s2: ``M``, ``g`` (hover feed-forward).
+        thrust_max_n: upper clip of ``U1`` (all rotors at maximum speed).
+        accel_feedforward: add ``I * euler_accel_d``.
+        min_tilt_cos: lower bound of ``cos(phi) cos(theta)`` in the tilt correction.
+    """
+
+    def __init__(self, k_att: np.ndarray, k_alt: np.ndarray, inertia_kg_m2: np.ndarray,
+                 mass_kg: float, gravity_m_s2: float, thrust_max_n: float, *,
+                 accel_feedforward: bool = True, min_tilt_cos: float = 0.5) -> None:
+        k_att, k_alt = np.asarray(k_att, float), np.asarray(k_alt, float)
+        mask = np.zeros((3, 6), bool)
+        for i in range(3):
+            mask[i, 2 * i: 2 * i + 2] = True
+        if k_att.shape != (3, 6) or np.any(np.abs(k_att[~mask]) > 1e-9 * np.abs(k_att).max()):
+            raise ValueError("attitude gain must be (3, 6) and block-diagonal (decoupled axes)")
+        if not (np.all(np.isfinite(k_att)) and np.all(np.isfinite(k_alt))):
+            raise ValueError("gains must be finite")
+        if not 0.0 < min_tilt_cos <= 1.0:
+            raise ValueError(f"min_tilt_cos: must be in (0, 1], got {min_tilt_cos}")
+        self.k_att, self.k_alt = k_att, k_alt.reshape(1, 2)
+        self._kp = tuple(float(k_att[i, 2 * i]) for i in range(3))
+        self._kd = tuple(float(k_att[i, 2 * i + 1]) for i in range(3))
+        self._kz, self._kzd = float(self.k_alt[0, 0]), float(self.k_alt[0, 1])
+        self._ff = tuple(float(v) if accel_feedforward else 0.0 for v in inertia_kg_m2)
+        self._m, self._g = float(mass_kg), float(gravity_m_s2)
+        self._umax, self._cmin = float(thrust_max_n), float(min_tilt_cos)
+
+    def compute(self, x: np.ndarray, ref: np.ndarray, u_out: list, e_out: list) -> None:
+        """Write ``(U1, U2, U3, U4)`` into ``u_out`` and the 8 errors into ``e_out``.
+
+        ``x``: (15,) state (``coquad_model.state``); ``ref``: (12,) reference
+        (``coquad_control.reference``). Errors: 3 angle, 3 rate, z, z rate (``X - X_d``).
+        """
+        xs = x.tolist()
+        rs = ref.tolist()
+        for i in range(3):
+            ea = xs[6 + i] - rs[i]
+            if i == 2:
+                ea = (ea + math.pi) % TWO_PI - math.pi      # wrapped yaw error
+            er = xs[9 + i] - rs[3 + i]
+            e_out[i], e_out[3 + i] = ea, er
+            u_out[1 + i] = -self._kp[i] * ea - self._kd[i] * er + self._ff[i] * rs[6 + i]
+        ez, ezd = xs[2] - rs[rf.Z], xs[5] - rs[rf.Z_RATE]
+        e_out[6], e_out[7] = ez, ezd
+        level = self._m * (self._g - rs[rf.Z_ACCEL]) - self._kz * ez - self._kzd * ezd
+        tilt = max(math.cos(xs[st.EULER.start]) * math.cos(xs[st.EULER.start + 1]), self._cmin)
+        u_out[0] = min(max(level / tilt, 0.0), self._umax)
+
+
+def tlqr_law(gains: TlqrGains, **kwargs) -> FeedbackLaw:
+    """Eq. 34 with the designed gains; ``kwargs`` as ``FeedbackLaw`` after ``k_alt``."""
+    return FeedbackLaw(gains.attitude.k, gains.altitude.k, **kwargs)
+
+
+def pd_law(gains: PdGains, **kwargs) -> FeedbackLaw:
+    """Eq. 22-24 (+ hover feed-forward) as the equivalent feedback law."""
+    k_att, k_alt = gains.matrices()
+    return FeedbackLaw(k_att, k_alt, **kwargs)
