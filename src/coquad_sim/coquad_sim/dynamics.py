@@ -1,0 +1,115 @@
+"""Full nonlinear 6-DOF rigid-body dynamics of the system, NED world / FRD body (errata 5).
+
+State ``x`` (13,): ``[0:3]`` CG position NED [m], ``[3:6]`` CG velocity NED [m/s],
+``[6:10]`` attitude quaternion ``(w, x, y, z)`` body FRD -> NED, ``[10:13]`` body rates
+``(p, q, r)`` FRD [rad/s].
+
+Translation (eq. 12-13 and 15 for the whole system): ``M a = M g e_z + R (0, 0, -U_F) + F_ext``.
+Rotation, with the rotors' angular momentum ``h = (0, 0, h_z)`` in the body frame:
+
+    d/dt (I w + h) + w x (I w + h) = M_B     =>     I w_dot = M_B - h_dot - w x (I w + h)
+
+with the full 3x3 inertia tensor ``I`` (eq. 5 corrected, errata 3). The term ``-w x h`` is the
+gyroscopic torque ``J_r W (-q, p, 0)`` of errata 6 (eq. 16's sign, not eq. 10's). This replaces
+the small-angle eq. 8 and 16, which use Euler-angle rates in place of body rates.
+
+Written on plain floats: for 13 states scalar Python is several times faster than numpy's
+per-call overhead, and this runs 16 times per control step.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from coquad_model.model import VehicleModel
+from coquad_model.rotations import rotation_from_quat
+
+SIZE = 13
+POSITION = slice(0, 3)
+VELOCITY = slice(3, 6)
+QUATERNION = slice(6, 10)
+BODY_RATE = slice(10, 13)
+
+
+@dataclass(frozen=True)
+class RigidBody:
+    """Mass, gravity and inertia (row-major 3x3 tuples, and the inverse) of the system."""
+
+    mass_kg: float
+    gravity_m_s2: float
+    inertia_kg_m2: tuple[float, ...]
+    inertia_inv: tuple[float, ...]
+
+    @classmethod
+    def from_model(cls, model: VehicleModel) -> RigidBody:
+        """Take mass and the full inertia tensor from ``VehicleModel`` (never recomputed)."""
+        inertia = np.asarray(model.mass.inertia_kg_m2, dtype=float)
+        return cls(mass_kg=float(model.mass.mass_kg),
+                   gravity_m_s2=float(model.vehicle.gravity_m_s2),
+                   inertia_kg_m2=tuple(float(v) for v in inertia.ravel()),
+                   inertia_inv=tuple(float(v) for v in np.linalg.inv(inertia).ravel()))
+
+
+def gyroscopic_moment(body_rate_rad_s, h_z: float) -> tuple[float, float, float]:
+    """[N m] ``-w x (0, 0, h_z)`` = ``h_z (-q, p, 0)`` (errata 6; ``h_z = J_r W``)."""
+    p, q, _ = body_rate_rad_s
+    return (-q * h_z, p * h_z, 0.0)
+
+
+def derivative(x, thrust_n: float, moment_nm, h_z: float, h_z_dot: float, force_ext_ned_n,
+               body: RigidBody) -> list[float]:
+    """Time derivative of the (13,) rigid-body state.
+
+    Args:
+        x: (13,) state (see module docstring).
+        thrust_n: ``U_F`` [N], along -z body (eq. 13-15).
+        moment_nm: (3,) ``(U_Mx, U_My, U_Mz)`` [N m] about the CG, body FRD (eq. 14).
+        h_z: [kg m^2/s] rotor angular momentum about body z (errata 6).
+        h_z_dot: [N m] its rate (non-zero only while the motor lag spins rotors up or down).
+        force_ext_ned_n: (3,) external force [N], world NED (wind, disturbance).
+        body: mass properties.
+    Returns a list of 13 floats.
+    """
+    qw, qx, qy, qz = x[6], x[7], x[8], x[9]
+    p, q, r = x[10], x[11], x[12]
+    inv_m = 1.0 / body.mass_kg
+    # R @ (0, 0, -T): minus T times the third column of R(q); then external force and gravity.
+    t = -thrust_n
+    ax = (t * 2.0 * (qx * qz + qw * qy) + force_ext_ned_n[0]) * inv_m
+    ay = (t * 2.0 * (qy * qz - qw * qx) + force_ext_ned_n[1]) * inv_m
+    az = (t * (1.0 - 2.0 * (qx * qx + qy * qy)) + force_ext_ned_n[2]) * inv_m \
+        + body.gravity_m_s2
+    # q_dot = 0.5 q (x) (0, w)
+    dqw = 0.5 * (-qx * p - qy * q - qz * r)
+    dqx = 0.5 * (qw * p + qy * r - qz * q)
+    dqy = 0.5 * (qw * q + qz * p - qx * r)
+    dqz = 0.5 * (qw * r + qx * q - qy * p)
+    # I w_dot = M - h_dot e_z - w x (I w + h e_z)
+    i = body.inertia_kg_m2
+    lx = i[0] * p + i[1] * q + i[2] * r
+    ly = i[3] * p + i[4] * q + i[5] * r
+    lz = i[6] * p + i[7] * q + i[8] * r + h_z
+    mx = moment_nm[0] - (q * lz - r * ly)
+    my = moment_nm[1] - (r * lx - p * lz)
+    mz = moment_nm[2] - h_z_dot - (p * ly - q * lx)
+    j = body.inertia_inv
+    return [x[3], x[4], x[5], ax, ay, az, dqw, dqx, dqy, dqz,
+            j[0] * mx + j[1] * my + j[2] * mz,
+            j[3] * mx + j[4] * my + j[5] * mz,
+            j[6] * mx + j[7] * my + j[8] * mz]
+
+
+def angular_momentum_world(x, body: RigidBody, h_z: float = 0.0) -> np.ndarray:
+    """(3,) [kg m^2/s] total angular momentum about the CG in the world frame: ``R (I w + h)``."""
+    inertia = np.asarray(body.inertia_kg_m2).reshape(3, 3)
+    w = np.asarray(x[10:13], dtype=float)
+    return rotation_from_quat(np.asarray(x[6:10])) @ (inertia @ w + np.array([0.0, 0.0, h_z]))
+
+
+def rotational_energy(x, body: RigidBody) -> float:
+    """[J] ``0.5 w^T I w`` of the rigid body (rotor spin energy excluded)."""
+    inertia = np.asarray(body.inertia_kg_m2).reshape(3, 3)
+    w = np.asarray(x[10:13], dtype=float)
+    return 0.5 * float(w @ inertia @ w)

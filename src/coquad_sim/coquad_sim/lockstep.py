@@ -1,0 +1,96 @@
+"""Bookkeeping of command arrivals: the lockstep barrier and real-time lateness counters.
+
+Pure and clock-free (docs/interfaces.md, "The step protocol"). Agent indices are 0-based here;
+the node names agents 1-based (``agent_j``).
+"""
+
+from __future__ import annotations
+
+from enum import Enum
+
+
+class Arrival(Enum):
+    ACCEPTED = "accepted"    # first command of agent j for the awaited step
+    DUPLICATE = "duplicate"  # a second command for the awaited step (the first one counts)
+    STALE = "stale"          # answers an older step: ignored
+    FUTURE = "future"        # answers a step not published yet: ignored (protocol error)
+
+
+class StepBarrier:
+    """Which agents' commands for step ``k`` have arrived (lockstep)."""
+
+    def __init__(self, n_agents: int) -> None:
+        self.n_agents = n_agents
+        self.step = 0
+        self._arrived = [False] * n_agents
+        self._count = 0
+        self.stale = [0] * n_agents
+        self.duplicate = [0] * n_agents
+        self.future = [0] * n_agents
+        self.timeouts = [0] * n_agents
+
+    def begin(self, step: int) -> None:
+        """Start waiting for the commands that answer ``step``."""
+        self.step = step
+        self._arrived = [False] * self.n_agents
+        self._count = 0
+
+    def offer(self, j: int, step: int) -> Arrival:
+        """Register agent ``j``'s command answering ``step``."""
+        if step == self.step:
+            if self._arrived[j]:
+                self.duplicate[j] += 1
+                return Arrival.DUPLICATE
+            self._arrived[j] = True
+            self._count += 1
+            return Arrival.ACCEPTED
+        if step < self.step:
+            self.stale[j] += 1
+            return Arrival.STALE
+        self.future[j] += 1
+        return Arrival.FUTURE
+
+    @property
+    def complete(self) -> bool:
+        return self._count == self.n_agents
+
+    def missing(self) -> tuple[int, ...]:
+        """0-based agents still awaited for the current step."""
+        return tuple(j for j in range(self.n_agents) if not self._arrived[j])
+
+    def time_out(self) -> tuple[int, ...]:
+        """Give up waiting: count a timeout for each missing agent and return them."""
+        missing = self.missing()
+        for j in missing:
+            self.timeouts[j] += 1
+        return missing
+
+
+class RealtimeArrivals:
+    """Late and missing commands when the sim steps on the wall clock.
+
+    A command is *late* when it answers a step older than the latest published one (the next
+    state was out before it arrived). At each tick an agent is *missing* when no command for
+    the state just integrated from (or newer) has arrived.
+    """
+
+    def __init__(self, n_agents: int) -> None:
+        self.n_agents = n_agents
+        self.last_step = [-1] * n_agents
+        self.late = [0] * n_agents
+        self.missing = [0] * n_agents
+
+    def offer(self, j: int, step: int, published_step: int) -> bool:
+        """Register a command; return False (and count it) when it is late."""
+        if step > self.last_step[j]:
+            self.last_step[j] = step
+        if step < published_step:
+            self.late[j] += 1
+            return False
+        return True
+
+    def tick(self, published_step: int) -> None:
+        """Called before integrating from ``published_step``: count agents that did not answer."""
+        for j in range(self.n_agents):
+            if self.last_step[j] < published_step:
+                self.missing[j] += 1
