@@ -1,0 +1,129 @@
+"""``allocator`` node: system command k -> ``agent_j/cmd`` (step k) for j = 1..N.
+
+Thin: ``Allocator`` (``allocator.py``) does the weighted right-inverse and the rotor limits;
+this node converts, stamps each agent command with the system command's stamp and step, and
+reports saturation in ``/diagnostics``. A non-finite system command is never allocated (it
+is counted and logged; the sim's own watchdog then applies the agent failsafe).
+"""
+
+from __future__ import annotations
+
+import math
+
+from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
+import numpy as np
+from rcl_interfaces.msg import SetParametersResult
+from rclpy.clock import Clock, ClockType
+from rclpy.node import Node
+
+from coquad_control.allocator import Allocator
+from coquad_control.params import ALLOCATOR_PARAMETERS, allocator_config
+from coquad_interfaces.msg import AgentCommand, SystemCommand
+from coquad_model.model import VehicleModel
+from coquad_ros import qos, topics
+from coquad_ros.node_main import run_node
+from coquad_ros.parameters import declare, declare_vehicle
+
+
+class AllocatorNode(Node):
+    """Splits the system wrench into one command per agent, within the rotor limits."""
+
+    def __init__(self, **kwargs) -> None:
+        super().__init__("allocator", **kwargs)
+        self.model = VehicleModel.from_description(declare_vehicle(self))
+        self._values = {s.name: declare(self, s.name, s.default, s.description)
+                        for s in ALLOCATOR_PARAMETERS}
+        self.allocator = Allocator(self.model, allocator_config(self._values))
+        self.add_on_set_parameters_callback(self._on_set_parameters)
+        n = self.model.n_agents
+        self._msgs = []
+        self._pubs = []
+        for j in range(1, n + 1):
+            m = AgentCommand()
+            m.header.frame_id = topics.agent_frame(j)
+            self._msgs.append(m)
+            self._pubs.append(self.create_publisher(AgentCommand, topics.agent_command(j),
+                                                    qos.CONTROL))
+        self._u = np.zeros(4)
+        self._diag_pub = self.create_publisher(DiagnosticArray, topics.DIAGNOSTICS,
+                                               qos.TELEMETRY)
+        self.create_subscription(SystemCommand, topics.SYSTEM_COMMAND, self._on_command,
+                                 qos.CONTROL)
+        self.commands = 0
+        self.invalid_commands = 0
+        self.saturated_commands = 0
+        self.yaw_reduced = 0
+        self.roll_pitch_reduced = 0
+        self.thrust_clipped = 0
+        self.create_timer(1.0, self._publish_diagnostics,
+                          clock=Clock(clock_type=ClockType.STEADY_TIME))
+        self.get_logger().info(self._describe())
+
+    def _describe(self) -> str:
+        a = self.allocator
+        return (f"allocator {a.config.mode}, {a.n_agents} agents, w_M/w_F = {a.ratio:.4g}, "
+                f"D = {np.round(a.d, 4).tolist()}")
+
+    def _on_set_parameters(self, params) -> SetParametersResult:
+        candidate = dict(self._values)
+        for p in params:
+            if p.name in candidate:
+                candidate[p.name] = p.value
+        try:
+            alloc = Allocator(self.model, allocator_config(candidate))
+        except (ValueError, TypeError) as exc:
+            return SetParametersResult(successful=False, reason=str(exc))
+        self._values, self.allocator = candidate, alloc
+        self.get_logger().info("parameters accepted: " + self._describe())
+        return SetParametersResult(successful=True)
+
+    def _on_command(self, msg: SystemCommand) -> None:
+        u = self._u
+        u[0] = msg.thrust_n
+        u[1:] = msg.moment_frd_nm
+        if not all(math.isfinite(v) for v in u.tolist()):
+            self.invalid_commands += 1
+            self.get_logger().error(f"non-finite system command at step {msg.step}: not "
+                                    f"allocated ({self.invalid_commands} so far)",
+                                    throttle_duration_sec=2.0)
+            return
+        res = self.allocator.allocate(u)
+        self.commands += 1
+        if res.any_saturated:
+            self.saturated_commands += 1
+            self.yaw_reduced += res.yaw_scale < 1.0
+            self.roll_pitch_reduced += res.roll_pitch_scale < 1.0
+            self.thrust_clipped += res.thrust_clipped
+        rows = res.u.tolist()
+        sat = res.saturated.tolist()
+        for m, pub, row, s in zip(self._msgs, self._pubs, rows, sat):
+            m.header.stamp, m.step = msg.header.stamp, msg.step
+            m.thrust_n, m.moment_x_nm, m.moment_y_nm, m.moment_z_nm = row
+            m.saturated = s
+            pub.publish(m)
+
+    def _publish_diagnostics(self) -> None:
+        st = DiagnosticStatus(name="allocator", hardware_id="coquad")
+        if self.invalid_commands:
+            st.level, st.message = DiagnosticStatus.ERROR, "non-finite system commands"
+        elif self.saturated_commands:
+            st.level, st.message = DiagnosticStatus.WARN, "saturation"
+        else:
+            st.level, st.message = DiagnosticStatus.OK, "ok"
+        kv = {"mode": self.allocator.config.mode, "moment_force_weight_ratio":
+              f"{self.allocator.ratio:.6g}", "commands": self.commands,
+              "saturated_commands": self.saturated_commands, "yaw_reduced": self.yaw_reduced,
+              "roll_pitch_reduced": self.roll_pitch_reduced,
+              "thrust_clipped": self.thrust_clipped, "invalid_commands": self.invalid_commands}
+        st.values = [KeyValue(key=k, value=str(v)) for k, v in kv.items()]
+        arr = DiagnosticArray(status=[st])
+        arr.header.stamp = self.get_clock().now().to_msg()
+        self._diag_pub.publish(arr)
+
+
+def main(args: list[str] | None = None) -> int:
+    return run_node(AllocatorNode, args)
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

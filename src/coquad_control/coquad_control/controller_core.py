@@ -1,0 +1,203 @@
+"""The controller core: law selection (TLQR or PD), validation, hold and failsafe. No ROS.
+
+``ControllerCore.update(t_s, x, ref)`` is the whole per-step work of the ``controller`` node:
+
+* nominal: ``U`` from the selected ``FeedbackLaw`` (``laws.py``);
+* no reference yet (``ref is None``): zero thrust and zero moments (the vehicle stays down);
+* non-finite state or reference: hold the last good command for ``hold_timeout_s`` (sim
+  time), then the failsafe. Failsafe: level attitude (``phi_d = theta_d = 0``), heading held at
+  the measured yaw, and a slow descent: with a finite state the altitude loop tracks a descent
+  rate ``failsafe_descent_rate_m_s`` (NED, down) with ``z_d = z``; without a usable state it is
+  open loop: zero moments and ``failsafe_thrust_ratio * M g`` (slightly below hover: the
+  vehicle sinks at ``(1 - ratio) g``, 0.49 m/s^2 at 0.95, instead of falling).
+
+The command written is always finite (``U_F`` in ``[0, N T_max]``); a non-finite law output
+(which only non-finite gains could produce, and validation refuses those) is treated like a
+non-finite input.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+import math
+
+import numpy as np
+
+from coquad_control import reference as rf
+from coquad_control.laws import FeedbackLaw, PdGains, pd_law, tlqr_law
+from coquad_control.lqr_design import (
+    DesignError,
+    TlqrGains,
+    TlqrWeights,
+    altitude_model,
+    attitude_model,
+    design_tlqr,
+    sampled_closed_loop_radius,
+)
+from coquad_model import state as st
+from coquad_model.model import VehicleModel
+
+CONTROLLERS = ("tlqr", "pd")
+
+#: Default PD gains (roll, pitch, yaw, altitude) from ``python -m coquad_control.tune_pd``.
+PD_KP = (6.49, 21.4, 1.35, 11.3)
+PD_KD = (0.673, 6.73, 1.71, 10.2)
+
+NOMINAL, IDLE, HOLD, FAILSAFE = "nominal", "idle", "hold", "failsafe"
+
+
+@dataclass(frozen=True)
+class ControllerConfig:
+    """Everything the controller core needs besides the vehicle (validated on construction).
+
+    Attributes:
+        controller: ``"tlqr"`` (eq. 34) or ``"pd"`` (eq. 22-24).
+        rate_hz: [Hz] control rate; the discrete design and the stability check use it.
+        tlqr: weights and design choice of the Tracking LQR.
+        pd: PD gains.
+        accel_feedforward: add ``I * euler_accel_d`` to the moments.
+        min_tilt_cos: lower bound of ``cos(phi) cos(theta)`` in the thrust tilt correction.
+        hold_timeout_s: [s] sim time the last good command is held on non-finite input.
+        failsafe_thrust_ratio: open-loop failsafe thrust as a fraction of ``M g``.
+        failsafe_descent_rate_m_s: [m/s] descent rate (down) of the closed-loop failsafe.
+    """
+
+    controller: str = "tlqr"
+    rate_hz: float = 250.0
+    tlqr: TlqrWeights = field(default_factory=TlqrWeights)
+    pd: PdGains = field(default_factory=lambda: PdGains(PD_KP, PD_KD))
+    accel_feedforward: bool = True
+    min_tilt_cos: float = 0.5
+    hold_timeout_s: float = 0.5
+    failsafe_thrust_ratio: float = 0.95
+    failsafe_descent_rate_m_s: float = 0.5
+
+    def __post_init__(self) -> None:
+        if self.controller not in CONTROLLERS:
+            raise ValueError(f"controller: must be one of {CONTROLLERS}, got "
+                             f"{self.controller!r}")
+        if not (math.isfinite(self.rate_hz) and self.rate_hz > 0):
+            raise ValueError(f"control_rate_hz: must be > 0, got {self.rate_hz}")
+        if not 0.0 < self.min_tilt_cos <= 1.0:
+            raise ValueError("min_tilt_cos: must be in (0, 1]")
+        if not (math.isfinite(self.hold_timeout_s) and self.hold_timeout_s >= 0):
+            raise ValueError("hold_timeout_s: must be >= 0")
+        if not 0.0 <= self.failsafe_thrust_ratio <= 1.0:
+            raise ValueError("failsafe_thrust_ratio: must be in [0, 1] (below hover)")
+        if not (math.isfinite(self.failsafe_descent_rate_m_s)
+                and 0.0 <= self.failsafe_descent_rate_m_s <= 3.0):
+            raise ValueError("failsafe_descent_rate_m_s: must be in [0, 3] m/s")
+
+    @property
+    def dt_s(self) -> float:
+        return 1.0 / self.rate_hz
+
+
+def build_law(model: VehicleModel, config: ControllerConfig
+              ) -> tuple[FeedbackLaw, TlqrGains | None]:
+    """Design/assemble the selected law and prove its sampled loop stable, or raise.
+
+    Raises ``DesignError``/``ValueError`` with the parameter name and the reason: invalid
+    weights, unstabilisable pair, or a gain whose ZOH-sampled closed loop at
+    ``config.rate_hz`` on the vehicle's inertia and mass is not stable (errata 17).
+    """
+    inertia, mass = model.principal_inertia_kg_m2, model.mass.mass_kg
+    kwargs = dict(inertia_kg_m2=inertia, mass_kg=mass, gravity_m_s2=model.vehicle.gravity_m_s2,
+                  thrust_max_n=model.n_agents * model.vehicle.quad.thrust_max_n,
+                  accel_feedforward=config.accel_feedforward, min_tilt_cos=config.min_tilt_cos)
+    gains = None
+    if config.controller == "tlqr":
+        gains = design_tlqr(inertia, mass, config.dt_s, config.tlqr)
+        law = tlqr_law(gains, **kwargs)
+        where = f"tlqr.design={config.tlqr.design}"
+    else:
+        law = pd_law(config.pd, **kwargs)
+        where = "pd.kp/pd.kd"
+    rho_att = sampled_closed_loop_radius(*attitude_model(inertia), law.k_att, config.dt_s)
+    rho_alt = sampled_closed_loop_radius(*altitude_model(mass), law.k_alt, config.dt_s)
+    if max(rho_att, rho_alt) >= 1.0:
+        raise DesignError(
+            f"{where}: the sampled closed loop at {config.rate_hz:g} Hz is unstable "
+            f"(eigenvalue magnitude {max(rho_att, rho_alt):.3g} >= 1; errata 17)")
+    return law, gains
+
+
+class ControllerCore:
+    """Per-step controller logic (see module docstring). ``command``: [U_F, U_Mx, U_My, U_Mz].
+
+    Attributes after ``update``: ``command`` (4 floats), ``error`` (8 floats, ``X - X_d``),
+    ``mode`` (``nominal``, ``idle``, ``hold`` or ``failsafe``) and counters.
+    """
+
+    def __init__(self, model: VehicleModel, config: ControllerConfig = ControllerConfig()
+                 ) -> None:
+        self.model = model
+        self.law, self.gains = build_law(model, config)
+        self.config = config
+        self.command = [0.0, 0.0, 0.0, 0.0]
+        self.error = [0.0] * 8
+        self.mode = IDLE
+        self._last_good = [0.0, 0.0, 0.0, 0.0]
+        self._have_good = False
+        self._bad_since: float | None = None
+        self._failsafe_ref = rf.make_reference()
+        self._open_loop_thrust = config.failsafe_thrust_ratio * model.weight_n
+        self.bad_input_steps = 0
+        self.failsafe_steps = 0
+
+    def reconfigure(self, config: ControllerConfig) -> None:
+        """Switch to ``config``; raises (and keeps the current law) if it is refused."""
+        law, gains = build_law(self.model, config)
+        self.law, self.gains, self.config = law, gains, config
+        self._open_loop_thrust = config.failsafe_thrust_ratio * self.model.weight_n
+
+    @property
+    def degraded(self) -> bool:
+        return self.mode in (HOLD, FAILSAFE)
+
+    def update(self, t_s: float, x: np.ndarray, ref: np.ndarray | None) -> str:
+        """One control step at sim time ``t_s``; returns the mode (see class)."""
+        state_ok = bool(np.isfinite(x).all())
+        if state_ok and ref is None:
+            self._set_zero()
+            self.mode = IDLE
+            self._bad_since = None
+            return self.mode
+        if state_ok and bool(np.isfinite(ref).all()):
+            self.law.compute(x, ref, self.command, self.error)
+            if all(math.isfinite(c) for c in self.command):
+                self._last_good[:] = self.command
+                self._have_good = True
+                self._bad_since = None
+                self.mode = NOMINAL
+                return self.mode
+        return self._degrade(t_s, x, state_ok)
+
+    def _degrade(self, t_s: float, x: np.ndarray, state_ok: bool) -> str:
+        self.bad_input_steps += 1
+        if self._bad_since is None:
+            self._bad_since = t_s
+        if not self._have_good:            # never flew: stay on the ground
+            self._set_zero()
+            self.mode = IDLE
+            return self.mode
+        if t_s - self._bad_since <= self.config.hold_timeout_s:
+            self.command[:] = self._last_good
+            self.mode = HOLD
+            return self.mode
+        self.failsafe_steps += 1
+        self.mode = FAILSAFE
+        if state_ok:
+            r = self._failsafe_ref
+            r[:] = 0.0
+            r[2] = x[st.EULER.start + 2]
+            r[rf.Z] = x[st.POSITION.start + 2]
+            r[rf.Z_RATE] = self.config.failsafe_descent_rate_m_s
+            self.law.compute(x, r, self.command, self.error)
+            if all(math.isfinite(c) for c in self.command):
+                return self.mode
+        self.command[:] = (self._open_loop_thrust, 0.0, 0.0, 0.0)
+        return self.mode
+
+    def _set_zero(self) -> None:
+        self.command[:] = (0.0, 0.0, 0.0, 0.0)

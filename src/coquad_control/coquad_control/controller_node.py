@@ -1,0 +1,208 @@
+"""``controller`` node: state k + reference k-1 -> system command k (docs/interfaces.md).
+
+Thin: converts messages to arrays, calls ``ControllerCore``, publishes. Lockstep: on state k it
+uses the reference computed from state k-1; if that has not arrived, the state is buffered
+until it does, for at most ``reference_timeout_s`` of wall time, after which the newest
+reference is used and a warning is logged (throttled) and counted. With no reference ever
+received and no reference publisher in the graph, it commands zero thrust at once.
+"""
+
+from __future__ import annotations
+
+from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
+import numpy as np
+from rcl_interfaces.msg import SetParametersResult
+from rclpy.clock import Clock, ClockType
+from rclpy.node import Node
+
+from coquad_control import reference as rf
+from coquad_control.controller_core import ControllerCore
+from coquad_control.params import CONTROLLER_PARAMETERS, RATE, controller_config
+from coquad_interfaces.msg import AttitudeReference, SystemCommand, SystemState, TrackingError
+from coquad_model.model import VehicleModel
+from coquad_ros import qos, topics
+from coquad_ros.conversions import state_to_array
+from coquad_ros.node_main import run_node
+from coquad_ros.parameters import declare, declare_vehicle
+
+_REF_BUFFER = 32       # references kept by step (a few periods of jitter)
+_THROTTLE_S = 2.0
+
+
+class ControllerNode(Node):
+    """The central controller (TLQR or PD) of the rigid system."""
+
+    def __init__(self, **kwargs) -> None:
+        super().__init__("controller", **kwargs)
+        self.model = VehicleModel.from_description(declare_vehicle(self))
+        values = {RATE.name: declare(self, RATE.name, RATE.default, RATE.description,
+                                     read_only=True, min_value=1.0, max_value=10000.0)}
+        for spec in CONTROLLER_PARAMETERS:
+            lo = 0.0 if isinstance(spec.default, float) else None
+            values[spec.name] = declare(self, spec.name, spec.default, spec.description,
+                                        min_value=lo)
+        self._values = values
+        self._ref_timeout_s = self._check_timeout(values["reference_timeout_s"])
+        self.core = ControllerCore(self.model, controller_config(values))
+        self.add_on_set_parameters_callback(self._on_set_parameters)
+
+        self._cmd = SystemCommand()
+        self._cmd.header.frame_id = topics.BODY_FRAME_FRD
+        self._err = TrackingError()
+        self._cmd_pub = self.create_publisher(SystemCommand, topics.SYSTEM_COMMAND, qos.CONTROL)
+        self._err_pub = self.create_publisher(TrackingError, topics.TRACKING_ERROR,
+                                              qos.TELEMETRY)
+        self._diag_pub = self.create_publisher(DiagnosticArray, topics.DIAGNOSTICS,
+                                               qos.TELEMETRY)
+        self.create_subscription(SystemState, topics.STATE, self._on_state, qos.CONTROL)
+        self.create_subscription(AttitudeReference, topics.REFERENCE, self._on_reference,
+                                 qos.CONTROL)
+
+        self._refs: dict[int, np.ndarray] = {}
+        self._newest: np.ndarray | None = None
+        self._newest_step = -1
+        self._pending: SystemState | None = None
+        self.steps = 0
+        self.reference_timeouts = 0
+        steady = Clock(clock_type=ClockType.STEADY_TIME)
+        self._timeout_timer = self.create_timer(self._ref_timeout_s, self._on_ref_timeout,
+                                                clock=steady, autostart=False)
+        self.create_timer(1.0, self._publish_diagnostics, clock=steady)
+        self.get_logger().info(self._describe())
+
+    # --- parameters -------------------------------------------------------------------
+    @staticmethod
+    def _check_timeout(v: float) -> float:
+        if not v > 0.0:
+            raise ValueError(f"reference_timeout_s: must be > 0, got {v}")
+        return float(v)
+
+    def _on_set_parameters(self, params) -> SetParametersResult:
+        names = {s.name for s in CONTROLLER_PARAMETERS}
+        candidate = dict(self._values)
+        for p in params:
+            if p.name in names:
+                candidate[p.name] = p.value
+        try:
+            timeout = self._check_timeout(candidate["reference_timeout_s"])
+            config = controller_config(candidate)
+            if config != self.core.config:
+                self.core.reconfigure(config)     # raises, keeping the old law, if refused
+        except (ValueError, TypeError) as exc:
+            return SetParametersResult(successful=False, reason=str(exc))
+        self._values = candidate
+        if timeout != self._ref_timeout_s:
+            self._ref_timeout_s = timeout
+            self._timeout_timer.timer_period_ns = int(timeout * 1e9)
+        self.get_logger().info("parameters accepted: " + self._describe())
+        return SetParametersResult(successful=True)
+
+    def _describe(self) -> str:
+        c = self.core.config
+        if c.controller == "tlqr":
+            g = self.core.gains
+            return (f"controller tlqr ({c.tlqr.design}, {c.rate_hz:g} Hz): "
+                    f"K_att={np.round(g.attitude.k, 4).tolist()} "
+                    f"K_alt={np.round(g.altitude.k, 4).tolist()}")
+        return f"controller pd ({c.rate_hz:g} Hz): kp={list(c.pd.kp)} kd={list(c.pd.kd)}"
+
+    # --- step protocol ----------------------------------------------------------------
+    def _on_reference(self, msg: AttitudeReference) -> None:
+        r = np.empty(rf.SIZE)
+        r[rf.EULER] = msg.euler_rad
+        r[rf.EULER_RATE] = msg.euler_rate_rad_s
+        r[rf.EULER_ACCEL] = msg.euler_accel_rad_s2
+        r[rf.Z], r[rf.Z_RATE], r[rf.Z_ACCEL] = (msg.z_ned_m, msg.z_rate_ned_m_s,
+                                                msg.z_accel_ned_m_s2)
+        step = int(msg.step)
+        self._refs[step] = r
+        if len(self._refs) > _REF_BUFFER:
+            del self._refs[min(self._refs)]
+        self._newest, self._newest_step = r, step
+        pending = self._pending
+        if pending is not None and step >= int(pending.step) - 1:
+            self._timeout_timer.cancel()
+            self._pending = None
+            self._process(pending, self._refs.get(int(pending.step) - 1, r))
+
+    def _on_state(self, msg: SystemState) -> None:
+        if self._pending is not None:          # a newer state overtook the buffered one
+            self._on_ref_timeout()
+        k = int(msg.step)
+        ref = self._refs.get(k - 1)
+        if ref is not None:
+            self._process(msg, ref)
+        elif self._newest is None and (k == 0 or self.count_publishers(topics.REFERENCE) == 0):
+            self._process(msg, None)           # no reference yet: zero thrust
+        elif self._newest is not None and self._newest_step >= k - 1:
+            self._process(msg, self._newest)   # k-1 was lost; the newest is newer
+        else:
+            self._pending = msg
+            self._timeout_timer.reset()
+
+    def _on_ref_timeout(self) -> None:
+        self._timeout_timer.cancel()
+        msg, self._pending = self._pending, None
+        if msg is None:
+            return
+        self.reference_timeouts += 1
+        self.get_logger().warn(
+            f"reference of step {int(msg.step) - 1} not received within "
+            f"{self._ref_timeout_s:g} s; using step {self._newest_step} "
+            f"({self.reference_timeouts} timeouts)", throttle_duration_sec=_THROTTLE_S)
+        self._process(msg, self._newest)
+
+    def _process(self, msg: SystemState, ref: np.ndarray | None) -> None:
+        stamp = msg.header.stamp
+        core = self.core
+        mode = core.update(stamp.sec + 1e-9 * stamp.nanosec, state_to_array(msg), ref)
+        u = core.command
+        cmd = self._cmd
+        cmd.header.stamp, cmd.step = stamp, msg.step
+        cmd.thrust_n = u[0]
+        cmd.moment_frd_nm = u[1:]
+        self._cmd_pub.publish(cmd)
+        e = core.error
+        err = self._err
+        err.header.stamp, err.step = stamp, msg.step
+        err.euler_error_rad, err.euler_rate_error_rad_s = e[0:3], e[3:6]
+        err.z_error_m, err.z_rate_error_m_s = e[6], e[7]
+        err.degraded = core.degraded
+        self._err_pub.publish(err)
+        self.steps += 1
+        if err.degraded:
+            self.get_logger().warn(
+                f"non-finite state or reference at step {msg.step}: {mode} "
+                f"({core.bad_input_steps} bad steps, {core.failsafe_steps} in failsafe)",
+                throttle_duration_sec=_THROTTLE_S)
+
+    # --- diagnostics ------------------------------------------------------------------
+    def _publish_diagnostics(self) -> None:
+        core = self.core
+        st = DiagnosticStatus(name="controller", hardware_id="coquad")
+        if core.mode == "failsafe":
+            st.level, st.message = DiagnosticStatus.ERROR, "failsafe: non-finite input"
+        elif core.mode == "hold":
+            st.level, st.message = DiagnosticStatus.WARN, "holding last good command"
+        elif self._pending is not None:
+            st.level, st.message = DiagnosticStatus.WARN, "waiting for reference"
+        else:
+            st.level, st.message = DiagnosticStatus.OK, core.mode
+        c = core.config
+        kv = {"controller": c.controller, "tlqr.design": c.tlqr.design,
+              "control_rate_hz": f"{c.rate_hz:g}", "mode": core.mode, "steps": self.steps,
+              "bad_input_steps": core.bad_input_steps, "failsafe_steps": core.failsafe_steps,
+              "reference_timeouts": self.reference_timeouts,
+              "newest_reference_step": self._newest_step}
+        st.values = [KeyValue(key=k, value=str(v)) for k, v in kv.items()]
+        arr = DiagnosticArray(status=[st])
+        arr.header.stamp = self.get_clock().now().to_msg()
+        self._diag_pub.publish(arr)
+
+
+def main(args: list[str] | None = None) -> int:
+    return run_node(ControllerNode, args)
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
