@@ -46,8 +46,55 @@
 
 sim:
   ros__parameters:
-    # (sim section: owned by coquad_sim, see src/coquad_sim/README.md)
+    # Owned by coquad_sim (src/coquad_sim/README.md). The sim runs on the wall clock
+    # (use_sim_time false) and publishes /clock; control_rate_hz comes from '/**'.
+    # lockstep: advance step k only when every agent answered it (deterministic);
+    # realtime: step on a wall-clock timer, latest command held
     mode: "lockstep"
+    # start without calling coquad/start (lockstep: as soon as every agent_j/cmd has a
+    # publisher and coquad/state a subscriber)
+    autostart: false
+    # [s] simulated duration of the run; 0: until shutdown. When reached the sim stops
+    # stepping, reports "finished" on /diagnostics and keeps spinning
+    duration_s: 0.0
+    # [Hz] fixed RK4 step rate; an integer multiple of control_rate_hz
+    physics_rate_hz: 1000.0
+    # [s] wall time a lockstep step waits for a command before it names the missing agent
+    # and applies that agent's failsafe for the step (runtime-changeable)
+    lockstep_timeout_s: 2.0
+    # [s] time without a fresh valid command before an agent goes to its failsafe (sim time
+    # of the steps in lockstep, wall time in realtime) (runtime-changeable)
+    watchdog_timeout_s: 0.5
+    # failsafe of a timed-out agent: hold (last valid command), level (its hover share of
+    # the weight, zero moments), motors_off (zero thrust) (runtime-changeable)
+    failsafe: "level"
+    # [-] relative margin on the agent's thrust and moment range before a command is
+    # rejected as out of range
+    command_range_margin: 0.05
+    # [steps] publish coquad/markers every this many control steps (25: 10 Hz at 250 Hz)
+    marker_decimation: 25
+    # [s] diagnostics period (sim time while running, wall time while idle)
+    diagnostics_period_s: 1.0
+    # [m] initial CG position, world NED; z = 0 is on the ground, z must be <= 0
+    initial_position_ned_m: [0.0, 0.0, 0.0]
+    # [rad] initial yaw psi (the vehicle starts level and at rest)
+    initial_yaw_rad: 0.0
+    # [N] constant external force on the CG (e.g. steady wind), world NED; off: zeros
+    disturbance.force_ned_n: [0.0, 0.0, 0.0]
+    # [N] standard deviation of the Gauss-Markov gust force per NED axis (0: off)
+    disturbance.gust_std_n: 0.0
+    # [s] correlation time of the gust
+    disturbance.gust_time_constant_s: 1.0
+    # [m] white noise on the published position (0: off)
+    noise.position_std_m: 0.0
+    # [m/s] white noise on the published velocity (0: off)
+    noise.velocity_std_m_s: 0.0
+    # [rad] white noise on the published Euler angles (0: off)
+    noise.attitude_std_rad: 0.0
+    # [rad/s] white noise on the published body rates (0: off)
+    noise.rate_std_rad_s: 0.0
+    # [-] seed of the disturbance and noise generators (same seed, same run)
+    seed: 0
 
 guidance:
   ros__parameters:

@@ -1,0 +1,381 @@
+"""The ``sim`` node: the plant of the coquad graph, owner of ``/clock`` (docs/interfaces.md).
+
+Thin: messages in -> arrays -> ``Plant`` / ``CommandWatchdog`` / ``StepBarrier`` -> messages
+out. Lockstep has no step timer: the callback that completes step k integrates and publishes
+k+1. A slow wall timer only checks the lockstep timeout, autostart and idle diagnostics.
+"""
+
+from __future__ import annotations
+
+from dataclasses import replace
+from functools import partial
+import time
+
+from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
+from nav_msgs.msg import Odometry
+from rcl_interfaces.msg import SetParametersResult
+from rclpy.node import Node
+from rosgraph_msgs.msg import Clock
+from std_srvs.srv import Trigger
+from visualization_msgs.msg import Marker, MarkerArray
+
+from coquad_interfaces.msg import AgentCommand, SystemState
+from coquad_model import state as st
+from coquad_model.model import VehicleModel
+from coquad_model.rotations import quat_from_euler
+from coquad_ros import qos, topics
+from coquad_ros.conversions import fill_state
+from coquad_ros.node_main import run_node
+from coquad_ros.parameters import declare, declare_vehicle
+from coquad_sim.config import SIM_PARAMETERS, configs_from_parameters
+from coquad_sim.frames import enu_flu_quaternion, marker_poses, odometry_twist
+from coquad_sim.lockstep import Arrival, RealtimeArrivals, StepBarrier
+from coquad_sim.plant import Plant
+from coquad_sim.watchdog import CommandLimits, CommandWatchdog, hover_commands
+
+#: parameters that may change at run time (validated in the on-set-parameters callback)
+RUNTIME_PARAMETERS = ("lockstep_timeout_s", "watchdog_timeout_s", "failsafe", "marker_decimation")
+
+
+class SimNode(Node):
+    """Plant simulator node ``sim``. ``kwargs`` go to ``rclpy.node.Node`` (context, overrides).
+
+    Raises ValueError (VehicleConfigError) naming the parameter when a parameter is invalid.
+    """
+
+    def __init__(self, **kwargs) -> None:
+        super().__init__("sim", **kwargs)
+        try:
+            self._configure()
+        except Exception:
+            self.destroy_node()
+            raise
+
+    # ------------------------------------------------------------------ set-up
+    def _configure(self) -> None:
+        if self.get_parameter("use_sim_time").value:
+            raise ValueError("use_sim_time: the sim owns /clock and must run on the wall clock")
+        vehicle = declare_vehicle(self)
+        values = {"control_rate_hz": declare(
+            self, "control_rate_hz", 250.0, "[Hz] control rate: step and /clock rate",
+            read_only=True, min_value=1.0, max_value=10000.0)}
+        for p in SIM_PARAMETERS:
+            values[p.name] = declare(self, p.name, p.default, p.description,
+                                     read_only=p.read_only, min_value=p.min_value,
+                                     max_value=p.max_value)
+        self.plant_config, self.config = configs_from_parameters(values)
+        self.model = VehicleModel.from_description(vehicle)
+        self.plant = Plant(self.model, self.plant_config)
+        n = self.n_agents = self.model.n_agents
+        self.watchdog = CommandWatchdog(
+            n, CommandLimits.from_model(self.model, self.config.command_range_margin),
+            self.config.watchdog_timeout_s, self.config.failsafe, hover_commands(self.model))
+        self.barrier = StepBarrier(n)
+        self.arrivals = RealtimeArrivals(n)
+        self.lockstep = self.config.mode == "lockstep"
+        self._rate_hz = self.plant_config.control_rate_hz
+        self._period_s = self.plant_config.control_period_s
+        self._final_step = (round(self.config.duration_s * self._rate_hz)
+                            if self.config.duration_s > 0 else None)
+        self._diag_steps = max(1, round(self.config.diagnostics_period_s * self._rate_hz))
+
+        self._step = 0
+        self._running = False
+        self._finished = False
+        self._published_wall = 0.0
+        self._diag_wall = time.monotonic()
+        self._diag_step = 0
+        self._ignored_idle = 0
+        self._step_timer = None
+
+        self._clock_pub = self.create_publisher(Clock, topics.CLOCK, qos.CLOCK)
+        self._state_pub = self.create_publisher(SystemState, topics.STATE, qos.CONTROL)
+        self._odom_pub = self.create_publisher(Odometry, topics.ODOMETRY, qos.TELEMETRY)
+        self._marker_pub = self.create_publisher(MarkerArray, topics.MARKERS, qos.TELEMETRY)
+        self._diag_pub = self.create_publisher(DiagnosticArray, topics.DIAGNOSTICS,
+                                               qos.TELEMETRY)
+        self._cmd_subs = [
+            self.create_subscription(AgentCommand, topics.agent_command(j + 1),
+                                     partial(self._on_command, j), qos.CONTROL)
+            for j in range(n)]
+        self.create_service(Trigger, topics.START, self._on_start)
+        self._check_period_s = min(0.1, self.config.lockstep_timeout_s / 4.0)
+        self.create_timer(self._check_period_s, self._on_check)
+        self.add_on_set_parameters_callback(self._on_set_parameters)
+        self._make_messages()
+        self.get_logger().info(
+            f"sim ready: {n} agents, {self.config.mode}, {self._rate_hz:g} Hz control, "
+            f"{self.plant_config.physics_rate_hz:g} Hz RK4, failsafe {self.config.failsafe}; "
+            + ("autostart" if self.config.autostart else f"waiting for {topics.START}"))
+
+    def _make_messages(self) -> None:
+        self._clock_msg = Clock()
+        self._state_msg = SystemState()
+        self._state_msg.header.frame_id = topics.WORLD_FRAME_NED
+        self._odom_msg = Odometry()
+        self._odom_msg.header.frame_id = topics.WORLD_FRAME_ENU
+        self._odom_msg.child_frame_id = topics.BODY_FRAME_FLU
+        self._markers = MarkerArray()
+        payload = self.model.vehicle.payload
+        quad = self.model.vehicle.quad
+        specs = [("payload", 0, Marker.CUBE, (payload.length_m, payload.width_m,
+                                             payload.height_m), (0.8, 0.6, 0.2))]
+        for j in range(self.n_agents):
+            d = 2.0 * quad.arm_length_m
+            specs.append(("agents", j + 1, Marker.CYLINDER, (d, d, 0.04), (0.2, 0.4, 0.9)))
+        for ns, mid, kind, scale, rgb in specs:
+            m = Marker()
+            m.header.frame_id = topics.WORLD_FRAME_ENU
+            m.ns, m.id, m.type, m.action = ns, mid, kind, Marker.ADD
+            m.scale.x, m.scale.y, m.scale.z = scale
+            m.color.r, m.color.g, m.color.b, m.color.a = (*rgb, 1.0)
+            self._markers.markers.append(m)
+
+    # ------------------------------------------------------------------ run control
+    @property
+    def step(self) -> int:
+        """Index of the latest published state."""
+        return self._step
+
+    @property
+    def running(self) -> bool:
+        return self._running
+
+    @property
+    def finished(self) -> bool:
+        return self._finished
+
+    def _stamp_ns(self, k: int) -> int:
+        return round(k * 1e9 / self._rate_hz)
+
+    def _sim_time_s(self) -> float:
+        return self._step * self._period_s
+
+    def _connected(self) -> bool:
+        return (self._state_pub.get_subscription_count() > 0
+                and all(s.get_publisher_count() > 0 for s in self._cmd_subs))
+
+    def _on_start(self, request, response):
+        if self._finished:
+            response.success, response.message = False, "the run has finished"
+        elif self._running:
+            response.success, response.message = False, f"already running (step {self._step})"
+        else:
+            self._start()
+            response.success, response.message = True, f"started ({self.config.mode})"
+        return response
+
+    def _start(self) -> None:
+        self._running = True
+        self._step = 0
+        self._diag_step = 0
+        self._diag_wall = time.monotonic()
+        self.watchdog.reset(0.0 if self.lockstep else time.monotonic())
+        self.get_logger().info(f"start: {self.config.mode}, t = 0")
+        self._publish_step()
+        if self._running and not self.lockstep:
+            self._step_timer = self.create_timer(self._period_s, self._on_tick)
+
+    def _finish(self) -> None:
+        self._running = False
+        self._finished = True
+        if self._step_timer is not None:
+            self._step_timer.cancel()
+        self.get_logger().info(
+            f"finished: duration_s = {self.config.duration_s:g} s reached at step "
+            f"{self._step}; the sim stops stepping and keeps spinning")
+        self._publish_diagnostics()
+
+    # ------------------------------------------------------------------ hot path
+    def _on_command(self, j: int, msg: AgentCommand) -> None:
+        if not self._running:
+            self._ignored_idle += 1
+            return
+        if self.lockstep:
+            if self.barrier.offer(j, msg.step) is not Arrival.ACCEPTED:
+                return
+            now = self._sim_time_s()
+        else:
+            self.arrivals.offer(j, msg.step, self._step)
+            now = time.monotonic()
+        if not self.watchdog.offer(j, msg.thrust_n, msg.moment_x_nm, msg.moment_y_nm,
+                                   msg.moment_z_nm, now):
+            self.get_logger().warn(
+                f"agent_{j + 1}: command of step {msg.step} rejected "
+                f"({self.watchdog.last_reason[j]}); {self.watchdog.rejected[j]} so far",
+                throttle_duration_sec=1.0)
+        if self.lockstep and self.barrier.complete:
+            self._advance(())
+
+    def _on_tick(self) -> None:
+        if self._running:
+            self.arrivals.tick(self._step)
+            self._advance(())
+
+    def _advance(self, force_failsafe: tuple[int, ...]) -> None:
+        now = self._sim_time_s() if self.lockstep else time.monotonic()
+        commands = self.watchdog.commands(now, force_failsafe)
+        if self.watchdog.changed:
+            self._log_watchdog()
+        self.plant.advance(commands)
+        self._step += 1
+        self._publish_step()
+
+    def _publish_step(self) -> None:
+        k = self._step
+        ns = self._stamp_ns(k)
+        sec, nsec = divmod(ns, 1_000_000_000)
+        clock = self._clock_msg.clock
+        clock.sec, clock.nanosec = sec, nsec
+        self._clock_pub.publish(self._clock_msg)
+
+        x = self.plant.observed_state()
+        msg = self._state_msg
+        msg.header.stamp.sec, msg.header.stamp.nanosec = sec, nsec
+        msg.step = k
+        fill_state(msg, x)
+        self._state_pub.publish(msg)
+        self._publish_odometry(x, sec, nsec)
+        if k % self.config.marker_decimation == 0:
+            self._publish_markers(x, sec, nsec)
+        if k - self._diag_step >= self._diag_steps:
+            self._publish_diagnostics()
+
+        if self._final_step is not None and k >= self._final_step:
+            self._finish()
+        elif self.lockstep:
+            self.barrier.begin(k)
+            self._published_wall = time.monotonic()
+
+    def _publish_odometry(self, x, sec: int, nsec: int) -> None:
+        # orientation from the integrated quaternion (noise-free attitude when noise is off;
+        # with noise, from the noisy Euler angles so odometry and state agree)
+        q = self.plant.quaternion if not self.plant.noise.enabled else quat_from_euler(x[st.EULER])
+        o = self._odom_msg
+        o.header.stamp.sec, o.header.stamp.nanosec = sec, nsec
+        pose = o.pose.pose
+        pose.position.x, pose.position.y, pose.position.z = (float(x[1]), float(x[0]),
+                                                             float(-x[2]))
+        qo = pose.orientation
+        qo.w, qo.x, qo.y, qo.z = enu_flu_quaternion(q)
+        lin, ang = odometry_twist(q, x[3:6].tolist(), x[12:15].tolist())
+        tw = o.twist.twist
+        tw.linear.x, tw.linear.y, tw.linear.z = lin
+        tw.angular.x, tw.angular.y, tw.angular.z = ang
+        self._odom_pub.publish(o)
+
+    def _publish_markers(self, x, sec: int, nsec: int) -> None:
+        q = quat_from_euler(x[st.EULER])
+        for m, (pos, quat) in zip(self._markers.markers,
+                                  marker_poses(self.model, x[st.POSITION], q)):
+            m.header.stamp.sec, m.header.stamp.nanosec = sec, nsec
+            m.pose.position.x, m.pose.position.y, m.pose.position.z = map(float, pos)
+            o = m.pose.orientation
+            o.w, o.x, o.y, o.z = map(float, quat)
+        self._marker_pub.publish(self._markers)
+
+    # ------------------------------------------------------------------ slow path
+    def _on_check(self) -> None:
+        now = time.monotonic()
+        if self._running and self.lockstep:
+            if now - self._published_wall > self.config.lockstep_timeout_s:
+                missing = self.barrier.time_out()
+                names = ", ".join(f"agent_{j + 1}" for j in missing)
+                self.get_logger().warn(
+                    f"step {self._step}: no command from {names} after "
+                    f"{self.config.lockstep_timeout_s:g} s; applying failsafe "
+                    f"'{self.config.failsafe}' for this step", throttle_duration_sec=1.0)
+                self._advance(missing)
+        elif not self._running:
+            if (self.config.autostart and not self._finished
+                    and (not self.lockstep or self._connected())):
+                self._start()
+            elif now - self._diag_wall >= self.config.diagnostics_period_s:
+                self._publish_diagnostics()
+
+    def _log_watchdog(self) -> None:
+        for j in self.watchdog.changed:
+            if self.watchdog.engaged[j]:
+                self.get_logger().warn(
+                    f"agent_{j + 1}: no valid command for more than "
+                    f"{self.watchdog.timeout_s:g} s: failsafe '{self.watchdog.failsafe}' "
+                    f"engaged at step {self._step}")
+            else:
+                self.get_logger().info(f"agent_{j + 1}: commands back, failsafe released "
+                                       f"at step {self._step}")
+
+    def _publish_diagnostics(self) -> None:
+        now = time.monotonic()
+        steps = self._step - self._diag_step
+        wall = max(now - self._diag_wall, 1e-9)
+        step_rate = steps / wall if self._running or self._finished else 0.0
+        self._diag_step, self._diag_wall = self._step, now
+        wd, br, ar = self.watchdog, self.barrier, self.arrivals
+        engaged = [f"agent_{j + 1}" for j in range(self.n_agents) if wd.engaged[j]]
+        status = DiagnosticStatus(name="sim: plant", hardware_id="coquad_sim")
+        if self._finished:
+            status.level, status.message = DiagnosticStatus.OK, (
+                f"finished at t = {self._sim_time_s():g} s (step {self._step})")
+        elif not self._running:
+            status.level, status.message = DiagnosticStatus.OK, (
+                f"idle: waiting for {topics.START}" + (" (autostart: waiting for the graph)"
+                                                       if self.config.autostart else ""))
+        elif engaged:
+            status.level = DiagnosticStatus.WARN
+            status.message = f"failsafe '{wd.failsafe}' engaged: {', '.join(engaged)}"
+        else:
+            status.level, status.message = DiagnosticStatus.OK, f"running ({self.config.mode})"
+        values = [
+            ("mode", self.config.mode),
+            ("state", "finished" if self._finished else
+             "running" if self._running else "idle"),
+            ("step", self._step),
+            ("sim_time_s", f"{self._sim_time_s():.6f}"),
+            ("step_rate_hz", f"{step_rate:.1f}"),
+            ("real_time_factor", f"{step_rate / self._rate_hz:.3f}"),
+            ("landed", self.plant.landed),
+            ("touchdowns", self.plant.touchdowns),
+            ("failsafe", wd.failsafe),
+            ("failsafe_engaged", bool(engaged)),
+            ("commands_before_start", self._ignored_idle),
+        ]
+        for j in range(self.n_agents):
+            a = f"agent_{j + 1}."
+            values += [
+                (a + "watchdog", f"failsafe:{wd.failsafe}" if wd.engaged[j] else "ok"),
+                (a + "accepted", wd.accepted[j]),
+                (a + "rejected", wd.rejected[j]),
+                (a + "last_reject_reason", wd.last_reason[j] or ""),
+                (a + "stale", br.stale[j]),
+                (a + "duplicate", br.duplicate[j]),
+                (a + "future", br.future[j]),
+                (a + "lockstep_timeouts", br.timeouts[j]),
+                (a + "late", ar.late[j]),
+                (a + "missing", ar.missing[j]),
+                (a + "failsafe_engagements", wd.engagements[j]),
+            ]
+        status.values = [KeyValue(key=k, value=str(v)) for k, v in values]
+        arr = DiagnosticArray(status=[status])
+        arr.header.stamp.sec, arr.header.stamp.nanosec = divmod(self._stamp_ns(self._step),
+                                                                1_000_000_000)
+        self._diag_pub.publish(arr)
+
+    def _on_set_parameters(self, params) -> SetParametersResult:
+        changes = {p.name: p.value for p in params if p.name in RUNTIME_PARAMETERS}
+        if not changes:
+            return SetParametersResult(successful=True)
+        try:
+            config = replace(self.config, **changes)
+        except (ValueError, TypeError) as exc:
+            return SetParametersResult(successful=False, reason=str(exc))
+        self.watchdog.configure(config.watchdog_timeout_s, config.failsafe)
+        self.config = config
+        return SetParametersResult(successful=True)
+
+
+def main(args=None) -> int:
+    return run_node(SimNode, args)
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
