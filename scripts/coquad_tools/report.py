@@ -1,0 +1,273 @@
+"""Write a run's metrics.json, report.md and figures; compare several runs side by side."""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+import json
+import math
+from pathlib import Path
+
+from . import figures
+from .analysis import Options, compute_metrics, headline, settling_bands
+from .recording import Flight, read_run
+
+DEFINITIONS = """\
+- **Settling time** (per axis X, Y north/east NED, altitude = -z): time, counted from the moment
+  the final set-point became active (its first PositionReference, else the first state), after
+  which the error to the final set-point stays within the band
+  `max(band_frac x |step|, band_min)` (here {band_frac_pct:g} % and {band_min_m:g} m) until the
+  end of the record; the last crossing is interpolated linearly. 0 if it never leaves the band,
+  n/a if the last sample is outside.
+- **Overshoot**: largest excursion past the set-point in the direction of the step, in metres
+  and in % of the step; n/a on an axis whose step is smaller than the band.
+- **Final error**: position minus set-point at the last state (signed, m).
+- **Position RMS error**: state position minus PositionReference of the same `step`.
+  **Attitude / altitude RMS**: from `/coquad/tracking_error` (controller's `X - X_d`).
+- **Saturation time**: steps in which any agent's command has `saturated` set, times the
+  control period (median state stamp interval); % of the steps with commands.
+- **Circle joined**: first time at which the reference is within {on_circle_tol_m:g} m of the
+  circle and the radial error `|p_xy - c| - R` is below {join_radial_m:g} m; RMS radial and
+  altitude errors are taken from then on.
+- **Waypoint arrival**: first time after a set-point becomes active at which the CG is within
+  {arrival_radius_m:g} m (3-D) of it.
+- **State steps missing**: integers missing between the first and the last recorded state
+  `step` (a lockstep record has none).
+"""
+# (the definitions live in coquad_tools.metrics; this text is their summary for the reader)
+
+
+def _md_table(header: Sequence[str], rows: Sequence[Sequence[str]]) -> str:
+    lines = ["| " + " | ".join(header) + " |", "|" + "|".join("---" for _ in header) + "|"]
+    lines += ["| " + " | ".join(str(c) for c in r) + " |" for r in rows]
+    return "\n".join(lines)
+
+
+def metrics_table(m: dict) -> str:
+    """The compact markdown table printed to stdout."""
+    return _md_table(["metric", "value"], headline(m))
+
+
+def _f(v, digits=4):
+    if v is None:
+        return "n/a"
+    if isinstance(v, float):
+        return f"{v:.{digits}g}"
+    return str(v)
+
+
+def render_markdown(m: dict, figure_paths: Sequence[Path]) -> str:
+    run = m["run"]
+    out = [f"# coquad flight report: {run['directory']}", ""]
+    info = [("scenario", run.get("scenario")), ("controller", run.get("controller")),
+            ("mode", run.get("mode")), ("agents", run.get("agents")),
+            ("duration (sim, requested) [s]", run.get("duration_s")),
+            ("recorded sim time [s]", run.get("recorded_sim_time_s")),
+            ("wall time [s]", run.get("wall_time_s")),
+            ("real-time factor", run.get("real_time_factor")),
+            ("control period [s]", run.get("control_period_s")),
+            ("exit", json.dumps(run.get("exit")) if run.get("exit") is not None else None),
+            ("record truncated", run.get("truncated_record"))]
+    out += ["## Run", "", _md_table(["", ""], [(k, _f(v)) for k, v in info]), ""]
+    out += ["## Summary", "", metrics_table(m), ""]
+    sr = m.get("step_response")
+    if sr:
+        out += ["## Step response", "",
+                f"Final set-point (NED) {[round(v, 3) for v in sr['setpoint_ned_m']]} m "
+                f"from {sr['setpoint_source']}, active from t = {sr['t0_s']:.3f} s.", ""]
+        rows = []
+        for axis in ("x", "y", "altitude"):
+            a = sr[axis]
+            rows.append([axis, _f(a["initial_m"]), _f(a["setpoint_m"]), _f(a["step_m"]),
+                         _f(a["band_m"]), _f(a["settling_time_s"]), _f(a["overshoot_pct"]),
+                         _f(a["overshoot_m"]), _f(a["final_error_m"]), _f(a["max_abs_error_m"]),
+                         _f(a["rise_time_s"])])
+        out += [_md_table(["axis", "initial [m]", "set-point [m]", "step [m]", "band [m]",
+                           "settling [s]", "overshoot [%]", "overshoot [m]", "final error [m]",
+                           "max abs error [m]", "rise 10-90 % [s]"], rows), ""]
+    tr = m["tracking"]
+    rows = []
+    if tr.get("position_rms_m"):
+        p = tr["position_rms_m"]
+        rows += [("position x / y / z RMS [m]", f"{_f(p['x'])} / {_f(p['y'])} / {_f(p['z'])}"),
+                 ("position error norm RMS [m]", _f(tr["position_error_norm_rms_m"]))]
+    for key, name, unit in (("attitude_rms_deg", "Euler angle", "deg"),
+                            ("euler_rate_rms_deg_s", "Euler rate", "deg/s")):
+        if tr.get(key):
+            a = tr[key]
+            rows.append((f"{name} roll / pitch / yaw RMS [{unit}]",
+                         f"{_f(a['roll'])} / {_f(a['pitch'])} / {_f(a['yaw'])}"))
+    rows += [("altitude z - z_d RMS [m]", _f(tr.get("z_error_rms_m"))),
+             ("altitude z - z_d max abs [m]", _f(tr.get("z_error_max_abs_m"))),
+             ("altitude vs position reference RMS [m]",
+              _f(tr.get("altitude_vs_reference_rms_m"))),
+             ("z rate error RMS [m/s]", _f(tr.get("z_rate_error_rms_m_s"))),
+             ("degraded steps", _f(tr.get("degraded_steps")))]
+    out += ["## Tracking errors", "", _md_table(["", ""], rows), ""]
+    if m.get("circle"):
+        c = m["circle"]
+        out += ["## Circle", "", _md_table(["", ""], [
+            ("circle (from)", c["circle_source"]),
+            ("centre NED [m] / radius [m] / altitude [m]",
+             f"{[round(v, 3) for v in c['center_ned_m']]} / {_f(c['radius_m'])} / "
+             f"{_f(c['altitude_m'])}"),
+            ("joined", _f(c["joined"])), ("joined at [s after start]", _f(c["joined_time_s"])),
+            ("RMS radial error [m]", _f(c["rms_radial_error_m"])),
+            ("max abs radial error [m]", _f(c["max_abs_radial_error_m"])),
+            ("RMS altitude error [m]", _f(c["rms_altitude_error_m"])),
+            ("mean radius [m]", _f(c["mean_radius_m"]))]), ""]
+    if m.get("waypoints"):
+        out += ["## Waypoints", "", _md_table(
+            ["#", "set-point NED [m]", "active at [s]", "reached", "arrival [s]",
+             "time to arrive [s]", "min distance [m]"],
+            [[w["index"], [round(v, 3) for v in w["setpoint_ned_m"]], _f(w["active_at_s"]),
+              _f(w["reached"]), _f(w["arrival_s"]), _f(w["time_to_arrive_s"]),
+              _f(w["min_distance_m"])] for w in m["waypoints"]]), ""]
+    if m["agents"]:
+        rows = [[f"agent_{j}", a["commands"], _f(a["thrust_peak_n"]), _f(a["thrust_mean_n"]),
+                 _f(a["thrust_min_n"]), " / ".join(_f(v) for v in a["moment_peak_abs_nm"]),
+                 _f(a.get("saturated_s")), _f(a["missing_steps"])]
+                for j, a in m["agents"].items()]
+        out += ["## Agents", "", _md_table(
+            ["agent", "commands", "thrust peak [N]", "thrust mean [N]", "thrust min [N]",
+             "moment x/y/z peak abs [N m]", "saturated [s]", "steps without command"], rows),
+            ""]
+        sat = m["saturation"]
+        out += [f"Saturation (any agent): {_f(sat['any_s'])} s, {_f(sat['any_pct'])} % of the "
+                f"steps with commands ({sat['steps']} steps).", ""]
+    if m.get("system_command"):
+        c = m["system_command"]
+        out += [f"System command: U_F peak {_f(c['thrust_peak_n'])} N, mean "
+                f"{_f(c['thrust_mean_n'])} N; |U_Mx|, |U_My|, |U_Mz| peak "
+                f"{' / '.join(_f(v) for v in c['moment_peak_abs_nm'])} N m.", ""]
+    d = m["sim_diagnostics"]
+    out += ["## Sim diagnostics (last status)", "",
+            f"Rejected commands: {_f(m['rejected_commands'])}.", ""]
+    if d["values"]:
+        out += [_md_table(["key", "value"], sorted((k, _f(v)) for k, v in d["values"].items())),
+                ""]
+    else:
+        out += ["No diagnostics status of the sim in the record.", ""]
+    rec = m["recording"]
+    g = rec["state_steps"]
+    out += ["## Recording", "", f"state steps missing: {rec['state_steps_missing']}", "",
+            f"State steps {g['first']} .. {g['last']}: {g['received']} received, "
+            f"{g['distinct']} distinct, {g['duplicates']} repeated"
+            + (f"; gaps (after, next): {g['gaps']}" if g["gaps"] else "") + ".", ""]
+    out += [_md_table(["topic", "type", "messages"],
+                      [(t, rec["types"].get(t, ""), n)
+                       for t, n in rec["message_counts"].items()]), ""]
+    if figure_paths:
+        out += ["## Figures", ""] + [f"![{p.stem}]({p.name})" for p in figure_paths] + [""]
+    if m["warnings"]:
+        out += ["## Warnings", ""] + [f"- {w}" for w in m["warnings"]] + [""]
+    o = m["options"]
+    out += ["## Definitions", "", DEFINITIONS.format(
+        band_frac_pct=100 * o["band_frac"], band_min_m=o["band_min_m"],
+        on_circle_tol_m=o["on_circle_tol_m"], join_radial_m=o["join_radial_m"],
+        arrival_radius_m=o["arrival_radius_m"])]
+    return "\n".join(out)
+
+
+def _json_default(o):
+    try:
+        import numpy as np
+        if isinstance(o, np.generic):
+            return o.item()
+        if isinstance(o, np.ndarray):
+            return o.tolist()
+    except ImportError:  # pragma: no cover
+        pass
+    raise TypeError(f"not JSON serialisable: {type(o).__name__}")
+
+
+def _clean(o):
+    """NaN/inf -> None so that metrics.json is strict JSON."""
+    if isinstance(o, float) and not math.isfinite(o):
+        return None
+    if isinstance(o, dict):
+        return {k: _clean(v) for k, v in o.items()}
+    if isinstance(o, (list, tuple)):
+        return [_clean(v) for v in o]
+    return o
+
+
+def write_json(path: Path, data) -> None:
+    path.write_text(json.dumps(_clean(data), indent=1, default=_json_default) + "\n",
+                    encoding="utf-8")
+
+
+def report_run(directory: str | Path, opts: Options | None = None, make_figures: bool = True,
+               flight: Flight | None = None) -> tuple[dict, list[Path]]:
+    """Read DIR/run.mcap, write DIR/metrics.json, DIR/report.md and the figures.
+
+    Returns (metrics, figure paths). Raises recording.RecordError if there is no usable record.
+    """
+    directory = Path(directory)
+    f = flight or read_run(directory)
+    m = compute_metrics(f, opts)
+    figs = figures.single_run_figures(f.directory, f, settling_bands(m)) if make_figures else []
+    m["figures"] = [str(p) for p in figs]
+    write_json(f.directory / "metrics.json", m)
+    (f.directory / "report.md").write_text(render_markdown(m, figs), encoding="utf-8")
+    return m, figs
+
+
+def _unique_labels(labels: Sequence[str]) -> list[str]:
+    seen: dict[str, int] = {}
+    out = []
+    for lab in labels:
+        n = seen.get(lab, 0)
+        seen[lab] = n + 1
+        out.append(lab if n == 0 else f"{lab}-{n + 1}")
+    return out
+
+
+def compare_runs(directories: Sequence[str | Path], out: str | Path,
+                 labels: Sequence[str] | None = None, opts: Options | None = None,
+                 make_figures: bool = True, per_run_reports: bool = True) -> dict:
+    """Overlay figures and a side-by-side table of several runs, written into ``out``.
+
+    Labels default to each run's controller (run.json), else its directory name. Writes
+    OUT/compare.md and OUT/compare.json; also each run's own report unless
+    ``per_run_reports`` is False. Returns the compare.json content.
+    """
+    if len(directories) < 2:
+        raise ValueError("compare needs at least two run directories")
+    if labels is not None and len(labels) != len(directories):
+        raise ValueError(f"--labels: {len(labels)} labels for {len(directories)} runs")
+    out = Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    flights = [read_run(d) for d in directories]
+    if labels is None:
+        labels = [f.run.get("controller") or f.directory.name for f in flights]
+    labels = _unique_labels(list(labels))
+    runs = {}
+    for label, f in zip(labels, flights):
+        if per_run_reports:
+            m, _ = report_run(f.directory, opts, make_figures, flight=f)
+        else:
+            m = compute_metrics(f, opts)
+        runs[label] = {"directory": str(f.directory), "metrics": m}
+    figs = figures.compare_figures(out, list(zip(labels, flights))) if make_figures else []
+    table_rows = [h[0] for h in headline(runs[labels[0]]["metrics"])]
+    values = {lab: dict(headline(runs[lab]["metrics"])) for lab in labels}
+    rows = [[name] + [values[lab].get(name, "n/a") for lab in labels] for name in table_rows]
+    md = ["# coquad comparison: " + " vs ".join(labels), "",
+          _md_table(["run"] + labels, [["directory"] + [runs[lab]["directory"] for lab in labels]]
+                    + [["scenario"] + [str(runs[lab]["metrics"]["run"]["scenario"])
+                                       for lab in labels]]), "",
+          _md_table(["metric"] + labels, rows), ""]
+    if figs:
+        md += ["## Figures", ""] + [f"![{p.stem}]({p.name})" for p in figs] + [""]
+    (out / "compare.md").write_text("\n".join(md), encoding="utf-8")
+    result = {"labels": labels, "runs": runs, "table": {lab: values[lab] for lab in labels},
+              "figures": [str(p) for p in figs]}
+    write_json(out / "compare.json", result)
+    return result
+
+
+def compare_table(result: dict) -> str:
+    labels = result["labels"]
+    names = list(result["table"][labels[0]].keys())
+    return _md_table(["metric"] + labels,
+                     [[n] + [result["table"][lab].get(n, "n/a") for lab in labels] for n in names])
