@@ -66,7 +66,7 @@ class GuidanceConfig:
         self.h_ref.check_dt(dt)
         self.v_ref.check_dt(dt)
         self.att_ref.check_dt(dt)
-        require(self.mission.circle_speed_m_s <= self.h_ref.max_speed_m_s, "circle_speed_m_s",
+        require(self.mission.circle_speed_m_s <= self.h_ref.max_speed_m_s, "circle.speed_m_s",
                 f"must not exceed h_ref.max_speed_m_s = {self.h_ref.max_speed_m_s}")
 
     @property

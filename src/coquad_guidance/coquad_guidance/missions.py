@@ -108,31 +108,32 @@ class MissionParams:
         positive(self.takeoff_tolerance_m, "takeoff_tolerance_m")
         require(finite(self.heading_rad), "heading_rad", "must be finite")
         positive(self.arrival_radius_m, "arrival_radius_m")
-        for name in ("setpoint_xy_ned_m", "circle_center_ned_m"):
+        for name, ros in (("setpoint_xy_ned_m", "setpoint_xy_ned_m"),
+                          ("circle_center_ned_m", "circle.center_ned_m")):
             v = getattr(self, name)
-            require(len(v) == 2 and all(finite(c) for c in v), name,
+            require(len(v) == 2 and all(finite(c) for c in v), ros,
                     "must be two finite numbers (x, y)")
             object.__setattr__(self, name, tuple(float(c) for c in v))
-        positive(self.circle_radius_m, "circle_radius_m")
-        positive(self.circle_speed_m_s, "circle_speed_m_s")
-        positive(self.circle_accel_m_s2, "circle_accel_m_s2")
-        require(isinstance(self.circle_clockwise, bool), "circle_clockwise", "must be a bool")
+        positive(self.circle_radius_m, "circle.radius_m")
+        positive(self.circle_speed_m_s, "circle.speed_m_s")
+        positive(self.circle_accel_m_s2, "circle.accel_m_s2")
+        require(isinstance(self.circle_clockwise, bool), "circle.clockwise", "must be a bool")
         w = self.waypoints_ned_m
         require(len(w) >= 3 and len(w) % 3 == 0 and all(finite(c) for c in w),
-                "waypoints_ned_m", f"must be a non-empty flat list of finite x, y, z triplets, "
+                "waypoints.ned_m", f"must be a non-empty flat list of finite x, y, z triplets, "
                 f"got {len(w)} values")
         object.__setattr__(self, "waypoints_ned_m", tuple(float(c) for c in w))
-        positive(self.waypoint_switch_radius_m, "waypoint_switch_radius_m")
+        positive(self.waypoint_switch_radius_m, "waypoints.switch_radius_m")
         # Every point the mission flies to must be a valid goal.
         a, z0 = self.area, -self.takeoff_altitude_m
         _inside(a, "takeoff_altitude_m", 0.0, 0.0, z0)
         _inside(a, "setpoint_xy_ned_m", *self.setpoint_xy_ned_m, z0)
         cx, cy = self.circle_center_ned_m
         r_far = math.hypot(cx - a.center_ned_m[0], cy - a.center_ned_m[1]) + self.circle_radius_m
-        require(r_far <= a.max_radius_m, "circle_radius_m", f"circle reaches {r_far:.1f} m from "
+        require(r_far <= a.max_radius_m, "circle.radius_m", f"circle reaches {r_far:.1f} m from "
                 f"the flight area centre (flight_area.max_radius_m = {a.max_radius_m})")
         for i in range(0, len(w), 3):
-            _inside(a, f"waypoints_ned_m[{i // 3}]", *self.waypoints_ned_m[i:i + 3])
+            _inside(a, f"waypoints.ned_m[{i // 3}]", *self.waypoints_ned_m[i:i + 3])
 
     @property
     def waypoints(self) -> list[tuple[float, float, float]]:
