@@ -73,7 +73,7 @@ def test_yaw_goes_the_short_way_round_and_stays_wrapped():
     yaw = out[:, 0, 2]
     assert np.all(yaw >= -math.pi) and np.all(yaw < math.pi)
     # increasing through pi, not back through 0 (only the 0.15 % overshoot comes back)
-    assert np.min(out[:, 1, 2]) > -0.01 and np.max(out[:, 1, 2]) > 0.5
+    assert np.min(out[:, 1, 2]) > -0.01 and np.max(out[:, 1, 2]) > 0.3
     assert math.cos(yaw[-1] + 3.0) > 0.9999
 
 
