@@ -181,7 +181,7 @@ class ControllerCore:
             self._set_zero()
             self.mode = IDLE
             return self.mode
-        if t_s - self._bad_since <= self.config.hold_timeout_s:
+        if t_s - self._bad_since < self.config.hold_timeout_s:
             self.command[:] = self._last_good
             self.mode = HOLD
             return self.mode
