@@ -1,0 +1,491 @@
+"""coquad_report on synthetic flight records with closed-form metrics (no running graph).
+
+Each test writes a ``run.mcap`` exactly as the recorder does (one channel per topic, ros2msg
+schemas with the full definition, CDR bytes from rclpy's serializer, log_time = sim time) from
+a known trajectory, runs the report and checks the metrics against their closed forms.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+from pathlib import Path
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+from scipy.optimize import brentq
+
+SCRIPTS = Path(__file__).resolve().parents[1] / "scripts"
+sys.path.insert(0, str(SCRIPTS))
+
+from coquad_tools import metrics as mx  # noqa: E402
+from coquad_tools.analysis import Options, compute_metrics  # noqa: E402
+from coquad_tools.recording import RecordError, read_run  # noqa: E402
+from coquad_tools.report import compare_runs, report_run  # noqa: E402
+
+DT = 0.02            # [s] control period of the synthetic runs
+N_STEPS = 800        # 16 s
+REF_START = 100      # first PositionReference step (t = 2 s): 700 samples = 7 periods of 2 s
+TAU_X = 1.0          # [s] first-order X approach
+X_GOAL = 10.0
+ALT_GOAL = 5.0
+ZETA, WN = 0.5, 2.0  # second-order altitude response
+EULER_ERR = (0.01, -0.02, 0.03)   # [rad] constant tracking errors
+SAT1 = range(200, 210)            # agent 1 saturated steps
+SAT2 = range(205, 215)            # agent 2 saturated steps (5 overlap): union 15 steps
+
+
+def _alt_response(tau):
+    """Unit-step response of the underdamped second-order system, tau >= 0."""
+    wd = WN * math.sqrt(1 - ZETA**2)
+    s = ZETA * WN
+    return 1 - np.exp(-s * tau) * (np.cos(wd * tau) + s / wd * np.sin(wd * tau))
+
+
+def _setpoint_traj(t):
+    """Position NED (n, 3) of the set-point test: ground until t0, then the responses."""
+    t0 = REF_START * DT
+    tau = np.clip(t - t0, 0.0, None)
+    x = X_GOAL * (1 - np.exp(-tau / TAU_X))
+    y = 0.05 * np.sin(t)
+    alt = ALT_GOAL * _alt_response(tau)
+    return np.column_stack([x, y, -alt])
+
+
+class Synth:
+    """Builds one synthetic record: call the add_* methods per step, then write()."""
+
+    def __init__(self, prefix: str = ""):
+        from diagnostic_msgs.msg import DiagnosticArray
+        from rosgraph_msgs.msg import Clock
+
+        from coquad_interfaces.msg import (
+            AgentCommand,
+            AttitudeReference,
+            PositionReference,
+            SystemCommand,
+            SystemState,
+            TrackingError,
+        )
+        self.prefix = prefix
+        self.types = {
+            "/clock": Clock, "/coquad/state": SystemState,
+            "/coquad/reference": AttitudeReference,
+            "/coquad/position_reference": PositionReference,
+            "/coquad/system_command": SystemCommand, "/coquad/tracking_error": TrackingError,
+            "/agent_1/cmd": AgentCommand, "/agent_2/cmd": AgentCommand,
+            "/diagnostics": DiagnosticArray}
+        self.messages: list[tuple[str, int, object]] = []
+
+    def add(self, topic, t_ns, msg):
+        self.messages.append((topic, t_ns, msg))
+
+    def write(self, directory: Path, run: dict | None = None,
+              chunk_size: int = 1024 * 1024) -> Path:
+        from mcap.writer import CompressionType, Writer
+        from rclpy.serialization import serialize_message
+
+        from coquad_ros.msgdefs import message_definition
+        directory.mkdir(parents=True, exist_ok=True)
+        path = directory / "run.mcap"
+        with open(path, "wb") as f:
+            w = Writer(f, compression=CompressionType.ZSTD, chunk_size=chunk_size)
+            w.start(profile="ros2", library="test_report")
+            schemas, channels = {}, {}
+            for topic, cls in self.types.items():
+                mod = cls.__module__.split(".")[0]
+                type_name = f"{mod}/msg/{cls.__name__}"
+                if type_name not in schemas:
+                    schemas[type_name] = w.register_schema(
+                        name=type_name, encoding="ros2msg",
+                        data=message_definition(type_name).encode())
+                name = topic if topic == "/clock" else self.prefix + topic
+                channels[topic] = w.register_channel(topic=name, message_encoding="cdr",
+                                                     schema_id=schemas[type_name])
+            for seq, (topic, t_ns, msg) in enumerate(self.messages):
+                w.add_message(channel_id=channels[topic], log_time=t_ns, publish_time=t_ns,
+                              data=serialize_message(msg), sequence=seq)
+            w.finish()
+        if run is not None:
+            (directory / "run.json").write_text(json.dumps(run))
+        return directory
+
+
+def _stamp(msg, t_ns, frame="ned"):
+    msg.header.stamp.sec = t_ns // 1_000_000_000
+    msg.header.stamp.nanosec = t_ns % 1_000_000_000
+    msg.header.frame_id = frame
+
+
+def make_run(directory: Path, traj=_setpoint_traj, ref_offset=None, setpoint_fn=None,
+             drop_steps=(), prefix="", run: dict | None = None, n_steps=N_STEPS,
+             chunk_size: int = 1024 * 1024) -> Path:
+    """A full synthetic run: state from ``traj(t)``, reference = state - ``ref_offset(t)``,
+    set-point ``setpoint_fn(t)`` (default the constant goal), commands, errors, diagnostics."""
+    from builtin_interfaces.msg import Time
+    from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
+    from rosgraph_msgs.msg import Clock
+
+    from coquad_interfaces.msg import (
+        AgentCommand,
+        AttitudeReference,
+        PositionReference,
+        SystemCommand,
+        SystemState,
+        TrackingError,
+    )
+
+    s = Synth(prefix)
+    t = np.arange(n_steps) * DT
+    pos = traj(t)
+    vel = np.gradient(pos, DT, axis=0)
+    if ref_offset is None:
+        def ref_offset(tt):
+            return np.column_stack([0.3 * np.sin(2 * np.pi * tt / 2.0), 0 * tt, 0 * tt])
+    off = ref_offset(t)
+    sp = (setpoint_fn(t) if setpoint_fn is not None
+          else np.tile([X_GOAL, 0.0, -ALT_GOAL], (n_steps, 1)))
+    euler = np.column_stack([0.1 * np.sin(t), 0.05 * np.cos(t), 0 * t])
+    for k in range(n_steps):
+        t_ns = round(k * DT * 1e9)
+        s.add("/clock", t_ns, Clock(clock=Time(sec=t_ns // 10**9, nanosec=t_ns % 10**9)))
+        if k not in drop_steps:
+            m = SystemState(step=k)
+            _stamp(m, t_ns)
+            m.position_ned_m = pos[k].tolist()
+            m.velocity_ned_m_s = vel[k].tolist()
+            m.euler_rad = euler[k].tolist()
+            m.euler_rate_rad_s = [0.1 * math.cos(t[k]), -0.05 * math.sin(t[k]), 0.0]
+            s.add("/coquad/state", t_ns, m)
+        if k >= REF_START:
+            r = PositionReference(step=k)
+            _stamp(r, t_ns)
+            r.position_ned_m = (pos[k] - off[k]).tolist()
+            r.setpoint_ned_m = sp[k].tolist()
+            s.add("/coquad/position_reference", t_ns, r)
+            a = AttitudeReference(step=k)
+            _stamp(a, t_ns)
+            a.euler_rad = (euler[k] - EULER_ERR).tolist()
+            a.z_ned_m = float(pos[k, 2])
+            s.add("/coquad/reference", t_ns, a)
+            e = TrackingError(step=k)
+            _stamp(e, t_ns)
+            e.euler_error_rad = list(EULER_ERR)
+            e.z_error_m = 0.1 * math.cos(2 * math.pi * t[k] / 2.0)
+            s.add("/coquad/tracking_error", t_ns, e)
+        c = SystemCommand(step=k)
+        _stamp(c, t_ns, "base_frd")
+        thrust1 = 10.0 + 2.0 * math.sin(2 * math.pi * t[k] / 2.0)
+        c.thrust_n = thrust1 + 8.0
+        c.moment_frd_nm = [0.01 * math.sin(t[k]), 0.0, 0.0]
+        s.add("/coquad/system_command", t_ns, c)
+        for j, thrust, sat in ((1, thrust1, SAT1), (2, 8.0, SAT2)):
+            ac = AgentCommand(step=k, thrust_n=thrust, moment_x_nm=0.001 * j,
+                              saturated=k in sat)
+            _stamp(ac, t_ns, f"agent_{j}")
+            s.add(f"/agent_{j}/cmd", t_ns, ac)
+        if k % 50 == 0:
+            d = DiagnosticArray()
+            _stamp(d, t_ns, "")
+            n = k // 50
+            d.status = [
+                DiagnosticStatus(name="sim: commands", values=[
+                    KeyValue(key="rejected_commands_agent_1", value=str(n)),
+                    KeyValue(key="rejected_commands_agent_2", value="1"),
+                    KeyValue(key="mode", value="lockstep")]),
+                DiagnosticStatus(name="controller", values=[
+                    KeyValue(key="rejected_references", value="99")])]
+            s.add("/diagnostics", t_ns, d)
+    return s.write(directory, run, chunk_size)
+
+
+RUN_JSON = {"scenario": "setpoint", "controller": "tlqr", "mode": "lockstep", "agents": 2,
+            "duration_s": N_STEPS * DT, "wall_time_s": 1.28, "real_time_factor": 12.5,
+            "goal_ned_m": [X_GOAL, 0.0, -ALT_GOAL], "circle": None,
+            "exit": {"code": 0, "reason": "duration reached"}, "params_file": "config/x.yaml"}
+
+
+@pytest.fixture(scope="module")
+def setpoint_run(tmp_path_factory):
+    d = make_run(tmp_path_factory.mktemp("setpoint"), run=RUN_JSON)
+    m, figs = report_run(d)
+    return d, m, figs
+
+
+def _alt_settling_closed_form(band):
+    """Exact settling time of the second-order response for an absolute band [m]: the last
+    extremum of |e| above the band is at k pi / wd; the root after it is the settling time."""
+    wd = WN * math.sqrt(1 - ZETA**2)
+    s = ZETA * WN
+    # |e| at the k-th extremum t_k = k pi / wd is ALT_GOAL * exp(-s t_k)
+    k = math.floor(math.log(ALT_GOAL / band) / (s * math.pi / wd))
+    err = lambda tau: abs(ALT_GOAL * (_alt_response(tau) - 1)) - band  # noqa: E731
+    lo, hi = k * math.pi / wd, (k + 1) * math.pi / wd
+    return brentq(err, lo + 1e-12, hi - 1e-9 if k == 0 else hi)
+
+
+def test_setpoint_settling_overshoot_final_error(setpoint_run):
+    _, m, _ = setpoint_run
+    sr = m["step_response"]
+    assert sr["setpoint_source"] == "position_reference"
+    assert sr["t0_s"] == pytest.approx(REF_START * DT)
+    x, y, alt = sr["x"], sr["y"], sr["altitude"]
+    # X: first order, band = 2 % of 10 m = 0.2 m  ->  t_s = tau ln(10 / 0.2)
+    assert x["band_m"] == pytest.approx(0.2)
+    assert x["settling_time_s"] == pytest.approx(TAU_X * math.log(X_GOAL / 0.2), abs=2e-3)
+    assert x["overshoot_m"] == 0.0 and x["overshoot_pct"] == 0.0
+    t_end = (N_STEPS - 1 - REF_START) * DT
+    assert x["final_error_m"] == pytest.approx(-X_GOAL * math.exp(-t_end / TAU_X), rel=1e-6)
+    # rise time 10-90 % of a first-order response: tau ln 9
+    assert x["rise_time_s"] == pytest.approx(TAU_X * math.log(9), abs=2e-3)
+    # altitude: second order, overshoot exp(-pi zeta / sqrt(1 - zeta^2)), band 0.1 m
+    ov = math.exp(-math.pi * ZETA / math.sqrt(1 - ZETA**2))
+    assert alt["overshoot_pct"] == pytest.approx(100 * ov, abs=0.05)
+    assert alt["overshoot_m"] == pytest.approx(ALT_GOAL * ov, abs=0.003)
+    assert alt["band_m"] == pytest.approx(0.1)
+    assert alt["settling_time_s"] == pytest.approx(_alt_settling_closed_form(0.1), abs=5e-3)
+    # Y: no step -> settled from the start, no overshoot, the peak deviation is reported
+    assert y["settling_time_s"] == 0.0
+    assert y["overshoot_pct"] is None and y["overshoot_m"] is None
+    assert y["max_abs_error_m"] == pytest.approx(0.05, abs=1e-4)
+
+
+def test_setpoint_rms_thrust_saturation_diagnostics(setpoint_run):
+    d, m, _ = setpoint_run
+    tr = m["tracking"]
+    # reference = state - 0.3 sin(pi t) on x over exactly 7 periods: RMS 0.3 / sqrt(2)
+    assert tr["position_rms_m"]["x"] == pytest.approx(0.3 / math.sqrt(2), rel=1e-9)
+    assert tr["position_rms_m"]["y"] == pytest.approx(0.0, abs=1e-12)
+    assert tr["position_error_norm_rms_m"] == pytest.approx(0.3 / math.sqrt(2), rel=1e-9)
+    for axis, e in zip(("roll", "pitch", "yaw"), EULER_ERR):
+        assert tr["attitude_rms_deg"][axis] == pytest.approx(abs(math.degrees(e)), rel=1e-9)
+    assert tr["z_error_rms_m"] == pytest.approx(0.1 / math.sqrt(2), rel=1e-9)
+    a1, a2 = m["agents"]["1"], m["agents"]["2"]
+    assert a1["thrust_peak_n"] == pytest.approx(12.0, abs=1e-9)
+    assert a1["thrust_mean_n"] == pytest.approx(10.0, abs=1e-9)     # 8 whole periods
+    assert a2["thrust_peak_n"] == a2["thrust_mean_n"] == 8.0
+    assert a1["commands"] == N_STEPS and a1["missing_steps"] == 0
+    assert a1["saturated_s"] == pytest.approx(10 * DT)
+    sat = m["saturation"]
+    assert sat["steps"] == 15
+    assert sat["any_s"] == pytest.approx(15 * DT)
+    assert sat["any_pct"] == pytest.approx(100 * 15 / N_STEPS)
+    assert m["run"]["control_period_s"] == pytest.approx(DT)
+    # the last status of the sim: agent 1 rejected (N_STEPS - 1) // 50 = 15, agent 2 one;
+    # the controller's "rejected_references" is not the sim's
+    assert m["sim_diagnostics"]["values"]["rejected_commands_agent_1"] == 15
+    assert m["rejected_commands"] == 16
+    assert m["sim_diagnostics"]["values"]["mode"] == "lockstep"
+    assert m["run"]["real_time_factor"] == 12.5
+    counts = m["recording"]["message_counts"]
+    assert counts["/coquad/state"] == N_STEPS and counts["/clock"] == N_STEPS
+    assert counts["/coquad/position_reference"] == N_STEPS - REF_START
+    assert m["recording"]["state_steps_missing"] == 0
+    saved = json.loads((d / "metrics.json").read_text())
+    assert saved["step_response"]["x"]["settling_time_s"] == m["step_response"]["x"][
+        "settling_time_s"]
+    report = (d / "report.md").read_text()
+    assert "state steps missing: 0" in report
+    assert "Settling time" in report and "| X settling time |" in report
+
+
+def test_figures_exist_and_are_images(setpoint_run):
+    d, m, figs = setpoint_run
+    names = {p.name for p in figs}
+    assert {"euler_angles.png", "euler_rates.png", "control_inputs.png", "trajectory_3d.png",
+            "agent_commands.png", "position.png", "trajectory_top.png"} <= names
+    for p in figs:
+        assert p.parent == d
+        data = p.read_bytes()
+        assert data[:8] == b"\x89PNG\r\n\x1a\n" and len(data) > 10_000
+    assert m["figures"] == [str(p) for p in figs]
+
+
+def test_gap_in_state_steps_is_detected(tmp_path):
+    d = make_run(tmp_path / "gap", drop_steps={300, 301, 500}, run=None)
+    m, _ = report_run(d, make_figures=False)
+    g = m["recording"]["state_steps"]
+    assert m["recording"]["state_steps_missing"] == 3
+    assert g["gaps"] == [[299, 302], [499, 501]]
+    assert "state steps missing: 3" in (d / "report.md").read_text()
+    # no run.json: tolerated, scenario inferred from the single set-point
+    assert m["run"]["scenario"] == "setpoint" and m["run"]["real_time_factor"] is None
+    # the states around the hole still have their commands: 3 steps without a state
+    assert m["agents"]["1"]["missing_steps"] == 0
+
+
+def test_namespaced_record_reads_the_same(tmp_path):
+    d = make_run(tmp_path / "ns", prefix="/team_a", run=RUN_JSON)
+    f = read_run(d)
+    assert "/team_a/coquad/state" in f.counts and len(f.state) == N_STEPS
+    assert set(f.agents) == {1, 2}
+    m = compute_metrics(f)
+    assert m["step_response"]["x"]["settling_time_s"] == pytest.approx(
+        TAU_X * math.log(X_GOAL / 0.2), abs=2e-3)
+
+
+def test_compare_overlays_runs(tmp_path, setpoint_run):
+    slow = make_run(tmp_path / "pd", traj=_slow_traj, run={**RUN_JSON, "controller": "pd"})
+    out = tmp_path / "cmp"
+    result = compare_runs([setpoint_run[0], slow], out, make_figures=True)
+    assert result["labels"] == ["tlqr", "pd"]
+    t_tlqr = result["runs"]["tlqr"]["metrics"]["step_response"]["x"]["settling_time_s"]
+    t_pd = result["runs"]["pd"]["metrics"]["step_response"]["x"]["settling_time_s"]
+    assert t_pd == pytest.approx(2 * TAU_X * math.log(X_GOAL / 0.2), abs=4e-3)
+    assert t_tlqr < t_pd
+    md = (out / "compare.md").read_text()
+    assert "| metric | tlqr | pd |" in md and "X settling time" in md
+    assert json.loads((out / "compare.json").read_text())["labels"] == ["tlqr", "pd"]
+    for name in ("compare_position.png", "compare_euler_angles.png",
+                 "compare_control_inputs.png", "compare_trajectory_3d.png",
+                 "compare_euler_rates.png", "compare_agent_thrust.png"):
+        assert (out / name).stat().st_size > 10_000
+    assert (slow / "metrics.json").is_file()
+    with pytest.raises(ValueError, match="labels"):
+        compare_runs([setpoint_run[0], slow], out, labels=["a"])
+
+
+def _slow_traj(t):
+    """As the set-point trajectory, with X twice as slow."""
+    p = _setpoint_traj(t)
+    tau = np.clip(t - REF_START * DT, 0.0, None)
+    p[:, 0] = X_GOAL * (1 - np.exp(-tau / (2 * TAU_X)))
+    return p
+
+
+R_CIRCLE, ALT_CIRCLE, T_JOIN = 20.0, 3.0, 8.0
+CENTER = np.array([5.0, -2.0])
+
+
+def _circle_traj(t):
+    """Vehicle on a circle: 10 m inside it until T_JOIN, then radial error 0.3 sin, altitude
+    ALT_CIRCLE + 0.2 sin, both with a 2 s period (4 whole periods from 8 s to 16 s)."""
+    ang = 0.3 * t
+    joined = t >= T_JOIN
+    radial = np.where(joined, 0.3 * np.sin(np.pi * (t - T_JOIN)), -10.0)
+    alt = ALT_CIRCLE + np.where(joined, 0.2 * np.sin(np.pi * (t - T_JOIN)), -1.0)
+    r = R_CIRCLE + radial
+    return np.column_stack([CENTER[0] + r * np.cos(ang), CENTER[1] + r * np.sin(ang), -alt])
+
+
+def _circle_offset(t):
+    """state - reference: the reference is exactly on the circle from t = 4 s."""
+    p = _circle_traj(t)
+    ang = 0.3 * t
+    rr = np.where(t >= 4.0, R_CIRCLE, R_CIRCLE * t / 4.0)
+    ref = np.column_stack([CENTER[0] + rr * np.cos(ang), CENTER[1] + rr * np.sin(ang),
+                           np.full_like(t, -ALT_CIRCLE)])
+    return p - ref
+
+
+def test_circle_rms_after_joined(tmp_path):
+    run = {**RUN_JSON, "scenario": "circle", "goal_ned_m": None,
+           "circle": {"center_ned_m": CENTER.tolist(), "radius_m": R_CIRCLE,
+                      "altitude_m": ALT_CIRCLE}}
+    d = make_run(tmp_path / "circle", traj=_circle_traj, ref_offset=_circle_offset, run=run)
+    m, _ = report_run(d, make_figures=False)
+    c = m["circle"]
+    assert m["step_response"] is None
+    assert c["joined"] and c["circle_source"] == "run.json"
+    # joined at 8 s; the report counts from the first common state/reference sample (2 s)
+    assert c["joined_time_s"] == pytest.approx(T_JOIN - REF_START * DT, abs=1e-9)
+    # from 8 s to the end (15.98 s): 400 samples = 4 whole periods of the 0.3 sin
+    assert c["rms_radial_error_m"] == pytest.approx(0.3 / math.sqrt(2), rel=1e-6)
+    assert c["rms_altitude_error_m"] == pytest.approx(0.2 / math.sqrt(2), rel=1e-6)
+    assert c["max_abs_radial_error_m"] == pytest.approx(0.3, abs=1e-4)
+    assert "## Circle" in (d / "report.md").read_text()
+    # without run.json's circle the circle is fitted to the reference path
+    (d / "run.json").unlink()
+    m2 = compute_metrics(read_run(d), Options(scenario="circle"))
+    assert m2["circle"]["radius_m"] == pytest.approx(R_CIRCLE, rel=1e-6)
+    assert m2["circle"]["center_ned_m"] == pytest.approx(CENTER.tolist(), abs=1e-6)
+
+
+WAYPOINTS = np.array([[0.0, 0.0, -2.0], [10.0, 0.0, -2.0], [10.0, 5.0, -2.0]])
+WP_SWITCH = (REF_START * DT, 6.0, 11.0)    # [s] each waypoint becomes active
+SPEED = 4.0                                # [m/s] straight legs
+
+
+def _wp_traj(t):
+    """Straight legs at SPEED from the previous waypoint, starting when each is active."""
+    p = np.tile(WAYPOINTS[0], (t.size, 1))
+    for i in (1, 2):
+        leg = WAYPOINTS[i] - WAYPOINTS[i - 1]
+        length = np.linalg.norm(leg)
+        s = np.clip((t - WP_SWITCH[i]) * SPEED, 0.0, length)
+        p = np.where((t >= WP_SWITCH[i])[:, None], WAYPOINTS[i - 1] + np.outer(s / length, leg),
+                     p)
+    return p
+
+
+def _wp_setpoint(t):
+    idx = np.searchsorted(WP_SWITCH, t, side="right") - 1
+    return WAYPOINTS[np.clip(idx, 0, 2)]
+
+
+def test_waypoint_arrivals(tmp_path):
+    run = {**RUN_JSON, "scenario": "waypoints", "goal_ned_m": None}
+    d = make_run(tmp_path / "wp", traj=_wp_traj, setpoint_fn=_wp_setpoint, run=run)
+    m, _ = report_run(d, make_figures=False)
+    wps = m["waypoints"]
+    assert [w["index"] for w in wps] == [1, 2, 3]
+    assert all(w["reached"] for w in wps)
+    assert wps[0]["time_to_arrive_s"] == pytest.approx(0.0)
+    # leg of 10 m at 4 m/s, arrival radius 0.5 m: (10 - 0.5) / 4 s after activation
+    assert wps[1]["time_to_arrive_s"] == pytest.approx((10 - 0.5) / SPEED, abs=DT)
+    assert wps[2]["time_to_arrive_s"] == pytest.approx((5 - 0.5) / SPEED, abs=DT)
+    assert wps[1]["active_at_s"] == pytest.approx(6.0)
+    # the step response refers to the last waypoint, active from 11 s
+    assert m["step_response"]["t0_s"] == pytest.approx(11.0)
+    assert m["step_response"]["y"]["step_m"] == pytest.approx(5.0, abs=1e-9)
+
+
+def test_truncated_record_is_read_up_to_the_cut(tmp_path):
+    d = make_run(tmp_path / "cut", run=None, n_steps=400, chunk_size=16 * 1024)
+    data = (d / "run.mcap").read_bytes()
+    (d / "run.mcap").write_bytes(data[: len(data) // 2])
+    f = read_run(d)
+    assert f.truncated and any("ends early" in w for w in f.warnings)
+    assert 0 < len(f.state) < 400
+    m = compute_metrics(f)
+    assert m["recording"]["truncated"]
+
+
+def test_missing_record_and_cli(tmp_path, setpoint_run):
+    with pytest.raises(RecordError, match="does not exist"):
+        read_run(tmp_path)
+    script = str(SCRIPTS / "coquad_report.py")
+    r = subprocess.run([sys.executable, script, str(tmp_path / "nothing")],
+                       capture_output=True, text=True, timeout=120)
+    assert r.returncode == 2 and "does not exist" in r.stderr
+    r = subprocess.run([sys.executable, script, str(setpoint_run[0]), "--no-figures"],
+                       capture_output=True, text=True, timeout=120)
+    assert r.returncode == 0, r.stderr
+    assert "| metric | value |" in r.stdout
+    assert "| state steps missing | 0 |" in r.stdout
+    assert "| X settling time | 3.91 s |" in r.stdout
+    assert "report: " in r.stdout
+
+
+# ---- pure metric functions -------------------------------------------------------------
+
+def test_settling_time_edge_cases():
+    t = np.arange(5.0)
+    assert mx.settling_time(t, [0.0, 0.0, 0.0, 0.0, 0.0], 0.1) == 0.0
+    assert mx.settling_time(t, [1.0, 1.0, 1.0, 1.0, 1.0], 0.1) is None
+    # |e| = 1.0 at t=1 and 0.0 at t=2: crosses 0.5 half-way
+    assert mx.settling_time(t, [1.0, 1.0, 0.0, 0.0, 0.0], 0.5) == pytest.approx(1.5)
+    # leaves the band again later: the last crossing counts
+    assert mx.settling_time(t, [1.0, 0.0, 0.0, 1.0, 0.0], 0.5) == pytest.approx(3.5)
+
+
+def test_step_gaps_and_options():
+    g = mx.step_gaps([0, 1, 2, 2, 5, 6, 9])
+    assert g["missing"] == 4 and g["duplicates"] == 1 and g["gaps"] == [[2, 5], [6, 9]]
+    assert mx.step_gaps(range(10))["missing"] == 0
+    with pytest.raises(ValueError, match="band_frac"):
+        Options(band_frac=float("nan"))
+    with pytest.raises(ValueError, match="scenario"):
+        Options(scenario="loop")
