@@ -99,17 +99,149 @@ sim:
 guidance:
   ros__parameters:
     use_sim_time: true
-    # (guidance section: owned by coquad_guidance, see src/coquad_guidance/README.md)
+    # coquad_guidance (src/coquad_guidance/README.md). Same defaults as the code;
+    # 'dynamic' parameters may change in flight (validated, refused with a reason).
+    # control_rate_hz comes from '/**'.
+    # [s] period of the guidance status on /diagnostics (in state time)
+    diagnostics_period_s: 1.0
+    # mission: setpoint | circle | waypoints
+    mission: "setpoint"
+    # [m] take-off altitude above z = 0
+    takeoff_altitude_m: 3.0
+    # [m] take-off done when the measured altitude is this close
+    takeoff_tolerance_m: 0.3
+    # [rad] mission heading (yaw, NED), held constant
+    heading_rad: 0.0
+    # [m] horizontal distance for 'arrived' (goto -> hold, join -> circle)
+    arrival_radius_m: 0.5
+    # [m] setpoint mission: goal (x, y) NED at take-off altitude
+    setpoint_xy_ned_m: [50.0, 50.0]
+    circle:
+      # [m] circle mission: radius
+      radius_m: 50.0
+      # [m] circle mission: centre (x, y) NED; (0, 50) puts the start on the circle
+      center_ned_m: [0.0, 50.0]
+      # [m/s] circle mission: tangential speed
+      speed_m_s: 5.0
+      # [m/s^2] circle mission: tangential acceleration of the speed ramp
+      accel_m_s2: 1.0
+      # circle mission: clockwise seen from above (north -> east)
+      clockwise: true
+    waypoints:
+      # [m] waypoints mission: flat list of x, y, z NED triplets, flown in order
+      ned_m: [10.0, 0.0, -3.0, 10.0, 10.0, -4.0, 0.0, 10.0, -4.0, 0.0, 0.0, -3.0]
+      # [m] waypoints mission: distance at which the next waypoint becomes active
+      switch_radius_m: 1.0
+    flight_area:
+      # [m] flight area centre (x, y) NED
+      center_ned_m: [0.0, 0.0]
+      # [m] goals farther than this from the centre are refused
+      max_radius_m: 200.0
+      # [m] lowest goal altitude
+      min_altitude_m: 0.5
+      # [m] highest goal altitude
+      max_altitude_m: 50.0
+    h_ref:
+      # horizontal reference form: cascade (current) | route (2017)
+      form: "cascade"
+      # [rad/s] horizontal reference omega, in [0.1, 5] (67 deg/s, Paparazzi default) (dynamic)
+      omega_rad_s: 1.1693705988362009
+      # [-] horizontal reference damping, in [0.7, 1.2] (dynamic)
+      zeta: 0.85
+      # [s] speed set-point mode time constant (dynamic)
+      tau_s: 0.5
+      # [m/s] horizontal reference speed limit (dynamic)
+      max_speed_m_s: 5.0
+      # [m/s^2] horizontal reference acceleration limit (g tan 30 deg) (dynamic)
+      max_accel_m_s2: 5.66
+    v_ref:
+      # [rad/s] vertical reference omega (100 deg/s, Paparazzi default) (dynamic)
+      omega_rad_s: 1.7453292519943295
+      # [-] vertical reference damping (dynamic)
+      zeta: 0.85
+      # [m/s^2] most upward z accel (-2 g, NED) (dynamic)
+      min_accel_m_s2: -19.62
+      # [m/s^2] most downward z accel (+0.8 g, NED) (dynamic)
+      max_accel_m_s2: 7.848000000000001
+      # [m/s] fastest climb (NED, < 0) (dynamic)
+      min_speed_m_s: -3.0
+      # [m/s] fastest descent (NED, > 0) (dynamic)
+      max_speed_m_s: 3.0
+      # [m] climb-rate mode: max |z_ref - z| (dynamic)
+      max_z_diff_m: 2.0
+    pd:
+      # [rad/m] position gain = omega^2/g, omega 1.2 rad/s (dynamic)
+      kp_rad_m: 0.14678899082568805
+      # [rad s/m] speed error gain = 2 zeta omega/g, zeta 1 (dynamic)
+      kd_rad_s_m: 0.24464831804281342
+      # [rad s/m] reference speed feed-forward (dynamic)
+      kv_rad_s_m: 0.0
+      # [rad s^2/m] reference accel feed-forward (1/g) (dynamic)
+      ka_rad_s2_m: 0.1019367991845056
+      # [rad/(m s)] integral gain (0: off) (dynamic)
+      ki_rad_m_s: 0.0
+      # [rad] bound of the integral term = 5 deg (dynamic)
+      max_integral_rad: 0.08726646259971647
+      # [m] position error clamp (dynamic)
+      max_pos_err_m: 16.0
+      # [m/s] speed error clamp (dynamic)
+      max_speed_err_m_s: 16.0
+      # [rad] per-axis bank limit (20 deg; <= 40 deg) = 20 deg (dynamic)
+      max_bank_rad: 0.3490658503988659
+    att_ref:
+      # [rad/s] attitude reference omega_n (roll, pitch, yaw) (dynamic)
+      omega_rad_s: [7.0, 7.0, 4.0]
+      # [-] attitude reference damping (roll, pitch, yaw) (dynamic)
+      zeta: [0.9, 0.9, 0.9]
+      # [rad/s] attitude reference rate limits (roll, pitch, yaw) = (400, 400, 180) deg/s (dynamic)
+      max_rate_rad_s: [6.981317007977318, 6.981317007977318, 3.141592653589793]
+      # [rad/s^2] attitude reference accel limits (roll, pitch, yaw)
+      # = (2000, 2000, 1800) deg/s^2 (dynamic)
+      max_accel_rad_s2: [34.90658503988659, 34.90658503988659, 31.41592653589793]
 
 controller:
   ros__parameters:
     use_sim_time: true
     # (controller section: owned by coquad_control, see src/coquad_control/README.md)
+    # control law: "tlqr" (Tracking LQR, eq. 34) or "pd" (eq. 22-24); run-time changes validated
+    controller: "tlqr"
+    # "discrete": dlqr on the ZOH model at control_rate_hz, cost Q dt, R dt (errata 17);
+    # "continuous": lqr (eq. 28-31), refused if its sampled loop is unstable (it is at 250 Hz)
+    tlqr.design: "discrete"
+    # diag of Q, attitude (phi, phi_dot, theta, theta_dot, psi, psi_dot), eq. 35
+    tlqr.attitude_q_diag: [1.0, 1.0, 1.0, 1.0, 1.0, 1.0]
+    # diag of R, attitude (U2, U3, U4), eq. 36
+    tlqr.attitude_r_diag: [1.0e-3, 1.0e-4, 1.0e-3]
+    # diag of Q, altitude (z, z_dot), eq. 37
+    tlqr.altitude_q_diag: [1.0, 1.0]
+    # R, altitude (U1), eq. 38
+    tlqr.altitude_r: 6.0e-5
+    # PD gains (roll, pitch, yaw [N m/rad], altitude [N/m]), from python -m coquad_control.tune_pd
+    pd.kp: [6.49, 21.4, 1.35, 11.3]
+    # PD derivative gains (roll, pitch, yaw [N m s/rad], altitude [N s/m])
+    pd.kd: [0.673, 6.73, 1.71, 10.2]
+    # add I * euler_accel_d (reference angular acceleration) to the moments
+    accel_feedforward: true
+    # lower bound of cos(phi) cos(theta) in the U_F tilt correction (errata 12)
+    min_tilt_cos: 0.5
+    # [s] wall time to wait for the reference of step k-1 before using the newest one
+    reference_timeout_s: 1.0
+    # [s] sim time the last good command is held on non-finite state or reference
+    hold_timeout_s: 0.5
+    # open-loop failsafe thrust (state unusable) as a fraction of M g: sinks at 0.05 g
+    failsafe_thrust_ratio: 0.95
+    # [m/s] failsafe descent rate (NED, down) when the state is usable
+    failsafe_descent_rate_m_s: 0.5
 
 allocator:
   ros__parameters:
     use_sim_time: true
     # (allocator section: owned by coquad_control, see src/coquad_control/README.md)
+    # "weighted": D = W^-1 A^T (A W^-1 A^T)^-1 (any layout); "paper": eq. 17 closed form
+    # (2 agents on the x axis, balanced about the CG; other layouts refused)
+    mode: "weighted"
+    # omega_Mxy / omega_F = w_M / w_F of eq. 17; 0 = 2 / l^2 (equal rotor effort, 37.8)
+    moment_force_weight_ratio: 0.0
 
 recorder:
   ros__parameters:

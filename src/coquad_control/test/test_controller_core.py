@@ -86,3 +86,26 @@ def test_continuous_design_accepted_where_its_sampled_loop_is_stable():
                              "tlqr.attitude_r_diag": [1.0, 10.0, 1.0]})
     core = ControllerCore(MODEL, cfg)
     assert core.gains.attitude.dt_s == 0.0
+
+
+def test_config_file_sections_equal_the_code_defaults():
+    from pathlib import Path
+
+    from coquad_control.params import ALLOCATOR_PARAMETERS, CONTROLLER_PARAMETERS
+    from coquad_model.params import load_node_parameters
+    cfg = Path(__file__).resolve().parents[3] / "config" / "coquad.yaml"
+    for node, specs in (("controller", CONTROLLER_PARAMETERS), ("allocator",
+                                                                ALLOCATOR_PARAMETERS)):
+        values = load_node_parameters(cfg, node)
+        for s in specs:
+            assert values[s.name] == pytest.approx(s.default), s.name
+
+
+def test_pd_defaults_are_the_tuning_scripts_output():
+    from coquad_control.controller_core import PD_KD, PD_KP
+    from coquad_control.tune_pd import adopted_gains, ziegler_nichols
+    g = adopted_gains(MODEL)
+    assert g.kp == PD_KP and g.kd == PD_KD
+    assert ziegler_nichols(MODEL.principal_inertia_kg_m2[0], 0.004, 0.8, 0.125)["ku"] is None
+    r = ziegler_nichols(MODEL.principal_inertia_kg_m2[0], 0.004, 0.2, 1 / 3)
+    assert r["tu"] == pytest.approx(0.008, rel=1e-3)     # the Nyquist period: 2 dt
