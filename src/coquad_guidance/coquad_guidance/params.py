@@ -43,7 +43,7 @@ P = GuidanceParameter
 GUIDANCE_PARAMETERS: tuple[GuidanceParameter, ...] = (
     P("control_rate_hz", 250.0, "[Hz] control rate; guidance dt = 1 / control_rate_hz"),
     P("diagnostics_period_s", 1.0,
-      "[s] period of the guidance status on /diagnostics (node clock)"),
+      "[s] period of the guidance status on /diagnostics (in state time)"),
     # mission
     P("mission", _M.mission, "mission: setpoint | circle | waypoints"),
     P("takeoff_altitude_m", _M.takeoff_altitude_m, "[m] take-off altitude above z = 0"),
