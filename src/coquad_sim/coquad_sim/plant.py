@@ -4,8 +4,9 @@ Per control period the agents' 4-vector commands are turned into rotor speed set
 (``rotors.py``: eq. 21 inverted, clipped), held (zero-order hold) and integrated with a
 fixed-step RK4 at ``physics_rate_hz`` (``dynamics.py``: full nonlinear 6-DOF, errata 5-6).
 With motor lag (``vehicle.quad.motor_time_constant_s > 0``) the 4N rotor speeds are states
-of the same RK4 and the wrench follows them; without it the wrench is constant over the
-period.
+that follow their set-points with a first-order lag, integrated in closed form (exact; the
+wrench and rotor momentum are evaluated at every RK4 stage time, including the reaction
+torque ``-h_dot`` of spinning rotors up); without lag the wrench is constant over the period.
 
 Ground contact (a simplification, documented in the README): the ground is the plane
 ``z_ned = 0`` for the *CG*. While in contact the vehicle is held at rest: z = 0, zero
@@ -65,11 +66,10 @@ class Plant:
         c = self.config
         q = quat_from_euler(np.array([0.0, 0.0, c.initial_yaw_rad]))
         self._x = [*map(float, c.initial_position_ned_m), 0.0, 0.0, 0.0, *map(float, q),
-                   0.0, 0.0, 0.0] + [0.0] * (self._n_rotors if self.lag else 0)
-        self._omega_cmd = [0.0] * self._n_rotors
-        self._thrust_n = 0.0
-        self._moment = (0.0, 0.0, 0.0)
-        self._h_z = 0.0
+                   0.0, 0.0, 0.0]
+        self._omega = np.zeros(self._n_rotors)       # rotor speeds at the last period start
+        self._omega_c = self._omega_d = self._omega
+        self._held_s = 0.0
         self._substeps_done = 0
         self.landed = c.initial_position_ned_m[2] >= 0.0
         self.touchdowns = 0
@@ -77,6 +77,7 @@ class Plant:
         self.disturbance.reset()
         self.noise.reset()
         self._force_ext = self.disturbance.force_ned_n
+        self.set_commands(np.zeros((self.n_agents, 4)))
 
     def set_state(self, position_ned_m=(0.0, 0.0, -1.0), velocity_ned_m_s=(0.0, 0.0, 0.0),
                   quaternion=(1.0, 0.0, 0.0, 0.0), body_rate_frd_rad_s=(0.0, 0.0, 0.0)) -> None:
@@ -91,32 +92,66 @@ class Plant:
 
     # ------------------------------------------------------------------ stepping
     def set_commands(self, agent_commands: np.ndarray) -> None:
-        """Hold (N, 4) agent commands ``(T, Mx, My, Mz)`` (agent frames) for the next period.
+        """Hold (N, 4) agent commands ``(T, Mx, My, Mz)`` (agent frames) from now on.
 
         Raises ValueError for a wrong shape or a non-finite value: the node filters bad
         commands before (watchdog.py); the plant never lets one through.
+
+        Motor lag: each rotor speed follows ``Omega(s) = c + d exp(-s / tau)`` from the
+        speed at this instant (``c`` the clipped set-point, ``d`` the initial offset); the
+        wrench is linear in ``Omega^2 = c^2 + 2 c d e + d^2 e^2`` (``e = exp(-s/tau)``), so
+        three 4-vectors per period give it exactly at every RK4 stage.
         """
         u = np.asarray(agent_commands, dtype=float)
         if u.shape != (self.n_agents, 4):
             raise ValueError(f"agent_commands: expected shape ({self.n_agents}, 4), got {u.shape}")
         if not np.isfinite(u).all():
             raise ValueError("agent_commands: non-finite value")
-        omega2 = self.rotors.squared_speeds(u)
-        self._omega_cmd = np.sqrt(omega2).ravel().tolist()
+        if self.lag:
+            self._omega = self.rotor_speeds_rad_s.ravel()
+        c = np.sqrt(self.rotors.squared_speeds(u)).ravel()
+        d = self._omega - c if self.lag else np.zeros_like(c)
+        k = self.rotors.wrench_matrix
+        self._omega_c, self._omega_d = c, d
+        self._w_c = tuple((k @ (c * c)).tolist())
+        self._w_cd = tuple((2.0 * k @ (c * d)).tolist())
+        self._w_dd = tuple((k @ (d * d)).tolist())
+        self._h_c = float(self.rotors.momentum_row @ c)
+        self._h_d = float(self.rotors.momentum_row @ d)
+        self._held_s = 0.0
         if not self.lag:
-            wrench = self.rotors.wrench_matrix @ omega2.ravel()
-            self._thrust_n = float(wrench[0])
-            self._moment = (float(wrench[1]), float(wrench[2]), float(wrench[3]))
-            self._h_z = sum(m * w for m, w in zip(self._momentum, self._omega_cmd))
+            self._omega = c
+        self._const = self._wrench_at(0.0)
+
+    def _wrench_at(self, s: float) -> tuple:
+        """(U_F, (U_Mx, U_My, U_Mz), h_z, h_z_dot) at ``s`` seconds after ``set_commands``."""
+        if not self.lag:
+            w = self._w_c
+            return w[0], (w[1], w[2], w[3]), self._h_c, 0.0
+        e = math.exp(-s / self.rotors.time_constant_s)
+        a, b, c = self._w_c, self._w_cd, self._w_dd
+        e2 = e * e
+        return (a[0] + e * b[0] + e2 * c[0],
+                (a[1] + e * b[1] + e2 * c[1], a[2] + e * b[2] + e2 * c[2],
+                 a[3] + e * b[3] + e2 * c[3]),
+                self._h_c + self._h_d * e, -self._h_d * e / self.rotors.time_constant_s)
 
     def advance(self, agent_commands: np.ndarray, n_substeps: int | None = None) -> None:
         """Hold ``agent_commands`` and integrate one control period (or ``n_substeps`` RK4
-        steps of ``1 / physics_rate_hz``). The disturbance is sampled once per call."""
+        steps of ``1 / physics_rate_hz``). The disturbance is sampled once per call.
+
+        Raises FloatingPointError (state left unchanged) if the state would become
+        non-finite, which bounded commands cannot cause.
+        """
         self.set_commands(agent_commands)
         if self.disturbance.enabled:
             self._force_ext = self.disturbance.step()
+        saved = (self._x, self.landed, self._substeps_done)
         for _ in range(self.config.substeps if n_substeps is None else n_substeps):
             self._substep()
+        if not math.isfinite(sum(self._x)):
+            self._x, self.landed, self._substeps_done = saved
+            raise FloatingPointError("plant state became non-finite; step refused")
 
     def step(self, agent_commands: np.ndarray, dt_s: float) -> None:
         """Integrate ``dt_s`` (a multiple of the physics step) with the commands held."""
@@ -127,21 +162,26 @@ class Plant:
         self.advance(agent_commands, int(round(n)))
 
     def _substep(self) -> None:
-        x, h = self._x, self._dt_s
+        h = self._dt_s
+        s0 = self._held_s
+        self._held_s = s0 + h
+        self._substeps_done += 1
+        if self.lag:
+            w0, wm, w1 = (self._wrench_at(s0), self._wrench_at(s0 + 0.5 * h),
+                          self._wrench_at(s0 + h))
+        else:
+            w0 = wm = w1 = self._const
         if self.landed:
-            if self.lag:
-                self._lag_only(h)
-            if self._lift_n() > LIFTOFF_MARGIN * self._weight_n:
+            if w1[0] - self._weight_n - self._force_ext[2] > LIFTOFF_MARGIN * self._weight_n:
                 self.landed = False
             else:
-                self._substeps_done += 1
                 return
-        f = self._deriv
-        k1 = f(x)
+        x, fe, body, f = self._x, self._force_ext, self.body, dynamics.derivative
+        k1 = f(x, w0[0], w0[1], w0[2], w0[3], fe, body)
         hh = 0.5 * h
-        k2 = f([a + hh * b for a, b in zip(x, k1)])
-        k3 = f([a + hh * b for a, b in zip(x, k2)])
-        k4 = f([a + h * b for a, b in zip(x, k3)])
+        k2 = f([a + hh * b for a, b in zip(x, k1)], wm[0], wm[1], wm[2], wm[3], fe, body)
+        k3 = f([a + hh * b for a, b in zip(x, k2)], wm[0], wm[1], wm[2], wm[3], fe, body)
+        k4 = f([a + h * b for a, b in zip(x, k3)], w1[0], w1[1], w1[2], w1[3], fe, body)
         h6 = h / 6.0
         x = [a + h6 * (b + 2.0 * (c + d) + e) for a, b, c, d, e in zip(x, k1, k2, k3, k4)]
         n = 1.0 / math.sqrt(x[6] * x[6] + x[7] * x[7] + x[8] * x[8] + x[9] * x[9])
@@ -150,35 +190,8 @@ class Plant:
         x[8] *= n
         x[9] *= n
         self._x = x
-        self._substeps_done += 1
         if x[2] > 0.0:
             self._touch_down()
-
-    def _deriv(self, x: list[float]) -> list[float]:
-        if not self.lag:
-            return dynamics.derivative(x, self._thrust_n, self._moment, self._h_z, 0.0,
-                                       self._force_ext, self.body)
-        speeds = x[13:]
-        omega2 = [w * w for w in speeds]
-        rows = self._wrench_rows
-        thrust = sum(a * b for a, b in zip(rows[0], omega2))
-        moment = (sum(a * b for a, b in zip(rows[1], omega2)),
-                  sum(a * b for a, b in zip(rows[2], omega2)),
-                  sum(a * b for a, b in zip(rows[3], omega2)))
-        inv_tau = 1.0 / self.rotors.time_constant_s
-        dspeeds = [(c - w) * inv_tau for c, w in zip(self._omega_cmd, speeds)]
-        h_z = sum(m * w for m, w in zip(self._momentum, speeds))
-        h_z_dot = sum(m * w for m, w in zip(self._momentum, dspeeds))
-        return dynamics.derivative(x, thrust, moment, h_z, h_z_dot, self._force_ext,
-                                   self.body) + dspeeds
-
-    def _lag_only(self, dt_s: float) -> None:
-        a = 1.0 - math.exp(-dt_s / self.rotors.time_constant_s)
-        self._x[13:] = [w + a * (c - w) for w, c in zip(self._x[13:], self._omega_cmd)]
-
-    def _lift_n(self) -> float:
-        """[N] net upward force at rest on the ground (level attitude)."""
-        return self.thrust_n - self._weight_n - self._force_ext[2]
 
     def _touch_down(self) -> None:
         x = self._x
@@ -210,18 +223,21 @@ class Plant:
     @property
     def rotor_speeds_rad_s(self) -> np.ndarray:
         """(N, 4) actual rotor speeds (the set-points when there is no motor lag)."""
-        src = self._x[13:] if self.lag else self._omega_cmd
-        return np.array(src).reshape(self.n_agents, 4)
+        if not self.lag:
+            return self._omega.reshape(self.n_agents, 4).copy()
+        e = math.exp(-self._held_s / self.rotors.time_constant_s)
+        return (self._omega_c + self._omega_d * e).reshape(self.n_agents, 4)
 
     @property
     def thrust_n(self) -> float:
         """[N] ``U_F`` the rotors produce now (along -z body)."""
-        return self.wrench[0] if self.lag else self._thrust_n
+        return self._wrench_at(self._held_s)[0]
 
     @property
     def wrench(self) -> np.ndarray:
         """(4,) produced ``(U_F, U_Mx, U_My, U_Mz)`` about the CG (eq. 14) [N, N m]."""
-        return self.rotors.wrench_matrix @ (self.rotor_speeds_rad_s.ravel() ** 2)
+        w = self._wrench_at(self._held_s)
+        return np.array([w[0], *w[1]])
 
     @property
     def rotor_momentum_z(self) -> float:
@@ -234,7 +250,9 @@ class Plant:
 
     def derivative(self) -> np.ndarray:
         """(13,) time derivative of the rigid state under the held commands (ignores contact)."""
-        return np.array(self._deriv(self._x)[:13])
+        w = self._wrench_at(self._held_s)
+        return np.array(dynamics.derivative(self._x, w[0], w[1], w[2], w[3], self._force_ext,
+                                            self.body))
 
     def true_state(self) -> np.ndarray:
         """(15,) noise-free state in the ``coquad_model.state`` layout."""

@@ -200,7 +200,7 @@ class SimNode(Node):
             now = time.monotonic()
         if not self.watchdog.offer(j, msg.thrust_n, msg.moment_x_nm, msg.moment_y_nm,
                                    msg.moment_z_nm, now):
-            self.get_logger().warn(
+            self.get_logger().warning(
                 f"agent_{j + 1}: command of step {msg.step} rejected "
                 f"({self.watchdog.last_reason[j]}); {self.watchdog.rejected[j]} so far",
                 throttle_duration_sec=1.0)
@@ -281,7 +281,7 @@ class SimNode(Node):
             if now - self._published_wall > self.config.lockstep_timeout_s:
                 missing = self.barrier.time_out()
                 names = ", ".join(f"agent_{j + 1}" for j in missing)
-                self.get_logger().warn(
+                self.get_logger().warning(
                     f"step {self._step}: no command from {names} after "
                     f"{self.config.lockstep_timeout_s:g} s; applying failsafe "
                     f"'{self.config.failsafe}' for this step", throttle_duration_sec=1.0)
@@ -296,7 +296,7 @@ class SimNode(Node):
     def _log_watchdog(self) -> None:
         for j in self.watchdog.changed:
             if self.watchdog.engaged[j]:
-                self.get_logger().warn(
+                self.get_logger().warning(
                     f"agent_{j + 1}: no valid command for more than "
                     f"{self.watchdog.timeout_s:g} s: failsafe '{self.watchdog.failsafe}' "
                     f"engaged at step {self._step}")

@@ -374,3 +374,24 @@ def test_initial_yaw_and_position():
     np.testing.assert_allclose(x[st.POSITION], [3.0, -1.0, 0.0])
     np.testing.assert_allclose(x[st.EULER], [0.0, 0.0, 0.7], atol=1e-12)
     assert plant.landed
+
+
+def test_motor_lag_spin_up_reaction_torque():
+    """With lag, ``I w_dot = M - h_dot e_z - w x (I w + h)``: rotors spun up react on the body."""
+    tau = 0.05
+    model = VehicleModel.from_description(VehicleDescription(
+        quad=QuadrotorSpec(motor_time_constant_s=tau)))
+    plant = Plant(model, AIR)
+    u = hover_commands(model)
+    for _ in range(250):
+        plant.advance(u)
+    u[:, 3] = 0.02                                    # yaw step: rotors 2, 4 speed up
+    plant.set_commands(u)
+    h0 = plant.rotor_momentum_z
+    plant.advance(u, n_substeps=1)
+    h_dot = (plant.rotor_momentum_z - h0) / 1e-3
+    assert abs(h_dot) > 1e-3
+    inertia = model.mass.inertia_kg_m2
+    moment = plant.wrench[1:] - [0.0, 0.0, h_dot]
+    np.testing.assert_allclose(inertia @ plant.derivative()[10:13], moment, rtol=0.05,
+                               atol=1e-6)
