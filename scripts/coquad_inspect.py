@@ -35,6 +35,7 @@ from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPo
 
 SPIN_SLICE_S = 0.05
 _OWN_PREFIX = "_coquad_inspect_"
+_UNKNOWN = "_UNKNOWN_"          # rmw's placeholder for a node not yet discovered
 
 
 # ---------------------------------------------------------------- graph helpers
@@ -216,8 +217,8 @@ def _scalar(v) -> str:
     if isinstance(v, str):
         return "''" if v == "" else (repr(v) if v.strip() != v or ":" in v or "\n" in v
                                      else v)
-    if isinstance(v, bytes):
-        return str(list(v))
+    if isinstance(v, bytes):    # ROS byte / uint8 array
+        return str(v[0]) if len(v) == 1 else str(list(v))
     if isinstance(v, float):
         return repr(v)
     return str(v)
@@ -241,7 +242,7 @@ def to_yaml(msg, indent: int = 0) -> list[str]:
             lines.append(f"{pad}{field}:")
             for item in seq:
                 if _is_msg(item):
-                    sub = to_yaml(item, indent + 2)
+                    sub = to_yaml(item, indent + 1)
                     lines.append(f"{pad}- {sub[0].lstrip()}" if sub else f"{pad}- {{}}")
                     lines += sub[1:]
                 else:
@@ -296,7 +297,14 @@ def _qos_text(q) -> str:
 
 def cmd_topics(ins: Inspector, args) -> int:
     expect = ins.resolve(args.expect) if args.expect else None
+    start = time.monotonic()
     ins.wait_settled(ins.topics, args.timeout, args.settle, expect)
+    if args.verbose:
+        # an endpoint can be discovered before its node's name: wait for the names too
+        ins.spin_until(lambda: not any(_UNKNOWN in e.node_name or _UNKNOWN in e.node_namespace
+                                       for t, _ in ins.topics() for eps in ins.endpoints(t)
+                                       for e in eps),
+                       max(args.timeout - (time.monotonic() - start), 0.0))
     topics = ins.topics()
     for name, types in topics:
         if not (args.show_types or args.verbose):
@@ -406,19 +414,29 @@ def cmd_hz(ins: Inspector, args) -> int:
         print(f"coquad_inspect: no publisher of {topic} within {args.timeout} s",
               file=sys.stderr)
         return 1
+    # the measuring window starts at the first message: matching takes a moment after the
+    # subscription is created, and that moment is not the topic's rate
+    if not ins.spin_until(lambda: total[0] > 0, args.timeout):
+        print(f"coquad_inspect: no message on {topic} within {args.timeout} s",
+              file=sys.stderr)
+        return 1
     start = now()
     end = start + args.duration if args.duration else math.inf
     next_print = start + 1.0
+    printed_at = [0]      # messages received at the last periodic print
     try:
         while ins.context.ok() and now() < end:
             ins.spin_for(min(next_print, end) - now())
-            if now() >= next_print and not args.json:
+            if now() >= next_print:
+                next_print += 1.0
+                if args.json:
+                    continue
                 s = interval_stats(stamps)
-                if s:
+                if s and total[0] != printed_at[0]:
                     _print_stats(s)
                 else:
                     print("no new messages", flush=True)
-                next_print += 1.0
+                printed_at[0] = total[0]
     except KeyboardInterrupt:
         pass
     s = interval_stats(stamps)
@@ -483,7 +501,8 @@ def build_parser() -> argparse.ArgumentParser:
     s.add_argument("--window", type=int, default=10000,
                    help="intervals in the statistics (default 10000)")
     s.add_argument("--duration", type=float,
-                   help="measure this long [s], then print the summary (default: until Ctrl-C)")
+                   help="measure this long [s] from the first message, then print the "
+                        "summary (default: until Ctrl-C)")
     s.add_argument("--json", action="store_true", help="print only a JSON summary at the end")
     s.set_defaults(func=cmd_hz)
     for action in sub.choices.values():
