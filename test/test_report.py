@@ -489,3 +489,15 @@ def test_step_gaps_and_options():
         Options(band_frac=float("nan"))
     with pytest.raises(ValueError, match="scenario"):
         Options(scenario="loop")
+
+
+def test_report_modules_import_without_ros():
+    """The report works on any machine with the record alone: no rclpy, no message packages."""
+    blocked = ["rclpy", "coquad_interfaces", "std_msgs", "diagnostic_msgs", "coquad_ros",
+               "builtin_interfaces", "rosgraph_msgs"]
+    code = "\n".join(["import sys", f"sys.path.insert(0, {str(SCRIPTS)!r})",
+                      *(f"sys.modules[{m!r}] = None" for m in blocked),
+                      "import coquad_tools.metrics, coquad_tools.analysis, coquad_tools.report",
+                      "import coquad_tools.recording, coquad_tools.figures", "print('ok')"])
+    r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
+    assert r.returncode == 0 and "ok" in r.stdout, r.stderr
