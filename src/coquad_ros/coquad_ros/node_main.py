@@ -17,7 +17,8 @@ def run_node(make_node: Callable[[], Node], args: list[str] | None = None) -> in
 
     A configuration error (invalid parameter) is reported in one line naming the parameter
     and exits with code 2 instead of a traceback. Spins on the EventsExecutor, which
-    sustains 1 kHz message rates here where the SingleThreadedExecutor does not.
+    sustains 1 kHz message rates here where the SingleThreadedExecutor does not, in a
+    ``spin_once`` loop: its ``spin()`` busy-waits a whole core and never sees SIGINT.
     """
     rclpy.init(args=args if args is not None else sys.argv)
     node = None
@@ -26,7 +27,8 @@ def run_node(make_node: Callable[[], Node], args: list[str] | None = None) -> in
         node = make_node()
         executor = _executor()
         executor.add_node(node)
-        executor.spin()
+        while node.context.ok():
+            executor.spin_once(timeout_sec=0.5)
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
     except (VehicleConfigError, ValueError) as exc:
