@@ -63,6 +63,10 @@ def parse_args(argv: list[str]) -> argparse.Namespace:
                    help="override one parameter of one node (or '**'), e.g. sim:failsafe=hold")
     p.add_argument("--connect-timeout", type=float, default=60.0,
                    help="wall seconds to wait for the graph to connect")
+    p.add_argument("--settle", type=float, default=1.0,
+                   help="wall seconds the graph must stay connected before the start: DDS "
+                        "matches endpoints shortly after discovery, and a message sent "
+                        "before matching is lost")
     p.add_argument("--no-report", action="store_true", help="do not write the report")
     p.add_argument("--compare", action="store_true",
                    help="fly the mission with TLQR and PD and overlay the results")
@@ -360,7 +364,15 @@ def fly(args: argparse.Namespace) -> int:
         # 1. wait for the graph
         deadline = time.monotonic() + args.connect_timeout
         next_report = time.monotonic() + WAIT_REPORT_PERIOD_S
-        while (missing := monitor.missing()):
+        settled_at = None
+        while True:
+            missing = monitor.missing()
+            if missing:
+                settled_at = None
+            elif settled_at is None:
+                settled_at = time.monotonic() + args.settle
+            elif time.monotonic() >= settled_at:
+                break
             if interrupted["flag"]:
                 raise KeyboardInterrupt
             if (c := dead_child()) is not None:
@@ -451,6 +463,22 @@ def progress_line(monitor: Monitor, wall0: float, sim_t0: float) -> str:
     return line
 
 
+def mission_info(args, overrides: Path) -> dict:
+    """Goal and circle of the mission, from the guidance's effective parameters."""
+    from coquad_model.params import load_node_parameters
+    g = load_node_parameters(args.params, "guidance")
+    g.update(load_node_parameters(overrides, "guidance"))
+    alt = float(g.get("takeoff_altitude_m", 3.0))
+    info: dict = {"goal_ned_m": None, "circle": None}
+    if args.scenario == "setpoint" and "setpoint_xy_ned_m" in g:
+        x, y = g["setpoint_xy_ned_m"]
+        info["goal_ned_m"] = [float(x), float(y), -alt]
+    if args.scenario == "circle" and "circle.radius_m" in g:
+        info["circle"] = {"center_ned_m": [float(c) for c in g["circle.center_ned_m"]],
+                          "radius_m": float(g["circle.radius_m"]), "altitude_m": alt}
+    return info
+
+
 def write_run_json(out: Path, args, n_agents: int, wall: float, rtf: float, code: int,
                    reason: str) -> None:
     info = {
@@ -459,6 +487,7 @@ def write_run_json(out: Path, args, n_agents: int, wall: float, rtf: float, code
         "real_time_factor": round(rtf, 3) if math.isfinite(rtf) else None,
         "exit": {"code": code, "reason": reason}, "params_file": str(args.params),
         "without": args.without, "only": args.only, "namespace": args.namespace,
+        **mission_info(args, out / "launch_params.yaml"),
     }
     (out / "run.json").write_text(json.dumps(info, indent=1))
 

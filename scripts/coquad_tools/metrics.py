@@ -23,9 +23,10 @@ Definitions (also written into every report.md):
 * **Step gaps**: sorted distinct state steps; every missing integer between the first and the
   last is a missing step (a lockstep record has none); repeated steps are counted apart.
 * **Circle, joined**: the first time at which the reference is on the circle (its distance
-  from the centre within ``on_circle_tol_m`` of the radius) *and* the radial error
-  ``|p_xy - c| - R`` of the vehicle is below ``join_radial_m`` (default 1 m). RMS radial and
-  altitude errors are taken from that time to the end.
+  from the centre within ``on_circle_tol_m`` of the radius, and its altitude within
+  ``on_circle_tol_m`` of the circle's) *and* the vehicle is within ``join_radial_m``
+  (default 1 m) of the circle radially and in altitude. RMS radial and altitude errors are
+  taken from that time to the end. (A start on the circle is not "joined" before take-off.)
 * **Waypoint arrival**: waypoint ``i`` is the ``i``-th distinct set-point of
   PositionReference; it is reached at the first time after it became active at which the 3-D
   distance of the CG to it is below ``arrival_radius_m`` (default 0.5 m).
@@ -192,7 +193,9 @@ def circle_metrics(t_s, position_ned_m, reference_ned_m, center_ned_m, radius_m:
     ref_radial = np.hypot(r[:, 0] - c[0], r[:, 1] - c[1]) - radius_m
     alt_target = -r[:, 2] if altitude_m is None else np.full(t_s.size, float(altitude_m))
     alt_err = -p[:, 2] - alt_target
-    ok = (np.abs(ref_radial) <= on_circle_tol_m) & (np.abs(radial) < join_radial_m)
+    ref_alt_err = -r[:, 2] - alt_target
+    ok = ((np.abs(ref_radial) <= on_circle_tol_m) & (np.abs(ref_alt_err) <= on_circle_tol_m)
+          & (np.abs(radial) < join_radial_m) & (np.abs(alt_err) < join_radial_m))
     out = {"radius_m": float(radius_m), "center_ned_m": [float(c[0]), float(c[1])],
            "altitude_m": None if altitude_m is None else float(altitude_m),
            "join_radial_m": join_radial_m, "joined": bool(ok.any()), "joined_time_s": None,

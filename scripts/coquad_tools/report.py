@@ -26,8 +26,8 @@ DEFINITIONS = """\
 - **Saturation time**: steps in which any agent's command has `saturated` set, times the
   control period (median state stamp interval); % of the steps with commands.
 - **Circle joined**: first time at which the reference is within {on_circle_tol_m:g} m of the
-  circle and the radial error `|p_xy - c| - R` is below {join_radial_m:g} m; RMS radial and
-  altitude errors are taken from then on.
+  circle (radially and in altitude) and the vehicle within {join_radial_m:g} m of it (radial
+  error `|p_xy - c| - R` and altitude error); RMS radial and altitude errors from then on.
 - **Waypoint arrival**: first time after a set-point becomes active at which the CG is within
   {arrival_radius_m:g} m (3-D) of it.
 - **State steps missing**: integers missing between the first and the last recorded state

@@ -1,0 +1,39 @@
+"""Both missions, both controllers, through the whole multi-process graph in lockstep."""
+
+import math
+
+import pytest
+
+from graph_run import launch
+
+pytestmark = pytest.mark.graph
+
+
+@pytest.mark.parametrize("controller", ["tlqr", "pd"])
+def test_setpoint_mission(controller, ros_domain, tmp_path):
+    """The IMAV 2017 set-point (50 m in X and Y at 3 m): within 0.3 m / 0.1 m at the end."""
+    r = launch(tmp_path / controller, ros_domain, "--scenario", "setpoint",
+               "--controller", controller, "--duration", "25")
+    assert r.code == 0, r.output
+    m = r.metrics
+    sr = m["step_response"]
+    assert sr["setpoint_ned_m"] == [50.0, 50.0, -3.0]
+    horizontal = math.hypot(sr["x"]["final_error_m"], sr["y"]["final_error_m"])
+    assert horizontal < 0.3, f"horizontal error {horizontal:.3f} m at the end"
+    assert abs(sr["altitude"]["final_error_m"]) < 0.1
+    assert m["recording"]["state_steps_missing"] == 0
+    assert m["rejected_commands"] == 0
+
+
+@pytest.mark.parametrize("controller", ["tlqr", "pd"])
+def test_circle_mission(controller, ros_domain, tmp_path):
+    """50 m-radius circle at 3 m: RMS radial error < 1 m, RMS altitude error < 0.2 m."""
+    r = launch(tmp_path / controller, ros_domain, "--scenario", "circle",
+               "--controller", controller, "--duration", "40")
+    assert r.code == 0, r.output
+    c = r.metrics["circle"]
+    assert c["joined"], "the vehicle never joined the circle"
+    assert c["rms_radial_error_m"] < 1.0
+    assert c["rms_altitude_error_m"] < 0.2
+    assert c["mean_radius_m"] == pytest.approx(50.0, abs=0.5)
+    assert r.metrics["recording"]["state_steps_missing"] == 0

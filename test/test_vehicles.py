@@ -1,0 +1,30 @@
+"""Other vehicles from configuration alone: an off-centre payload CG, three agents."""
+
+import math
+
+import pytest
+
+from graph_run import launch
+
+pytestmark = pytest.mark.graph
+
+
+def assert_reached(r):
+    assert r.code == 0, r.output
+    sr = r.metrics["step_response"]
+    horizontal = math.hypot(sr["x"]["final_error_m"], sr["y"]["final_error_m"])
+    assert horizontal < 0.3, f"horizontal error {horizontal:.3f} m at the end"
+    assert abs(sr["altitude"]["final_error_m"]) < 0.1
+
+
+def test_setpoint_with_payload_cg_offset_along_the_beam(ros_domain, tmp_path):
+    """The paper's asymmetric case: payload CG 0.4 m from the beam centre (eq. 4-5, 17)."""
+    assert_reached(launch(tmp_path / "asym", ros_domain, "--duration", "25",
+                          "--set", "**:vehicle.payload.cg_offset_m=[0.4, 0.0, 0.0]"))
+
+
+def test_setpoint_with_three_agents(ros_domain, tmp_path):
+    r = launch(tmp_path / "three", ros_domain, "--duration", "25", "--agents", "3")
+    assert_reached(r)
+    assert r.run_info["agents"] == 3
+    assert set(r.metrics["agents"]) == {"1", "2", "3"}
