@@ -1,0 +1,98 @@
+"""The running graph and docs/interfaces.md agree, in both directions (rclpy's graph API).
+
+Nodes, topic names, types, publishers and subscribers per topic, QoS reliability and
+durability of every endpoint, services and their servers. Observers that are not part of the
+contract (the launcher's monitor node, this test's node) are left out of the comparison.
+"""
+
+import signal
+import time
+
+import pytest
+import rclpy
+from rclpy.executors import SingleThreadedExecutor
+from rclpy.qos import DurabilityPolicy, ReliabilityPolicy
+
+from contract import documented_nodes, documented_qos, documented_services, documented_topics
+from graph_run import start_launcher
+
+pytestmark = pytest.mark.graph
+
+OBSERVERS = {"launcher", "contract_probe"}
+INFRASTRUCTURE_TOPICS = {"/rosout", "/parameter_events"}
+RELIABILITY = {"reliable": ReliabilityPolicy.RELIABLE,
+               "best effort": ReliabilityPolicy.BEST_EFFORT}
+DURABILITY = {"volatile": DurabilityPolicy.VOLATILE,
+              "transient local": DurabilityPolicy.TRANSIENT_LOCAL}
+N_AGENTS = 2
+
+
+def graph_snapshot(node):
+    nodes = {n for n, _ in node.get_node_names_and_namespaces()} - OBSERVERS
+    topics = {}
+    for name, types in node.get_topic_names_and_types():
+        if name in INFRASTRUCTURE_TOPICS:
+            continue
+        pubs = [i for i in node.get_publishers_info_by_topic(name)
+                if i.node_name not in OBSERVERS]
+        subs = [i for i in node.get_subscriptions_info_by_topic(name)
+                if i.node_name not in OBSERVERS]
+        topics[name] = {"types": types, "pubs": pubs, "subs": subs}
+    return nodes, topics
+
+
+def wait_for_graph(node, executor, expected_topics, timeout_s=60.0):
+    """Spin until every documented endpoint is visible; return the snapshot."""
+    deadline = time.monotonic() + timeout_s
+    while True:
+        nodes, topics = graph_snapshot(node)
+        missing = [t for t, d in expected_topics.items()
+                   if t not in topics
+                   or len(topics[t]["pubs"]) < len(d["publishers"])
+                   or len(topics[t]["subs"]) < len(d["subscribers"])]
+        missing += sorted(set(documented_nodes()) - nodes)
+        if not missing:
+            return nodes, topics
+        if time.monotonic() > deadline:
+            raise AssertionError(f"graph incomplete after {timeout_s} s: {missing}")
+        executor.spin_once(timeout_sec=0.1)
+
+
+def test_running_graph_matches_docs(ros_context, ros_domain, tmp_path):
+    launcher = start_launcher(tmp_path / "run", ros_domain, "--duration", "600",
+                              "--no-report")
+    node = rclpy.create_node("contract_probe", context=ros_context)
+    executor = SingleThreadedExecutor(context=ros_context)
+    executor.add_node(node)
+    expected = documented_topics(N_AGENTS)
+    try:
+        nodes, topics = wait_for_graph(node, executor, expected)
+
+        assert nodes == set(documented_nodes()), "nodes in the graph vs the Nodes table"
+        assert set(topics) == set(expected), "topics in the graph vs the Topics table"
+        profiles = documented_qos()
+        for name, doc in expected.items():
+            live = topics[name]
+            assert live["types"] == [doc["type"]], name
+            assert tuple(sorted({i.node_name for i in live["pubs"]})) == doc["publishers"], name
+            assert tuple(sorted({i.node_name for i in live["subs"]})) == doc["subscribers"], name
+            reliability, durability, _ = profiles[doc["qos"]]
+            for info in live["pubs"]:   # offered QoS is the profile; readers may ask less
+                assert info.qos_profile.reliability == RELIABILITY[reliability], \
+                    f"{name} from {info.node_name}"
+                assert info.qos_profile.durability == DURABILITY[durability], \
+                    f"{name} from {info.node_name}"
+
+        services = dict(node.get_service_names_and_types())
+        for name, (type_, server) in documented_services().items():
+            assert services.get(name) == [type_], name
+            served = {n for n, _ in node.get_service_names_and_types_by_node(server, "/")}
+            assert name in served, f"{name} not served by {server}"
+        # every node's own parameter services live under /<node>/: not part of the contract
+        own = {n for n in services if n.split("/")[1] not in nodes | OBSERVERS}
+        assert own == set(documented_services()), "services in the graph vs the table"
+    finally:
+        node.destroy_node()
+        launcher.send_signal(signal.SIGINT)
+        out, _ = launcher.communicate(timeout=60)
+    assert launcher.returncode == 4, out   # interrupted, every child stopped
