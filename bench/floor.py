@@ -1,0 +1,257 @@
+#!/usr/bin/env python3
+"""The transport floor: a bare rclpy relay chain shaped like the lockstep graph, doing no work.
+
+Same processes (sim, guidance, controller, allocator, recorder), same message types (so the
+same sizes), same topics, hops, QoS profiles (coquad_ros.qos) and executor pattern
+(EventsExecutor in a ``spin_once`` loop) per step as the coquad lockstep graph:
+
+    sim        /clock, /coquad/state, /coquad/odom (+ markers every 25 steps) -> wait for N cmds
+    guidance   state -> /coquad/reference + /coquad/position_reference
+    controller state -> /coquad/system_command + /coquad/tracking_error
+    allocator  system_command -> N x /agent_j/cmd
+    recorder   every topic, raw bytes, counted (no file)
+
+Guidance, controller and allocator also subscribe to /clock (as rclpy's sim-time source does).
+Nothing is computed: every callback copies the step and stamp and publishes a preallocated
+message. The sim reports ``steps / wall`` for the measured window, so the RTF of the floor is
+``steps * period / wall``.
+
+    python bench/floor.py --agents 2 --steps 5000 --domain-id 121      # prints one JSON line
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+from pathlib import Path
+import signal
+import subprocess
+import sys
+import time
+
+ROLES = ("sim", "guidance", "controller", "allocator", "recorder")
+
+
+def _spin(node, stop=lambda: False) -> None:
+    from rclpy.experimental import EventsExecutor
+    ex = EventsExecutor()
+    ex.add_node(node)
+    while node.context.ok() and not stop():
+        ex.spin_once(timeout_sec=0.5)
+
+
+def role_main(role: str, n: int, steps: int, rate_hz: float, out: Path | None) -> None:
+    import rclpy
+    from rclpy.node import Node
+    from rosgraph_msgs.msg import Clock
+
+    from coquad_interfaces.msg import (AgentCommand, AttitudeReference, PositionReference,
+                                       SystemCommand, SystemState, TrackingError)
+    from coquad_ros import qos, topics
+
+    rclpy.init()
+    node = Node(f"floor_{role}")
+    nop = (lambda _m: None)
+    if role in ("guidance", "controller", "allocator"):
+        node.create_subscription(Clock, topics.CLOCK, nop, qos.CLOCK)
+
+    if role == "guidance":
+        ref, pos = AttitudeReference(), PositionReference()
+        p_ref = node.create_publisher(AttitudeReference, topics.REFERENCE, qos.CONTROL)
+        p_pos = node.create_publisher(PositionReference, topics.POSITION_REFERENCE,
+                                      qos.TELEMETRY)
+
+        def on_state(m):
+            ref.header.stamp = pos.header.stamp = m.header.stamp
+            ref.step = pos.step = m.step
+            p_ref.publish(ref)
+            p_pos.publish(pos)
+        node.create_subscription(SystemState, topics.STATE, on_state, qos.CONTROL)
+    elif role == "controller":
+        cmd, err = SystemCommand(), TrackingError()
+        p_cmd = node.create_publisher(SystemCommand, topics.SYSTEM_COMMAND, qos.CONTROL)
+        p_err = node.create_publisher(TrackingError, topics.TRACKING_ERROR, qos.TELEMETRY)
+
+        def on_state(m):
+            cmd.header.stamp = err.header.stamp = m.header.stamp
+            cmd.step = err.step = m.step
+            p_cmd.publish(cmd)
+            p_err.publish(err)
+        node.create_subscription(SystemState, topics.STATE, on_state, qos.CONTROL)
+        node.create_subscription(AttitudeReference, topics.REFERENCE, nop, qos.CONTROL)
+    elif role == "allocator":
+        msgs = [AgentCommand() for _ in range(n)]
+        pubs = [node.create_publisher(AgentCommand, topics.agent_command(j + 1), qos.CONTROL)
+                for j in range(n)]
+
+        def on_cmd(m):
+            for a, p in zip(msgs, pubs):
+                a.header.stamp, a.step = m.header.stamp, m.step
+                p.publish(a)
+        node.create_subscription(SystemCommand, topics.SYSTEM_COMMAND, on_cmd, qos.CONTROL)
+    elif role == "recorder":
+        _recorder(node, n, out)
+    else:
+        _sim(node, n, steps, rate_hz, out)
+        return
+    try:
+        _spin(node)
+    except (KeyboardInterrupt, Exception):
+        pass
+
+
+def _recorder(node, n: int, out: Path | None) -> None:
+    from diagnostic_msgs.msg import DiagnosticArray
+    from nav_msgs.msg import Odometry
+    from rosgraph_msgs.msg import Clock
+    from visualization_msgs.msg import MarkerArray
+
+    from coquad_interfaces.msg import (AgentCommand, AttitudeReference, PositionReference,
+                                       SystemCommand, SystemState, TrackingError)
+    from coquad_ros import qos, topics
+    spec = [(Clock, topics.CLOCK), (SystemState, topics.STATE), (Odometry, topics.ODOMETRY),
+            (MarkerArray, topics.MARKERS), (AttitudeReference, topics.REFERENCE),
+            (PositionReference, topics.POSITION_REFERENCE),
+            (SystemCommand, topics.SYSTEM_COMMAND), (TrackingError, topics.TRACKING_ERROR),
+            (DiagnosticArray, topics.DIAGNOSTICS)]
+    spec += [(AgentCommand, topics.agent_command(j + 1)) for j in range(n)]
+    counts = {}
+    subs = []
+    for t, name in spec:
+        counts[name] = 0
+
+        def cb(_data, name=name):
+            counts[name] += 1
+        subs.append(node.create_subscription(t, name, cb, qos.RECORDER, raw=True))
+
+    def dump(*_a):
+        if out is not None:
+            out.write_text(json.dumps(counts))
+        os._exit(0)
+    signal.signal(signal.SIGINT, dump)
+    signal.signal(signal.SIGTERM, dump)
+
+
+def _sim(node, n: int, steps: int, rate_hz: float, out: Path | None) -> None:
+    from nav_msgs.msg import Odometry
+    from rosgraph_msgs.msg import Clock
+    from visualization_msgs.msg import Marker, MarkerArray
+
+    from coquad_interfaces.msg import AgentCommand, SystemState
+    from coquad_ros import qos, topics
+    clock, state, odom = Clock(), SystemState(), Odometry()
+    markers = MarkerArray(markers=[Marker() for _ in range(n + 1)])
+    p_clock = node.create_publisher(Clock, topics.CLOCK, qos.CLOCK)
+    p_state = node.create_publisher(SystemState, topics.STATE, qos.CONTROL)
+    p_odom = node.create_publisher(Odometry, topics.ODOMETRY, qos.TELEMETRY)
+    p_mark = node.create_publisher(MarkerArray, topics.MARKERS, qos.TELEMETRY)
+    period_ns = round(1e9 / rate_hz)
+    st = {"k": 0, "got": 0, "done": False, "t0": 0.0, "t1": 0.0}
+
+    def publish(k):
+        sec, ns = divmod(k * period_ns, 1_000_000_000)
+        clock.clock.sec, clock.clock.nanosec = sec, ns
+        p_clock.publish(clock)
+        state.header.stamp.sec, state.header.stamp.nanosec = sec, ns
+        state.step = k
+        p_state.publish(state)
+        odom.header.stamp = state.header.stamp
+        p_odom.publish(odom)
+        if k % 25 == 0:
+            p_mark.publish(markers)
+
+    def on_cmd(m):
+        if m.step != st["k"] or st["done"]:
+            return
+        st["got"] += 1
+        if st["got"] == n:
+            st["got"] = 0
+            st["k"] += 1
+            if st["k"] >= steps:
+                st["t1"] = time.perf_counter()
+                st["done"] = True
+                return
+            publish(st["k"])
+    subs = [node.create_subscription(AgentCommand, topics.agent_command(j + 1), on_cmd,
+                                     qos.CONTROL) for j in range(n)]
+    deadline = time.monotonic() + 60.0
+    from rclpy.experimental import EventsExecutor
+    ex = EventsExecutor()
+    ex.add_node(node)
+    # connected: every relay and the recorder see our topics, every agent topic has a publisher
+    while time.monotonic() < deadline:
+        ex.spin_once(timeout_sec=0.05)
+        if (p_state.get_subscription_count() >= 3 and p_clock.get_subscription_count() >= 4
+                and all(s.get_publisher_count() > 0 for s in subs)
+                and node.count_subscribers(topics.agent_command(n)) >= 2):
+            break
+    time.sleep(1.0)           # let discovery of every reader settle (recorder, reliable)
+    st["t0"] = time.perf_counter()
+    publish(0)
+    while not st["done"]:
+        ex.spin_once(timeout_sec=0.5)
+        if time.perf_counter() - st["t0"] > 600:
+            break
+    wall = st["t1"] - st["t0"]
+    res = {"agents": n, "steps": steps, "rate_hz": rate_hz, "wall_s": wall,
+           "real_time_factor": steps / rate_hz / wall if wall > 0 else None}
+    if out is not None:
+        out.write_text(json.dumps(res))
+    time.sleep(0.3)   # let the recorder get the last messages
+
+
+def run_floor(n: int, steps: int, rate_hz: float, domain_id: int, workdir: Path,
+              sampler=None) -> dict:
+    """Start the 5 floor processes, run ``steps`` lockstep steps, return the sim's result
+    plus the recorder's counts."""
+    workdir.mkdir(parents=True, exist_ok=True)
+    env = dict(os.environ, ROS_DOMAIN_ID=str(domain_id), PYTHONUNBUFFERED="1")
+    env.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
+    procs = {}
+    for role in ROLES:
+        out = workdir / f"{role}.json"
+        out.unlink(missing_ok=True)
+        procs[role] = subprocess.Popen(
+            [sys.executable, __file__, "--role", role, "--agents", str(n), "--steps",
+             str(steps), "--rate", str(rate_hz), "--out", str(out)], env=env,
+            stdout=subprocess.DEVNULL, stderr=open(workdir / f"{role}.log", "wb"))
+    if sampler is not None:
+        sampler.pids.update({r: p.pid for r, p in procs.items()})
+    try:
+        procs["sim"].wait(timeout=900)
+    finally:
+        for role, p in procs.items():
+            if p.poll() is None:
+                p.send_signal(signal.SIGINT)
+        for p in procs.values():
+            try:
+                p.wait(timeout=10)
+            except subprocess.TimeoutExpired:
+                p.kill()
+    res = json.loads((workdir / "sim.json").read_text())
+    rec = workdir / "recorder.json"
+    res["record_counts"] = json.loads(rec.read_text()) if rec.exists() else None
+    return res
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("--role", choices=ROLES)
+    ap.add_argument("--agents", type=int, default=2)
+    ap.add_argument("--steps", type=int, default=5000)
+    ap.add_argument("--rate", type=float, default=250.0)
+    ap.add_argument("--out", type=Path)
+    ap.add_argument("--domain-id", type=int, default=121)
+    ap.add_argument("--repeat", type=int, default=1)
+    a = ap.parse_args()
+    if a.role:
+        role_main(a.role, a.agents, a.steps, a.rate, a.out)
+        return
+    for i in range(a.repeat):
+        r = run_floor(a.agents, a.steps, a.rate, a.domain_id, Path(f"/tmp/floor{a.domain_id}"))
+        print(json.dumps(r), flush=True)
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,110 @@
+#!/usr/bin/env python3
+"""Lockstep RTF of the full coquad graph vs the transport floor (bench/floor.py), N agents.
+
+For each N, alternates floor and graph runs (same machine, same minute: the machine is shared
+and noisy), ``--repeat`` times each, and prints medians, the ratio graph/floor (of medians and
+the median of the paired ratios), the per-node CPU per step and the lossless check of the
+flight record (every per-step topic recorded once per step).
+
+    python bench/graph_rtf.py --agents 2 4 8 --repeat 3 --duration 20 --domain-id 122
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+from pathlib import Path
+import statistics
+import sys
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+import floor      # noqa: E402
+import procstat   # noqa: E402
+
+PER_STEP = ("/clock", "/coquad/state", "/coquad/odom", "/coquad/reference",
+            "/coquad/position_reference")
+ANSWERS = ("/coquad/system_command", "/coquad/tracking_error")
+
+
+def lossless(counts: dict, steps: int, n: int) -> tuple[bool, str]:
+    """Every state-side topic has steps+1 messages (steps 0..steps); every answer has one per
+    state the graph answered before shutdown (steps or steps+1)."""
+    bad = [f"{t}={counts.get(t)}" for t in PER_STEP if counts.get(t) != steps + 1]
+    answers = list(ANSWERS) + [f"/agent_{j + 1}/cmd" for j in range(n)]
+    bad += [f"{t}={counts.get(t)}" for t in answers if counts.get(t) not in (steps, steps + 1)]
+    return not bad, ", ".join(bad) or "ok"
+
+
+def run_graph(n: int, duration_s: float, domain_id: int, out: Path, extra=()) -> dict:
+    s = procstat.Sampler(0.2).start()
+    rc, log = procstat.run_launcher(
+        ["--duration", str(duration_s), "--agents", str(n), "--out", str(out), "--domain-id",
+         str(domain_id), "--quiet", "--no-report", *extra], s)
+    s.stop()
+    run = json.loads((out / "run.json").read_text())
+    counts = json.loads((out / "record_counts.json").read_text())
+    steps = round(duration_s * 250.0)
+    ok, why = lossless(counts, steps, n)
+    cpu = {k: (s.marks["end"][k] - s.marks["start"][k]) / steps * 1e3
+           for k in s.marks.get("end", {}) if k in s.marks.get("start", {})}
+    return {"rc": rc, "rtf": run["real_time_factor"], "lossless": ok, "loss": why,
+            "cpu_ms_per_step": cpu, "rss_mib": dict(s.rss)}
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("--agents", type=int, nargs="+", default=[2, 4, 8])
+    ap.add_argument("--repeat", type=int, default=3)
+    ap.add_argument("--duration", type=float, default=20.0)
+    ap.add_argument("--domain-id", type=int, default=122)
+    ap.add_argument("--out", type=Path, default=Path("/tmp/bench-graph"))
+    ap.add_argument("--json", type=Path, help="write the results here")
+    ap.add_argument("--set", action="append", default=[], help="passed to the launcher")
+    a = ap.parse_args()
+    extra = [x for s in a.set for x in ("--set", s)]
+    steps = round(a.duration * 250.0)
+    results = {}
+    for n in a.agents:
+        fl, gr, ratios, cpus, loss = [], [], [], [], []
+        for r in range(a.repeat):
+            f = floor.run_floor(n, steps, 250.0, a.domain_id + 1, a.out / f"floor{n}")
+            g = run_graph(n, a.duration, a.domain_id, a.out / f"graph{n}", extra)
+            fl.append(f["real_time_factor"])
+            gr.append(g["rtf"])
+            ratios.append(g["rtf"] / f["real_time_factor"])
+            cpus.append(g["cpu_ms_per_step"])
+            loss.append(g["loss"])
+            print(f"  N={n} run {r + 1}: floor RTF {fl[-1]:.2f}  graph RTF {gr[-1]:.2f}  "
+                  f"ratio {ratios[-1]:.2f}  record {g['loss']}", flush=True)
+        cpu = {k: statistics.median(c[k] for c in cpus) for k in cpus[0]}
+        results[n] = {"floor_rtf": statistics.median(fl), "graph_rtf": statistics.median(gr),
+                      "ratio_of_medians": statistics.median(gr) / statistics.median(fl),
+                      "median_paired_ratio": statistics.median(ratios),
+                      "floor_runs": fl, "graph_runs": gr, "cpu_ms_per_step": cpu,
+                      "lossless": all(x == "ok" for x in loss), "loss": loss}
+    print(f"\nlockstep RTF, set-point mission, {a.duration:g} s at 250 Hz, "
+          f"median of {a.repeat} alternating runs")
+    print("| agents | floor RTF | graph RTF | graph/floor (median paired) | lossless |")
+    print("|-------:|----------:|----------:|----------------------------:|:--------:|")
+    for n, r in results.items():
+        print(f"| {n} | {r['floor_rtf']:.2f} | {r['graph_rtf']:.2f} | "
+              f"{r['median_paired_ratio']:.2f} | {'yes' if r['lossless'] else 'NO'} |")
+    if len(results) > 1:
+        lo, hi = min(results), max(results)
+        print(f"\nRTF({hi} agents) / RTF({lo} agents) = "
+              f"{results[hi]['graph_rtf'] / results[lo]['graph_rtf']:.2f} (graph), "
+              f"{results[hi]['floor_rtf'] / results[lo]['floor_rtf']:.2f} (floor)")
+    print("\nCPU per step, ms (median), during the flight")
+    names = list(next(iter(results.values()))["cpu_ms_per_step"])
+    print("| agents | " + " | ".join(names) + " | total |")
+    print("|---:|" + "---:|" * (len(names) + 1))
+    for n, r in results.items():
+        c = r["cpu_ms_per_step"]
+        print(f"| {n} | " + " | ".join(f"{c[k]:.3f}" for k in names)
+              + f" | {sum(c.values()):.3f} |")
+    if a.json:
+        a.json.write_text(json.dumps(results, indent=1))
+
+
+if __name__ == "__main__":
+    main()
