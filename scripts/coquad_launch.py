@@ -213,6 +213,31 @@ def stop_children(children: list[Child], say) -> None:
 
 
 # --------------------------------------------------------------------------- monitor
+def expected_endpoints(spec, started: set[str], other_hosts: bool) -> tuple[int, int]:
+    """(publishers, subscribers) of one topic the launcher waits for before the start.
+
+    ``--only`` (``other_hosts``): the rest of the contract runs elsewhere, wait for all of it
+    (a missing recorder excepted). ``--without``: a replacement (a driver, your controller)
+    need only do what the started nodes need (docs/interfaces.md, "Replacing a node"): one
+    publisher of a topic a started node (not the recorder) subscribes to, one subscriber of a
+    topic a started node publishes; the telemetry only the recorder listens to is optional.
+    """
+    if other_hosts:
+        skip = set() if "recorder" in started else {"recorder"}
+        return (len([p for p in spec.publishers if p not in skip]),
+                len([s for s in spec.subscribers if s not in skip]))
+    users = [s for s in spec.subscribers if s != "recorder"]
+    pubs = len([p for p in spec.publishers if p in started])
+    if any(p not in started for p in spec.publishers) and any(s in started for s in users):
+        pubs += 1
+    subs = len([s for s in users if s in started])
+    if pubs and any(s not in started for s in users):
+        subs += 1
+    if pubs and "recorder" in spec.subscribers and "recorder" in started:
+        subs += 1
+    return pubs, subs
+
+
 class Monitor:
     """The launcher's own rclpy node: graph checks, start, progress, end of mission."""
 
@@ -234,15 +259,11 @@ class Monitor:
         self.executor = SingleThreadedExecutor(context=self.ctx)
         self.executor.add_node(self.node)
         self.ns = args.namespace
-        skip = set() if "recorder" in self._started(args) or "recorder" not in args.without \
-            else {"recorder"}
-        self.expected = []
-        for spec in topic_specs(n_agents):
-            pubs = len([p for p in spec.publishers if p not in skip])
-            subs = len([s for s in spec.subscribers if s not in skip])
-            self.expected.append((resolve(spec.name, self.ns), pubs, subs))
-        # services only of the nodes this launcher starts: a stand-in node need not offer them
         started = self._started(args)
+        self.expected = [(resolve(spec.name, self.ns), *expected_endpoints(spec, started,
+                                                                          bool(args.only)))
+                         for spec in topic_specs(n_agents)]
+        # services only of the nodes this launcher starts: a stand-in node need not offer them
         self.services = [resolve(s.name, self.ns) for s in SERVICES if s.server in started]
         self.last_state = None
         self.first_state_wall = None
