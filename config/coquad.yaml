@@ -44,7 +44,7 @@
     # [m/s^2] gravitational acceleration
     vehicle.gravity_m_s2: 9.81
 
-sim:
+/**/sim:
   ros__parameters:
     # Owned by coquad_sim (src/coquad_sim/README.md). The sim runs on the wall clock
     # (use_sim_time false) and publishes /clock; control_rate_hz comes from '/**'.
@@ -96,7 +96,7 @@ sim:
     # [-] seed of the disturbance and noise generators (same seed, same run)
     seed: 0
 
-guidance:
+/**/guidance:
   ros__parameters:
     use_sim_time: true
     # coquad_guidance (src/coquad_guidance/README.md). Same defaults as the code;
@@ -199,7 +199,7 @@ guidance:
       # = (2000, 2000, 1800) deg/s^2 (dynamic)
       max_accel_rad_s2: [34.90658503988659, 34.90658503988659, 31.41592653589793]
 
-controller:
+/**/controller:
   ros__parameters:
     use_sim_time: true
     # (controller section: owned by coquad_control, see src/coquad_control/README.md)
@@ -233,7 +233,7 @@ controller:
     # [m/s] failsafe descent rate (NED, down) when the state is usable
     failsafe_descent_rate_m_s: 0.5
 
-allocator:
+/**/allocator:
   ros__parameters:
     use_sim_time: true
     # (allocator section: owned by coquad_control, see src/coquad_control/README.md)
@@ -243,6 +243,6 @@ allocator:
     # omega_Mxy / omega_F = w_M / w_F of eq. 17; 0 = 2 / l^2 (equal rotor effort, 37.8)
     moment_force_weight_ratio: 0.0
 
-recorder:
+/**/recorder:
   ros__parameters:
     use_sim_time: true
