@@ -67,6 +67,10 @@ def parse_args(argv: list[str]) -> argparse.Namespace:
                    help="wall seconds the graph must stay connected before the start: DDS "
                         "matches endpoints shortly after discovery, and a message sent "
                         "before matching is lost")
+    p.add_argument("--death-grace", type=float, default=3.0,
+                   help="wall seconds the other nodes keep running after a node dies in "
+                        "flight, so that the sim's watchdog and failsafe act (and are "
+                        "recorded) before the graph is stopped")
     p.add_argument("--no-report", action="store_true", help="do not write the report")
     p.add_argument("--compare", action="store_true",
                    help="fly the mission with TLQR and PD and overlay the results")
@@ -424,7 +428,7 @@ def fly(args: argparse.Namespace) -> int:
             if interrupted["flag"]:
                 raise KeyboardInterrupt
             if (c := dead_child()) is not None:
-                raise NodeDiedError(c)
+                raise NodeDiedError(c, in_flight=True)
             monitor.spin_once(0.1)
             if not args.quiet and time.monotonic() > next_progress:
                 say(progress_line(monitor, wall0, sim_t0))
@@ -437,6 +441,13 @@ def fly(args: argparse.Namespace) -> int:
         c = died.child
         code, reason = EXIT_NODE_DIED, f"node {c.name} died (exit code {c.poll()})"
         say(f"{reason}; its log: {c.log_path}\n{c.tail()}")
+        if died.in_flight and args.death_grace > 0:
+            # stopping everything at once would hide what the failsafes do
+            say(f"keeping the other nodes {args.death_grace:g} s for their failsafes")
+            grace_end = time.monotonic() + args.death_grace
+            while time.monotonic() < grace_end and not interrupted["flag"] and any(
+                    x.poll() is None for x in children):
+                monitor.spin_once(0.1)
     except KeyboardInterrupt:
         code, reason = EXIT_INTERRUPTED, "interrupted"
         say("interrupted: stopping the graph")
@@ -463,9 +474,9 @@ class LaunchAbortedError(Exception):
 
 
 class NodeDiedError(Exception):
-    def __init__(self, child: Child):
+    def __init__(self, child: Child, in_flight: bool = False):
         super().__init__(child.name)
-        self.child = child
+        self.child, self.in_flight = child, in_flight
 
 
 def progress_line(monitor: Monitor, wall0: float, sim_t0: float) -> str:

@@ -1,0 +1,208 @@
+"""Faults: a node killed in flight, the launcher killed, bad commands, bad parameters.
+
+What a user relies on when something goes wrong: the plant's failsafe takes over, the
+launcher says which node died and leaves no process behind, garbage on a command topic is
+refused and counted without corrupting the state, and a bad parameter is refused (at start
+or at run time) with a message that names it.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+import signal
+import time
+
+from launch_watch import WatchedLauncher, alive, wait_all_gone
+import pytest
+
+from graph_run import launch, start_launcher
+
+pytestmark = pytest.mark.graph
+
+SHORT_MISSION = ("--set", "guidance:setpoint_xy_ned_m=[2.0,1.0]")
+EXIT_NODE_DIED = 3
+
+
+class GraphProbe:
+    """The test's own node on the graph's domain: state, sim diagnostics, bounded spinning."""
+
+    def __init__(self, context):
+        from diagnostic_msgs.msg import DiagnosticArray
+        import rclpy
+        from rclpy.executors import SingleThreadedExecutor
+
+        from coquad_interfaces.msg import SystemState
+        from coquad_ros import qos, topics
+
+        self.node = rclpy.create_node("fault_probe", context=context)
+        self.executor = SingleThreadedExecutor(context=context)
+        self.executor.add_node(self.node)
+        self.states = 0
+        self.nonfinite_states = 0
+        self.altitude_m = 0.0
+        self.sim_diag: dict[str, str] = {}
+        self.node.create_subscription(SystemState, topics.STATE, self._on_state, qos.CONTROL)
+        self.node.create_subscription(DiagnosticArray, topics.DIAGNOSTICS, self._on_diag,
+                                      qos.TELEMETRY)
+
+    def _on_state(self, msg) -> None:
+        self.states += 1
+        values = [*msg.position_ned_m, *msg.velocity_ned_m_s, *msg.euler_rad,
+                  *msg.euler_rate_rad_s, *msg.body_rate_frd_rad_s]
+        if not all(math.isfinite(v) for v in values):
+            self.nonfinite_states += 1
+        self.altitude_m = -msg.position_ned_m[2]
+
+    def _on_diag(self, msg) -> None:
+        for status in msg.status:
+            if status.name == "sim: plant":
+                self.sim_diag = {kv.key: kv.value for kv in status.values}
+
+    def spin_until(self, condition, timeout_s: float, what: str, launcher=None) -> None:
+        deadline = time.monotonic() + timeout_s
+        while not condition():
+            if launcher is not None and launcher.proc.poll() is not None:
+                raise AssertionError(f"launcher exited ({launcher.proc.returncode}) while "
+                                     f"waiting for {what}:\n{launcher.output}")
+            if time.monotonic() > deadline:
+                raise AssertionError(f"no {what} after {timeout_s:.0f} s" + (
+                    f"; launcher said:\n{launcher.output}" if launcher else ""))
+            self.executor.spin_once(timeout_sec=0.1)
+
+    def close(self) -> None:
+        self.executor.shutdown()
+        self.node.destroy_node()
+
+
+@pytest.fixture
+def probe(ros_context):
+    p = GraphProbe(ros_context)
+    yield p
+    p.close()
+
+
+# --------------------------------------------------------------------------- node death
+def test_controller_killed_in_flight(probe, ros_domain, tmp_path):
+    """kill -9 the controller: sim failsafe engages, launcher names it, exits 3, no orphans."""
+    out = tmp_path / "run"
+    # short watchdog so that the failsafe engages within the launcher's grace after a death:
+    # in lockstep with no commands, a step passes every lockstep_timeout_s of wall time
+    launcher = WatchedLauncher(start_launcher(
+        out, ros_domain, "--duration", "60", "--no-report", *SHORT_MISSION,
+        "--set", "sim:lockstep_timeout_s=0.1", "--set", "sim:watchdog_timeout_s=0.04"))
+    try:
+        pids = launcher.child_pids()
+        assert set(pids) == {"sim", "guidance", "controller", "allocator", "recorder"}, pids
+        probe.spin_until(lambda: probe.altitude_m > 1.0, 90.0, "take-off above 1 m", launcher)
+        os.kill(pids["controller"], signal.SIGKILL)
+        code = launcher.wait(60.0, "exit after the controller was killed")
+        assert code == EXIT_NODE_DIED, f"exit {code}:\n{launcher.output}"
+        assert "node controller died" in launcher.output, launcher.output
+        sim_log = (out / "logs" / "sim.log").read_text()
+        assert "failsafe 'level' engaged" in sim_log, (
+            f"the sim's watchdog never engaged the failsafe; sim log:\n{sim_log[-3000:]}")
+        wait_all_gone(pids.values(), 20.0, "launched nodes after the launcher exited")
+    finally:
+        launcher.stop()
+
+
+def test_launcher_killed_takes_its_children(probe, ros_domain, tmp_path):
+    """kill -9 the launcher in flight: every node it started dies too (PR_SET_PDEATHSIG)."""
+    launcher = WatchedLauncher(start_launcher(tmp_path / "run", ros_domain, "--duration", "60",
+                                              "--no-report", *SHORT_MISSION))
+    try:
+        pids = launcher.child_pids()
+        probe.spin_until(lambda: probe.states > 50, 90.0, "the graph flying (50 states)",
+                         launcher)
+        assert len(alive(pids.values())) == 5, f"not every node is running: {pids}"
+        launcher.proc.kill()
+        launcher.wait(20.0, "the killed launcher to be reaped")
+        wait_all_gone(pids.values(), 20.0, "nodes of a SIGKILLed launcher")
+    finally:
+        launcher.stop()
+
+
+# --------------------------------------------------------------------------- bad commands
+def test_bad_commands_rejected_counted_state_finite(probe, ros_domain, tmp_path):
+    """NaN and out-of-range commands on /agent_1/cmd while flying: refused, counted, finite.
+
+    Real time: every command the sim receives is validated (in lockstep an injected command
+    would race the allocator's for the step). The same graph also proves a run-time
+    parameter change refused by the controller with a reason naming the parameter.
+    """
+    from rclpy.parameter import Parameter
+    from rclpy.parameter_client import AsyncParameterClient
+
+    from coquad_interfaces.msg import AgentCommand
+    from coquad_ros import qos, topics
+
+    launcher = WatchedLauncher(start_launcher(
+        tmp_path / "run", ros_domain, "--mode", "realtime", "--duration", "300",
+        "--no-report", *SHORT_MISSION))
+    try:
+        launcher.child_pids()
+        pub = probe.node.create_publisher(AgentCommand, topics.agent_command(1), qos.CONTROL)
+        probe.spin_until(lambda: probe.altitude_m > 1.5, 90.0, "take-off above 1.5 m", launcher)
+        probe.spin_until(lambda: pub.get_subscription_count() >= 2, 30.0,
+                         "/agent_1/cmd matched by sim and recorder", launcher)
+        base = int(probe.sim_diag.get("agent_1.rejected", "0"))
+        assert base == 0, probe.sim_diag
+        bad = [(math.nan, 0.0, 0.0, 0.0), (11.0, math.inf, 0.0, 0.0), (11.0, 0.0, -math.nan, 0.0),
+               (1.0e6, 0.0, 0.0, 0.0), (-50.0, 0.0, 0.0, 0.0), (11.0, 0.0, 50.0, 0.0),
+               (11.0, 0.0, 0.0, -20.0)]
+        for thrust, mx, my, mz in bad:
+            msg = AgentCommand(thrust_n=thrust, moment_x_nm=mx, moment_y_nm=my, moment_z_nm=mz)
+            msg.header.frame_id = topics.agent_frame(1)
+            pub.publish(msg)
+        probe.spin_until(lambda: int(probe.sim_diag.get("agent_1.rejected", "0")) >= len(bad),
+                         30.0, f"sim diagnostics counting {len(bad)} rejected agent_1 commands",
+                         launcher)
+        assert int(probe.sim_diag["agent_1.rejected"]) == len(bad), probe.sim_diag
+        assert probe.sim_diag["agent_2.rejected"] == "0", probe.sim_diag
+        assert probe.sim_diag["agent_1.last_reject_reason"], probe.sim_diag
+        states_then = probe.states
+        probe.spin_until(lambda: probe.states > states_then + 250, 60.0,
+                         "250 more states after the injection", launcher)
+        assert probe.nonfinite_states == 0, f"{probe.nonfinite_states} non-finite states"
+        assert probe.altitude_m > 1.5, f"vehicle dropped to {probe.altitude_m:.2f} m"
+        assert probe.sim_diag["failsafe_engaged"] == "False", probe.sim_diag
+
+        # run-time parameter changes the controller must refuse, each naming the parameter
+        client = AsyncParameterClient(probe.node, "controller")
+        assert client.wait_for_services(timeout_sec=30.0), "controller parameter services"
+        refusals = {
+            "tlqr.attitude_r_diag": Parameter("tlqr.attitude_r_diag",
+                                              value=[1.0e-3, 0.0, 1.0e-3]),
+            "vehicle.quad.mass_kg": Parameter("vehicle.quad.mass_kg", value=-0.65),
+        }
+        for name, param in refusals.items():
+            fut = client.set_parameters([param])
+            probe.spin_until(fut.done, 30.0, f"controller's answer to setting {name}", launcher)
+            result = fut.result().results[0]
+            assert not result.successful, f"controller accepted {name} = {param.value}"
+            assert name in result.reason, f"refusal of {name} does not name it: {result.reason!r}"
+        fut = client.get_parameters(["tlqr.attitude_r_diag"])
+        probe.spin_until(fut.done, 30.0, "controller's tlqr.attitude_r_diag", launcher)
+        kept = list(fut.result().values[0].double_array_value)
+        assert kept == pytest.approx([1.0e-3, 1.0e-4, 1.0e-3]), f"R changed to {kept}"
+        assert launcher.proc.poll() is None, f"the graph stopped:\n{launcher.output}"
+    finally:
+        launcher.stop()
+
+
+# --------------------------------------------------------------------------- bad parameters
+@pytest.mark.parametrize(("node", "name", "value"), [
+    ("sim", "vehicle.quad.mass_kg", "-0.65"),                    # negative mass
+    ("controller", "tlqr.attitude_r_diag", "[1.0e-3,0.0,1.0e-3]"),   # singular R
+    ("allocator", "vehicle.quad.rotor_speed_max_rad_s", "200.0"),  # max lift below the weight
+])
+def test_bad_parameter_refused_at_start(ros_domain, tmp_path, node, name, value):
+    """The node exits at start, the launcher names it (exit 3), the node's log names the value."""
+    out = tmp_path / "run"
+    r = launch(out, ros_domain, "--only", node, "--no-report", "--connect-timeout", "60",
+               "--set", f"{node}:{name}={value}", timeout_s=120.0)
+    assert r.code == EXIT_NODE_DIED, f"exit {r.code}:\n{r.output}"
+    assert f"node {node} died" in r.output, r.output
+    log = (out / "logs" / f"{node}.log").read_text()
+    assert name in log, f"{node}'s log does not name {name}:\n{log}"
