@@ -8,7 +8,8 @@ parameters file, waits until every expected publisher and subscriber of the cont
 (docs/interfaces.md) is discovered, starts the mission (``coquad/start``), shows progress,
 and stops everything at the end or on Ctrl-C: SIGINT, then SIGTERM, then SIGKILL. Children
 die with the launcher even when it is killed (PR_SET_PDEATHSIG). If a node dies, the
-launcher names it, keeps its log and exits non-zero. Then it writes the report.
+launcher names it, keeps its log, lets the others run ``--death-grace`` s more if in flight
+(the sim's failsafe acts) and exits non-zero. Then it writes the report.
 
 Exit codes: 0 mission flown; 1 bad usage or setup; 2 graph never connected;
 3 a node died; 4 interrupted; 5 the report failed.
