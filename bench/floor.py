@@ -33,9 +33,17 @@ import time
 ROLES = ("sim", "guidance", "controller", "allocator", "recorder")
 
 
-def _spin(node, stop=lambda: False) -> None:
+def _executor():
+    # FLOOR_EXECUTOR=single: rclpy's SingleThreadedExecutor instead of the EventsExecutor
+    if os.environ.get("FLOOR_EXECUTOR") == "single":
+        from rclpy.executors import SingleThreadedExecutor
+        return SingleThreadedExecutor()
     from rclpy.experimental import EventsExecutor
-    ex = EventsExecutor()
+    return EventsExecutor()
+
+
+def _spin(node, stop=lambda: False) -> None:
+    ex = _executor()
     ex.add_node(node)
     while node.context.ok() and not stop():
         ex.spin_once(timeout_sec=0.5)
@@ -176,8 +184,7 @@ def _sim(node, n: int, steps: int, rate_hz: float, out: Path | None) -> None:
     subs = [node.create_subscription(AgentCommand, topics.agent_command(j + 1), on_cmd,
                                      qos.CONTROL) for j in range(n)]
     deadline = time.monotonic() + 60.0
-    from rclpy.experimental import EventsExecutor
-    ex = EventsExecutor()
+    ex = _executor()
     ex.add_node(node)
     # connected: every relay and the recorder see our topics, every agent topic has a publisher
     while time.monotonic() < deadline:

@@ -116,13 +116,22 @@ def feasible_scale(base: np.ndarray, direction: np.ndarray, lo: float, hi: float
     Returns ``-1.0`` if ``base`` itself is infeasible (no ``s`` works). Exact: each constraint
     bounds ``s`` by ``(hi - base) / direction`` or ``(lo - base) / direction``.
     """
-    if base.min() < lo - 1e-9 * hi or base.max() > hi * (1.0 + 1e-12):
+    # plain floats: for 4N <= a few dozen rotors this is several times faster than numpy
+    # (no temporaries, no errstate context) and it runs twice per control step
+    b = base.tolist() if isinstance(base, np.ndarray) else [float(v) for v in base]
+    d = direction.tolist() if isinstance(direction, np.ndarray) else [float(v) for v in direction]
+    if min(b) < lo - 1e-9 * hi or max(b) > hi * (1.0 + 1e-12):
         return -1.0
     s = 1.0
-    with np.errstate(divide="ignore", invalid="ignore"):
-        up = np.where(direction > 0.0, (hi - base) / direction, np.inf)
-        dn = np.where(direction < 0.0, (lo - base) / direction, np.inf)
-    s = min(s, float(up.min()), float(dn.min()))
+    for bi, di in zip(b, d):
+        if di > 0.0:
+            v = (hi - bi) / di
+        elif di < 0.0:
+            v = (lo - bi) / di
+        else:
+            continue
+        if v < s:
+            s = v
     return max(s, 0.0)
 
 
@@ -207,7 +216,7 @@ class Allocator:
         ``ValueError``: the caller decides what to do (never mix NaN into rotor commands).
         """
         c = np.asarray(command, float)
-        if not np.all(np.isfinite(c)):
+        if not all(map(math.isfinite, c.tolist())):
             raise ValueError(f"system command is not finite: {c.tolist()}")
         w2 = self._w2
         base = w2[:, 0] * c[0]

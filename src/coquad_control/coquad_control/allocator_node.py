@@ -81,7 +81,7 @@ class AllocatorNode(Node):
         u = self._u
         u[0] = msg.thrust_n
         u[1:] = msg.moment_frd_nm
-        if not all(math.isfinite(v) for v in u.tolist()):
+        if not all(map(math.isfinite, u.tolist())):
             self.invalid_commands += 1
             self.get_logger().error(f"non-finite system command at step {msg.step}: not "
                                     f"allocated ({self.invalid_commands} so far)",
