@@ -8,7 +8,8 @@ full message definitions, so that Foxglove, PlotJuggler and ``ros2 bag`` open th
 
     coquad_record.py --out run.mcap [--topics-regex '.*'] [ROS args]
 
-On SIGINT it flushes and closes the file and prints one line per topic with its count.
+On SIGINT or SIGTERM it first drains what DDS has already delivered (until no message came
+for ``DRAIN_QUIET_S``), then closes the file and prints one line per topic with its count.
 """
 
 from __future__ import annotations
@@ -17,7 +18,9 @@ import argparse
 import json
 from pathlib import Path
 import re
+import signal
 import sys
+import time
 
 from mcap.writer import CompressionType, Writer
 import rclpy
@@ -25,10 +28,11 @@ from rclpy.node import Node
 
 from coquad_ros import qos
 from coquad_ros.msgdefs import message_definition
-from coquad_ros.node_main import run_node
+from coquad_ros.node_main import make_executor
 
 # Discovery is periodic: topics that appear later (a node started late) are still recorded.
 DISCOVERY_PERIOD_S = 0.2
+DRAIN_QUIET_S, DRAIN_MAX_S = 0.3, 10.0
 SKIP = ("/rosout", "/parameter_events")
 
 
@@ -43,6 +47,7 @@ class Recorder(Node):
         self._schemas: dict[str, int] = {}
         self.counts: dict[str, int] = {}
         self._subs = []
+        self.last_message_wall = time.monotonic()
         self._clock = self.get_clock()
         self.create_timer(DISCOVERY_PERIOD_S, self._discover,
                           clock=rclpy.clock.Clock())  # wall clock: discovery before /clock runs
@@ -72,6 +77,7 @@ class Recorder(Node):
         counts = self.counts
 
         def on_message(data: bytes, channel=channel, topic=topic) -> None:
+            self.last_message_wall = time.monotonic()
             t = now().nanoseconds
             write(channel_id=channel, log_time=t, publish_time=t, data=data,
                   sequence=counts[topic])
@@ -106,20 +112,30 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--summary", type=Path, help="write per-topic counts (JSON) here")
     args = parser.parse_args(ros_args[1:])
     args.out.parent.mkdir(parents=True, exist_ok=True)
-    holder = {}
 
-    def make():
-        holder["node"] = Recorder(args.out, args.topics_regex)
-        return holder["node"]
-
-    code = run_node(make, argv)
-    rec = holder.get("node")
-    if rec is not None:
-        if args.summary:
-            args.summary.write_text(json.dumps(rec.counts, indent=1, sort_keys=True))
-        print("recorded: " + ", ".join(f"{t} {n}" for t, n in sorted(rec.counts.items())),
-              flush=True)
-    return code
+    # Own signal handling: rclpy's would shut the context down before the queue is drained.
+    rclpy.init(args=argv, signal_handler_options=rclpy.signals.SignalHandlerOptions.NO)
+    stop = {"flag": False}
+    for sig in (signal.SIGINT, signal.SIGTERM):
+        signal.signal(sig, lambda *_: stop.update(flag=True))
+    rec = Recorder(args.out, args.topics_regex)
+    executor = make_executor()
+    executor.add_node(rec)
+    try:
+        while not stop["flag"] and rclpy.ok():
+            executor.spin_once(timeout_sec=0.1)
+        deadline = time.monotonic() + DRAIN_MAX_S
+        while (time.monotonic() - rec.last_message_wall < DRAIN_QUIET_S
+               and time.monotonic() < deadline):
+            executor.spin_once(timeout_sec=0.05)
+    finally:
+        rec.destroy_node()
+        rclpy.try_shutdown()
+    if args.summary:
+        args.summary.write_text(json.dumps(rec.counts, indent=1, sort_keys=True))
+    print("recorded: " + ", ".join(f"{t} {n}" for t, n in sorted(rec.counts.items())),
+          flush=True)
+    return 0
 
 
 if __name__ == "__main__":

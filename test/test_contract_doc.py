@@ -1,9 +1,9 @@
 """docs/interfaces.md and coquad_ros (graph, topics, qos) state the same contract."""
 
-from contract import documented_nodes, documented_qos, documented_services, documented_topics
 import pytest
 from rclpy.qos import DurabilityPolicy, ReliabilityPolicy
 
+from contract import documented_nodes, documented_qos, documented_services, documented_topics
 from coquad_ros import qos
 from coquad_ros.graph import NODES, SERVICES, resolve, topic_specs
 

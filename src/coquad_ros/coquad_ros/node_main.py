@@ -25,7 +25,7 @@ def run_node(make_node: Callable[[], Node], args: list[str] | None = None) -> in
     code = 0
     try:
         node = make_node()
-        executor = _executor()
+        executor = make_executor()
         executor.add_node(node)
         while node.context.ok():
             executor.spin_once(timeout_sec=0.5)
@@ -41,7 +41,8 @@ def run_node(make_node: Callable[[], Node], args: list[str] | None = None) -> in
     return code
 
 
-def _executor():
+def make_executor():
+    """The executor every coquad node spins (spin it with ``spin_once``, see run_node)."""
     try:
         from rclpy.experimental import EventsExecutor
         return EventsExecutor()

@@ -2,24 +2,28 @@
 
 Everything on the lockstep path is RELIABLE: a lost state or command would stall the step
 (lockstep) or silently hold an old command (real time), and the flight record must lose
-nothing. Depths cover a few control periods of jitter without unbounded memory.
+nothing. A reliable writer can only resend what its history still holds, so the depth (100
+samples, 0.1-0.4 s of steps) covers a busy recorder's retransmission window; it is bounded
+memory, and in lockstep only one step is in flight, so no control backlog can build.
 """
 
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 
-#: state, references, system command, per-agent commands: reliable, keep last 10.
-CONTROL = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=10,
+_DEPTH = 100
+
+#: state, references, system command, per-agent commands.
+CONTROL = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=_DEPTH,
                      reliability=ReliabilityPolicy.RELIABLE,
                      durability=DurabilityPolicy.VOLATILE)
 
 #: telemetry for tools (odometry, markers, tracking errors, diagnostics): reliable too, so that
 #: the recorder loses nothing and RViz/Foxglove's default (reliable) subscriptions match.
-TELEMETRY = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=10,
+TELEMETRY = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=_DEPTH,
                        reliability=ReliabilityPolicy.RELIABLE,
                        durability=DurabilityPolicy.VOLATILE)
 
-#: /clock: reliable keep-last 10; rclpy's time source subscribes best-effort, which matches.
-CLOCK = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=10,
+#: /clock: rclpy's time source subscribes best-effort, which matches a reliable writer.
+CLOCK = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=_DEPTH,
                    reliability=ReliabilityPolicy.RELIABLE,
                    durability=DurabilityPolicy.VOLATILE)
 
