@@ -88,8 +88,6 @@ def main() -> None:
     ap.add_argument("--rounds", type=int, default=5)
     a = ap.parse_args()
     runners = {"coquad": coquad_runner(a.seconds), "rotorpy": rotorpy_runner(a.seconds)}
-    for r in runners.values():      # warm-up (imports, caches)
-        pass
     rates = {k: [] for k in runners}
     alt = {}
     ratios = []

@@ -54,13 +54,20 @@ def role_main(role: str, n: int, steps: int, rate_hz: float, out: Path | None) -
     from rclpy.node import Node
     from rosgraph_msgs.msg import Clock
 
-    from coquad_interfaces.msg import (AgentCommand, AttitudeReference, PositionReference,
-                                       SystemCommand, SystemState, TrackingError)
+    from coquad_interfaces.msg import (
+        AgentCommand,
+        AttitudeReference,
+        PositionReference,
+        SystemCommand,
+        SystemState,
+        TrackingError,
+    )
     from coquad_ros import qos, topics
 
     rclpy.init()
     node = Node(f"floor_{role}")
-    nop = (lambda _m: None)
+    def nop(_m):
+        return None
     if role in ("guidance", "controller", "allocator"):
         node.create_subscription(Clock, topics.CLOCK, nop, qos.CLOCK)
 
@@ -115,8 +122,14 @@ def _recorder(node, n: int, out: Path | None) -> None:
     from rosgraph_msgs.msg import Clock
     from visualization_msgs.msg import MarkerArray
 
-    from coquad_interfaces.msg import (AgentCommand, AttitudeReference, PositionReference,
-                                       SystemCommand, SystemState, TrackingError)
+    from coquad_interfaces.msg import (
+        AgentCommand,
+        AttitudeReference,
+        PositionReference,
+        SystemCommand,
+        SystemState,
+        TrackingError,
+    )
     from coquad_ros import qos, topics
     spec = [(Clock, topics.CLOCK), (SystemState, topics.STATE), (Odometry, topics.ODOMETRY),
             (MarkerArray, topics.MARKERS), (AttitudeReference, topics.REFERENCE),
@@ -228,7 +241,7 @@ def run_floor(n: int, steps: int, rate_hz: float, domain_id: int, workdir: Path,
     try:
         procs["sim"].wait(timeout=900)
     finally:
-        for role, p in procs.items():
+        for p in procs.values():
             if p.poll() is None:
                 p.send_signal(signal.SIGINT)
         for p in procs.values():
@@ -255,7 +268,7 @@ def main() -> None:
     if a.role:
         role_main(a.role, a.agents, a.steps, a.rate, a.out)
         return
-    for i in range(a.repeat):
+    for _ in range(a.repeat):
         r = run_floor(a.agents, a.steps, a.rate, a.domain_id, Path(f"/tmp/floor{a.domain_id}"))
         print(json.dumps(r), flush=True)
 

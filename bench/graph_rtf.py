@@ -18,8 +18,8 @@ import statistics
 import sys
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-import floor      # noqa: E402
-import procstat   # noqa: E402
+import floor  # noqa: E402
+import procstat  # noqa: E402
 
 PER_STEP = ("/clock", "/coquad/state", "/coquad/odom", "/coquad/reference",
             "/coquad/position_reference")

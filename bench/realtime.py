@@ -1,0 +1,155 @@
+#!/usr/bin/env python3
+"""Real-time mode: state-to-last-command latency and missed control periods, 250 and 500 Hz.
+
+Flies the set-point mission with ``--mode realtime`` for ``--duration`` seconds per rate. A
+probe node in this process (same domain, CONTROL QoS) stamps, on its own monotonic clock, the
+arrival of ``coquad/state`` step k and of the last ``agent_j/cmd`` answering step k; the
+latency is the difference (both legs cross one hop to the probe, so its own delivery delay
+largely cancels). The sim's own counters on ``/diagnostics`` give the periods it missed: at a
+tick, an agent is *missing* when no command answering the state just integrated from has
+arrived (``agent_j.missing``), *late* when it answers an older step.
+
+    python bench/realtime.py --rates 250 500 --duration 60 --domain-id 127
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+from pathlib import Path
+import statistics
+import sys
+import threading
+import time
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+import procstat  # noqa: E402
+
+
+class Probe:
+    def __init__(self, n_agents: int, domain_id: int) -> None:
+        from diagnostic_msgs.msg import DiagnosticArray
+        import rclpy
+        from rclpy.context import Context
+        from rclpy.experimental import EventsExecutor
+
+        from coquad_interfaces.msg import AgentCommand, SystemState
+        from coquad_ros import qos, topics
+
+        self.ctx = Context()
+        rclpy.init(context=self.ctx, domain_id=domain_id)
+        self.node = rclpy.create_node("bench_probe", context=self.ctx)
+        self.n = n_agents
+        self.t_state: dict[int, float] = {}
+        self.count: dict[int, int] = {}
+        self.latency_s: list[float] = []
+        self.sim_diag: dict[str, str] = {}
+        self.node.create_subscription(SystemState, topics.STATE, self._on_state, qos.CONTROL)
+        for j in range(n_agents):
+            self.node.create_subscription(AgentCommand, topics.agent_command(j + 1),
+                                          self._on_cmd, qos.CONTROL)
+        self.node.create_subscription(DiagnosticArray, topics.DIAGNOSTICS, self._on_diag,
+                                      qos.TELEMETRY)
+        self.ex = EventsExecutor(context=self.ctx)
+        self.ex.add_node(self.node)
+        self._stop = False
+        self.thread = threading.Thread(target=self._spin, daemon=True)
+        self.thread.start()
+
+    def _spin(self) -> None:
+        while not self._stop and self.ctx.ok():
+            self.ex.spin_once(timeout_sec=0.1)
+
+    def _on_state(self, msg) -> None:
+        k = msg.step
+        self.t_state[k] = time.monotonic()
+        self.count[k] = 0
+        if len(self.t_state) > 2000:
+            for old in [s for s in self.t_state if s < k - 1000]:
+                self.t_state.pop(old, None)
+                self.count.pop(old, None)
+
+    def _on_cmd(self, msg) -> None:
+        k = msg.step
+        if k not in self.count:
+            return
+        self.count[k] += 1
+        if self.count[k] == self.n:
+            self.latency_s.append(time.monotonic() - self.t_state[k])
+
+    def _on_diag(self, msg) -> None:
+        for s in msg.status:
+            if s.name.startswith("sim"):
+                self.sim_diag = {kv.key: kv.value for kv in s.values}
+
+    def close(self) -> None:
+        self._stop = True
+        self.thread.join()
+        self.node.destroy_node()
+        self.ctx.try_shutdown()
+
+
+def pct(xs: list[float], p: float) -> float:
+    s = sorted(xs)
+    return s[min(len(s) - 1, int(round(p / 100.0 * (len(s) - 1))))]
+
+
+def run(rate_hz: float, duration_s: float, domain_id: int, out: Path, n: int) -> dict:
+    probe = Probe(n, domain_id)
+    try:
+        rc, log = procstat.run_launcher(
+            ["--mode", "realtime", "--duration", str(duration_s), "--agents", str(n),
+             "--set", f"**:control_rate_hz={rate_hz}", "--out", str(out), "--domain-id",
+             str(domain_id), "--quiet", "--no-report"])
+        time.sleep(0.2)
+    finally:
+        probe.close()
+    lat = probe.latency_s
+    d = probe.sim_diag
+    steps = int(d.get("step", 0)) or 1
+    missing = [int(d.get(f"agent_{j + 1}.missing", 0)) for j in range(n)]
+    late = [int(d.get(f"agent_{j + 1}.late", 0)) for j in range(n)]
+    period = 1.0 / rate_hz
+    over = sum(1 for x in lat if x > period)
+    # the rate must have reached every node: the logs name it
+    logs = {p.stem: p.read_text(errors="replace") for p in (out / "logs").glob("*.log")}
+    rate_seen = {k: (f"{rate_hz:g} Hz" in v) for k, v in logs.items()
+                 if k in ("sim", "controller")}
+    return {"rate_hz": rate_hz, "rc": rc, "samples": len(lat), "steps": steps,
+            "p50_ms": pct(lat, 50) * 1e3 if lat else None,
+            "p99_ms": pct(lat, 99) * 1e3 if lat else None,
+            "max_ms": max(lat) * 1e3 if lat else None,
+            "mean_ms": statistics.fmean(lat) * 1e3 if lat else None,
+            "missed_pct_sim": 100.0 * max(missing) / steps, "missing": missing, "late": late,
+            "over_period_pct_probe": 100.0 * over / max(1, len(lat)),
+            "rate_in_logs": rate_seen}
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("--rates", type=float, nargs="+", default=[250.0, 500.0])
+    ap.add_argument("--duration", type=float, default=60.0)
+    ap.add_argument("--agents", type=int, default=2)
+    ap.add_argument("--domain-id", type=int, default=127)
+    ap.add_argument("--out", type=Path, default=Path("/tmp/bench-realtime"))
+    ap.add_argument("--json", type=Path)
+    a = ap.parse_args()
+    res = [run(r, a.duration, a.domain_id, a.out / f"{r:g}", a.agents) for r in a.rates]
+    print(f"\nreal-time mode, set-point mission, {a.duration:g} s, {a.agents} agents; latency = "
+          "state k published -> last agent_j/cmd of step k (probe clock)")
+    print("| control rate | samples | p50 [ms] | p99 [ms] | max [ms] | missed periods (sim) "
+          "| latency > period (probe) |")
+    print("|---:|---:|---:|---:|---:|---:|---:|")
+    for r in res:
+        print(f"| {r['rate_hz']:g} Hz | {r['samples']} | {r['p50_ms']:.2f} | {r['p99_ms']:.2f} "
+              f"| {r['max_ms']:.2f} | {r['missed_pct_sim']:.3f} % | "
+              f"{r['over_period_pct_probe']:.3f} % |")
+    for r in res:
+        print(f"  {r['rate_hz']:g} Hz: sim missing per agent {r['missing']}, late {r['late']}, "
+              f"rate in node logs {r['rate_in_logs']}")
+    if a.json:
+        a.json.write_text(json.dumps(res, indent=1))
+
+
+if __name__ == "__main__":
+    main()

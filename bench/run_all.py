@@ -1,0 +1,55 @@
+#!/usr/bin/env python3
+"""Run every coquad benchmark and print its tables (``make bench``). Not a test.
+
+Installs requirements-bench.txt (RotorPy, for bench/core.py) into the running venv if
+rotorpy is missing. Each benchmark uses its own ROS domain id (--domain-base + offset).
+
+    python bench/run_all.py [--quick] [--domain-base 120]
+"""
+
+from __future__ import annotations
+
+import argparse
+import importlib.util
+from pathlib import Path
+import subprocess
+import sys
+
+HERE = Path(__file__).resolve().parent
+ROOT = HERE.parent
+
+
+def ensure_rotorpy() -> None:
+    if importlib.util.find_spec("rotorpy") is None:
+        print("installing requirements-bench.txt (rotorpy) into the venv", flush=True)
+        subprocess.run([sys.executable, "-m", "pip", "install", "-q", "-r",
+                        str(ROOT / "requirements-bench.txt")], check=True)
+
+
+def run(script: str, *args: str) -> int:
+    print(f"\n## {script} {' '.join(args)}\n", flush=True)
+    return subprocess.run([sys.executable, str(HERE / script), *args]).returncode
+
+
+def main() -> int:
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("--quick", action="store_true", help="shorter runs, one repeat")
+    ap.add_argument("--domain-base", type=int, default=120)
+    a = ap.parse_args()
+    ensure_rotorpy()
+    d = a.domain_base
+    q = a.quick
+    codes = [
+        run("core.py", "--seconds", "4" if q else "10", "--rounds", "2" if q else "5"),
+        run("graph_rtf.py", "--agents", "2", "4", "8", "--repeat", "1" if q else "3",
+            "--duration", "10" if q else "20", "--domain-id", str(d + 2)),
+        run("realtime.py", "--rates", "250", "500", "--duration", "15" if q else "60",
+            "--domain-id", str(d + 7)),
+        run("memory.py", "--agents", "2", "8", "--duration", "10" if q else "20",
+            "--domain-id", str(d + 8)),
+    ]
+    return max(codes)
+
+
+if __name__ == "__main__":
+    sys.exit(main())
