@@ -11,7 +11,7 @@ die with the launcher even when it is killed (PR_SET_PDEATHSIG). If a node dies,
 launcher names it, keeps its log, lets the others run ``--death-grace`` s more if in flight
 (the sim's failsafe acts) and exits non-zero. Then it writes the report.
 
-Exit codes: 0 mission flown; 1 bad usage or setup; 2 graph never connected;
+Exit codes: 0 mission flown; 1 bad usage or setup; 2 graph never connected (or lost);
 3 a node died; 4 interrupted; 5 the report failed.
 """
 
@@ -72,6 +72,9 @@ def parse_args(argv: list[str]) -> argparse.Namespace:
                    help="wall seconds the other nodes keep running after a node dies in "
                         "flight, so that the sim's watchdog and failsafe act (and are "
                         "recorded) before the graph is stopped")
+    p.add_argument("--stall-timeout", type=float, default=30.0,
+                   help="wall seconds without a state in flight before the launcher gives up "
+                        "(exit 2)")
     p.add_argument("--no-report", action="store_true", help="do not write the report")
     p.add_argument("--compare", action="store_true",
                    help="fly the mission with TLQR and PD and overlay the results")
@@ -272,6 +275,7 @@ class Monitor:
         self.services = [resolve(s.name, self.ns) for s in SERVICES if s.server in started]
         self.last_state = None
         self.first_state_wall = None
+        self.last_state_wall = 0.0
         self.setpoint = None
         self.node.create_subscription(SystemState, topics.STATE, self._on_state, qos.CONTROL)
         self.node.create_subscription(PositionReference, topics.POSITION_REFERENCE,
@@ -284,8 +288,9 @@ class Monitor:
         return names - set(args.without)
 
     def _on_state(self, msg) -> None:
+        self.last_state_wall = time.monotonic()
         if self.first_state_wall is None:
-            self.first_state_wall = time.monotonic()
+            self.first_state_wall = self.last_state_wall
         self.last_state = msg
 
     def _on_posref(self, msg) -> None:
@@ -417,7 +422,9 @@ def fly(args: argparse.Namespace) -> int:
         # 2. start
         # a sim elsewhere (another host) is started too; a stand-in plant may have no service
         ok, message = monitor.call_start(10.0 if "sim" in started else 2.0)
-        if not ok and "sim" in started:
+        if not ok and "sim" in started and message.startswith("already running"):
+            say("the sim was already started (by the launcher of another host)")
+        elif not ok and "sim" in started:
             say(f"could not start the sim: {message}")
             raise LaunchAbortedError(EXIT_CONNECT, f"start refused: {message}")
         wall0 = time.monotonic()
@@ -430,6 +437,10 @@ def fly(args: argparse.Namespace) -> int:
                 raise KeyboardInterrupt
             if (c := dead_child()) is not None:
                 raise NodeDiedError(c, in_flight=True)
+            if time.monotonic() - max(monitor.last_state_wall, wall0) > args.stall_timeout:
+                # e.g. the sim of another host has stopped or is gone
+                say(f"no state for {args.stall_timeout:g} s at t = {monitor.sim_time_s():.2f} s")
+                raise LaunchAbortedError(EXIT_CONNECT, "the graph stopped (no state)")
             monitor.spin_once(0.1)
             if not args.quiet and time.monotonic() > next_progress:
                 say(progress_line(monitor, wall0, sim_t0))
