@@ -1,6 +1,7 @@
 # coquad: one ROS 2 parameters file for every node of the graph.
 # '/**' holds what several nodes share (the vehicle description); each node has its section.
-# Units are in the names; frames: world NED, body FRD. See docs/parameters.md.
+# Units are in the names; frames: world NED, body FRD. Each package README documents its
+# node's parameters (src/coquad_*/README.md); the vehicle ones are in src/coquad_model.
 /**:
   ros__parameters:
     # [Hz] control rate: the sim's step and /clock rate, the controller's and guidance's dt
