@@ -38,7 +38,11 @@ class DesignError(ValueError):
 
 
 def attitude_model(inertia_kg_m2: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Eq. 27: ``(A, B)`` of shapes (6, 6), (6, 3) for principal inertia ``(I_X, I_Y, I_Z)``."""
+    """Eq. 26-27: ``(A, B)`` of shapes (6, 6), (6, 3) for principal inertia ``(I_X, I_Y, I_Z)``.
+
+    The decoupled small-angle attitude dynamics of eq. 20 (``phi_dd = U2 / I_X`` ...) in the
+    state of eq. 25.
+    """
     ix, iy, iz = (float(v) for v in inertia_kg_m2)
     a = np.zeros((6, 6))
     a[0, 1] = a[2, 3] = a[4, 5] = 1.0
