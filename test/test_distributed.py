@@ -66,6 +66,8 @@ def test_graph_split_across_two_hosts(ros_domain, tmp_path):
             for w in launchers:
                 w.stop()
         after = {h.netns: veth_bytes(h) for h in (host_a, host_b)}
+    for w in launchers:
+        print(f"--- {w.label}\n{w.output}")
     assert codes == [0, 0], "\n".join(f"--- {w.label}: {code}\n{w.output}"
                                       for w, code in zip(launchers, codes))
 
@@ -79,11 +81,13 @@ def test_graph_split_across_two_hosts(ros_domain, tmp_path):
     assert m["agents"]["1"]["missing_steps"] == 0 and m["agents"]["2"]["missing_steps"] == 0
     assert m["rejected_commands"] == 0
 
-    # every step's state went A -> B and both agents' commands B -> A: at least one
-    # SystemState (~190 B on the wire) and two AgentCommands per step crossed the veth
+    # every step's clock, state and odometry went A -> B, the system command and both agents'
+    # commands B -> A (and back to the recorder): measured ~2.6 kB/step A -> B and ~1.8 kB/step
+    # B -> A; 500 B/step is far above what discovery alone sends over a run
     steps = DURATION_S * RATE_HZ
     for ns, (dev, rx0, tx0) in before.items():
         _, rx1, tx1 = after[ns]
-        assert rx1 - rx0 > 100 * steps and tx1 - tx0 > 100 * steps, (
+        print(f"{ns}/{dev}: rx {rx1 - rx0} B, tx {tx1 - tx0} B over {steps:.0f} steps")
+        assert rx1 - rx0 > 500 * steps and tx1 - tx0 > 500 * steps, (
             f"{ns}/{dev}: rx {rx1 - rx0} B, tx {tx1 - tx0} B for {steps:.0f} steps: the "
             f"graph did not talk over the link")
