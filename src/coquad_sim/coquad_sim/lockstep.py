@@ -17,7 +17,12 @@ class Arrival(Enum):
 
 
 class StepBarrier:
-    """Which agents' commands for step ``k`` have arrived (lockstep)."""
+    """Which agents' commands for step ``k`` have arrived (lockstep).
+
+    An agent that timed out is *lost*: the barrier stops waiting for it (its failsafe applies
+    at every step) until it answers the current step again, so a dead driver or controller
+    costs one ``lockstep_timeout_s``, not one per step.
+    """
 
     def __init__(self, n_agents: int) -> None:
         self.n_agents = n_agents
@@ -28,16 +33,20 @@ class StepBarrier:
         self.duplicate = [0] * n_agents
         self.future = [0] * n_agents
         self.timeouts = [0] * n_agents
+        self.lost = [False] * n_agents
 
     def begin(self, step: int) -> None:
-        """Start waiting for the commands that answer ``step``."""
+        """Start waiting for the commands that answer ``step`` (lost agents are not awaited)."""
         self.step = step
-        self._arrived = [False] * self.n_agents
-        self._count = 0
+        self._arrived = list(self.lost)
+        self._count = sum(self.lost)
 
     def offer(self, j: int, step: int) -> Arrival:
         """Register agent ``j``'s command answering ``step``."""
         if step == self.step:
+            if self.lost[j]:            # back: counted already, awaited again from now on
+                self.lost[j] = False
+                return Arrival.ACCEPTED
             if self._arrived[j]:
                 self.duplicate[j] += 1
                 return Arrival.DUPLICATE
@@ -59,11 +68,16 @@ class StepBarrier:
         return tuple(j for j in range(self.n_agents) if not self._arrived[j])
 
     def time_out(self) -> tuple[int, ...]:
-        """Give up waiting: count a timeout for each missing agent and return them."""
+        """Give up waiting: count a timeout for each missing agent, mark it lost, return them."""
         missing = self.missing()
         for j in missing:
             self.timeouts[j] += 1
+            self.lost[j] = True
         return missing
+
+    def lost_agents(self) -> tuple[int, ...]:
+        """0-based agents given up on (their failsafe applies)."""
+        return tuple(j for j in range(self.n_agents) if self.lost[j])
 
 
 class RealtimeArrivals:

@@ -34,6 +34,7 @@ from coquad_sim.plant import Plant
 from coquad_sim.watchdog import CommandLimits, CommandWatchdog, hover_commands
 
 #: parameters that may change at run time (validated in the on-set-parameters callback)
+BURST_S = 0.05   # [s] wall time of one burst of steps while every agent is lost
 RUNTIME_PARAMETERS = ("lockstep_timeout_s", "watchdog_timeout_s", "failsafe", "marker_decimation")
 
 
@@ -205,7 +206,7 @@ class SimNode(Node):
                 f"({self.watchdog.last_reason[j]}); {self.watchdog.rejected[j]} so far",
                 throttle_duration_sec=1.0)
         if self.lockstep and self.barrier.complete:
-            self._advance(())
+            self._advance(self.barrier.lost_agents())
 
     def _on_tick(self) -> None:
         if self._running:
@@ -278,6 +279,11 @@ class SimNode(Node):
     def _on_check(self) -> None:
         now = time.monotonic()
         if self._running and self.lockstep:
+            # every agent lost: nobody answers, so step on here, in bursts short enough that
+            # a returning agent's command is seen between them
+            burst_end = now + BURST_S
+            while self._running and self.barrier.complete and time.monotonic() < burst_end:
+                self._advance(self.barrier.lost_agents())
             if now - self._published_wall > self.config.lockstep_timeout_s:
                 missing = self.barrier.time_out()
                 names = ", ".join(f"agent_{j + 1}" for j in missing)

@@ -131,10 +131,18 @@ def test_step_barrier():
     assert b.missing() == (1, 2)
     assert b.offer(1, 5) is Arrival.ACCEPTED
     assert b.time_out() == (2,) and b.timeouts == [0, 0, 1]
-    b.begin(6)
-    for j in range(3):
-        b.offer(j, 6)
+    assert b.lost_agents() == (2,)
+    b.begin(6)                      # the lost agent is not awaited
+    b.offer(0, 6)
+    b.offer(1, 6)
     assert b.complete and b.missing() == ()
+    b.begin(7)
+    assert b.offer(2, 7) is Arrival.ACCEPTED and b.lost_agents() == ()   # it is back
+    for j in (0, 1):
+        b.offer(j, 7)
+    assert b.complete
+    b.begin(8)
+    assert not b.complete and b.missing() == (0, 1, 2)
 
 
 def test_realtime_arrivals():

@@ -177,7 +177,11 @@ def test_missing_agent_times_out_to_failsafe(ros_context):
     try:
         call_start(ex, agents)
         spin_until(ex, lambda: sim.step >= 2, "two steps despite agent_2's silence", 10.0)
-        assert sim.barrier.timeouts[0] == 0 and sim.barrier.timeouts[1] >= 2
+        assert sim.barrier.timeouts[0] == 0 and sim.barrier.timeouts[1] >= 1
+        # agent_2 is lost after its first timeout: the run goes on at agent_1's pace, not
+        # one step per lockstep_timeout_s (50 steps would take 10 s that way)
+        spin_until(ex, lambda: sim.step >= 50, "50 steps with agent_2 lost", 5.0)
+        assert sim.barrier.timeouts[1] == 1 and sim.barrier.lost == [False, True]
     finally:
         teardown(sim, agents, ex)
 
