@@ -4,7 +4,11 @@
 Subscribes to every topic it discovers (including /clock and every /agent_j/cmd), taking the
 serialized bytes as they come (no deserialisation in the hot path), and writes them with the
 full message definitions, so that Foxglove, PlotJuggler and ``ros2 bag`` open the file.
-``log_time`` is the node's ROS time (sim time with ``use_sim_time``) at receipt.
+``log_time`` is the node's ROS time (sim time with ``use_sim_time``) at receipt. With sim time
+the recorder takes it from its own raw ``/clock`` subscription (the last value received, parsed
+from the CDR bytes) instead of rclpy's time source, which would be a second ``/clock`` reader
+in this process (one more wake-up per step, one more reader for the sim to write to) and a
+``Clock.now()`` per message; the node clock is still set from it once per ``/clock``.
 
     coquad_record.py --out run.mcap [--topics-regex '.*'] [ROS args]
 
@@ -19,12 +23,14 @@ import json
 from pathlib import Path
 import re
 import signal
+import struct
 import sys
 import time
 
 from mcap.writer import CompressionType, Writer
 import rclpy
 from rclpy.node import Node
+from rclpy.time import Time
 
 from coquad_ros import qos
 from coquad_ros.msgdefs import message_definition
@@ -34,6 +40,15 @@ from coquad_ros.node_main import make_executor
 DISCOVERY_PERIOD_S = 0.2
 DRAIN_QUIET_S, DRAIN_MAX_S = 0.3, 10.0
 SKIP = ("/rosout", "/parameter_events")
+CLOCK_TOPIC = "/clock"
+_TIME_LE, _TIME_BE = struct.Struct("<iI"), struct.Struct(">iI")
+
+
+def clock_ns(data: bytes) -> int:
+    """Nanoseconds of a serialized rosgraph_msgs/Clock (CDR: 4-byte header, int32 sec,
+    uint32 nanosec; byte 1 of the header is 1 for little endian)."""
+    sec, nsec = (_TIME_LE if data[1] == 1 else _TIME_BE).unpack_from(data, 4)
+    return sec * 1_000_000_000 + nsec
 
 
 class Recorder(Node):
@@ -49,6 +64,12 @@ class Recorder(Node):
         self._subs = []
         self.last_message_wall = time.monotonic()
         self._clock = self.get_clock()
+        self._sim_time = bool(self.get_parameter("use_sim_time").value)
+        #: [ns] ROS time of the last /clock received (sim time only)
+        self.last_clock_ns = 0
+        self._clock_sub = None
+        if self._sim_time:
+            self._take_over_clock()
         self.create_timer(DISCOVERY_PERIOD_S, self._discover,
                           clock=rclpy.clock.Clock())  # wall clock: discovery before /clock runs
         self._discover()
@@ -60,6 +81,31 @@ class Recorder(Node):
             if not self.count_publishers(name):
                 continue
             self._add(name, types[0])
+
+    def _take_over_clock(self) -> None:
+        """Replace the time source's /clock reader by our raw one (see the module docstring).
+
+        If /clock is recorded, the recording subscription is that reader (created now, not at
+        discovery, so the time is known from the first /clock on)."""
+        ts = getattr(self, "_time_source", None)
+        sub = getattr(ts, "_clock_sub", None)
+        if sub is not None:
+            self.destroy_subscription(sub)
+            ts._clock_sub = None
+        if self._pattern.fullmatch(CLOCK_TOPIC):
+            self._add(CLOCK_TOPIC, "rosgraph_msgs/msg/Clock")
+        else:
+            from rosgraph_msgs.msg import Clock
+            self._clock_sub = self.create_subscription(
+                Clock, CLOCK_TOPIC, self._on_clock_only, qos.RECORDER, raw=True)
+
+    def _set_clock(self, data: bytes) -> int:
+        ns = self.last_clock_ns = clock_ns(data)
+        self._clock.set_ros_time_override(Time(nanoseconds=ns))
+        return ns
+
+    def _on_clock_only(self, data: bytes) -> None:
+        self._set_clock(data)
 
     def _add(self, topic: str, type_name: str) -> None:
         if type_name not in self._schemas:
@@ -73,12 +119,20 @@ class Recorder(Node):
         self.counts[topic] = 0
         msg_type = _import_type(type_name)
         write = self._writer.add_message
-        now = self._clock.now
         counts = self.counts
+        monotonic = time.monotonic
+        if not self._sim_time:
+            def stamp(_data) -> int:
+                return time.time_ns()      # the ROS time of a node without sim time
+        elif topic == CLOCK_TOPIC:
+            stamp = self._set_clock
+        else:
+            def stamp(_data) -> int:
+                return self.last_clock_ns
 
         def on_message(data: bytes, channel=channel, topic=topic) -> None:
-            self.last_message_wall = time.monotonic()
-            t = now().nanoseconds
+            self.last_message_wall = monotonic()
+            t = stamp(data)
             write(channel_id=channel, log_time=t, publish_time=t, data=data,
                   sequence=counts[topic])
             counts[topic] += 1
