@@ -84,6 +84,10 @@ def run_launcher(argv: list[str], sampler: Sampler | None = None, env=None,
     root = Path(__file__).resolve().parents[1]
     proc = subprocess.Popen(["python", str(root / "scripts" / "coquad_launch.py"), *argv],
                             stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, env=env)
+    if sampler is not None:
+        # the launcher's monitor subscribes to state and position_reference: on 2 cores its
+        # CPU competes with the graph's, so it is measured too (not a graph node)
+        sampler.pids["launcher"] = proc.pid
     out = []
     deadline = time.monotonic() + timeout_s
     for line in proc.stdout:

@@ -113,3 +113,59 @@ def rotational_energy(x, body: RigidBody) -> float:
     inertia = np.asarray(body.inertia_kg_m2).reshape(3, 3)
     w = np.asarray(x[10:13], dtype=float)
     return 0.5 * float(w @ inertia @ w)
+
+
+def make_rk4(body: RigidBody):
+    """One classical RK4 step of ``derivative``, fused for the hot path: same arithmetic,
+    same result, about twice as fast (no per-stage lists, mass properties bound once).
+
+    Returns ``rk4(x, h, w0, wm, w1, force_ext_ned_n) -> list of 13 floats`` (not normalised),
+    where ``w0``, ``wm``, ``w1`` are the wrench tuples ``(U_F, (U_Mx, U_My, U_Mz), h_z,
+    h_z_dot)`` at the start, middle and end of the step.
+    """
+    inv_m, grav = 1.0 / body.mass_kg, body.gravity_m_s2
+    i0, i1, i2, i3, i4, i5, i6, i7, i8 = body.inertia_kg_m2
+    j0, j1, j2, j3, j4, j5, j6, j7, j8 = body.inertia_inv
+
+    def f(qw, qx, qy, qz, p, q, r, w, fe):
+        # the same expressions as ``derivative`` (velocity and position terms excluded)
+        t = -w[0]
+        ax = (t * 2.0 * (qx * qz + qw * qy) + fe[0]) * inv_m
+        ay = (t * 2.0 * (qy * qz - qw * qx) + fe[1]) * inv_m
+        az = (t * (1.0 - 2.0 * (qx * qx + qy * qy)) + fe[2]) * inv_m + grav
+        h_z = w[2]
+        lx = i0 * p + i1 * q + i2 * r
+        ly = i3 * p + i4 * q + i5 * r
+        lz = i6 * p + i7 * q + i8 * r + h_z
+        m = w[1]
+        mx = m[0] - (q * lz - r * ly)
+        my = m[1] - (r * lx - p * lz)
+        mz = m[2] - w[3] - (p * ly - q * lx)
+        return (ax, ay, az,
+                0.5 * (-qx * p - qy * q - qz * r), 0.5 * (qw * p + qy * r - qz * q),
+                0.5 * (qw * q + qz * p - qx * r), 0.5 * (qw * r + qx * q - qy * p),
+                j0 * mx + j1 * my + j2 * mz, j3 * mx + j4 * my + j5 * mz,
+                j6 * mx + j7 * my + j8 * mz)
+
+    def rk4(x, h, w0, wm, w1, fe):
+        px, py, pz, vx, vy, vz, qw, qx, qy, qz, p, q, r = x
+        hh = 0.5 * h
+        a = f(qw, qx, qy, qz, p, q, r, w0, fe)
+        v2x, v2y, v2z = vx + hh * a[0], vy + hh * a[1], vz + hh * a[2]
+        b = f(qw + hh * a[3], qx + hh * a[4], qy + hh * a[5], qz + hh * a[6],
+              p + hh * a[7], q + hh * a[8], r + hh * a[9], wm, fe)
+        v3x, v3y, v3z = vx + hh * b[0], vy + hh * b[1], vz + hh * b[2]
+        c = f(qw + hh * b[3], qx + hh * b[4], qy + hh * b[5], qz + hh * b[6],
+              p + hh * b[7], q + hh * b[8], r + hh * b[9], wm, fe)
+        v4x, v4y, v4z = vx + h * c[0], vy + h * c[1], vz + h * c[2]
+        d = f(qw + h * c[3], qx + h * c[4], qy + h * c[5], qz + h * c[6],
+              p + h * c[7], q + h * c[8], r + h * c[9], w1, fe)
+        h6 = h / 6.0
+        out = [px + h6 * (vx + 2.0 * (v2x + v3x) + v4x),
+               py + h6 * (vy + 2.0 * (v2y + v3y) + v4y),
+               pz + h6 * (vz + 2.0 * (v2z + v3z) + v4z)]
+        out += [s + h6 * (k1 + 2.0 * (k2 + k3) + k4)
+                for s, k1, k2, k3, k4 in zip(x[3:], a, b, c, d)]
+        return out
+
+    return rk4

@@ -48,6 +48,7 @@ class Plant:
         self.config = config or PlantConfig()
         self.rotors = RotorModel(model)
         self.body = dynamics.RigidBody.from_model(model)
+        self._rk4 = dynamics.make_rk4(self.body)
         self.n_agents = model.n_agents
         self.lag = self.rotors.time_constant_s > 0.0
         self._n_rotors = 4 * self.n_agents
@@ -55,6 +56,10 @@ class Plant:
         self._momentum = tuple(float(v) for v in self.rotors.momentum_row)
         self._weight_n = model.weight_n
         self._dt_s = self.config.physics_dt_s
+        # rows of G^-1 (eq. 21 inverted) and the rotor limits, as floats for set_commands
+        self._g_inv_rows = [tuple(float(v) for v in row) for row in model.rotor_matrix_inv]
+        self._omega2_min, self._omega2_max = self.rotors.omega2_min, self.rotors.omega2_max
+        self._omega_list = None
         self.disturbance = Disturbance(self.config)
         self.noise = StateNoise(self.config)
         self.reset()
@@ -105,10 +110,12 @@ class Plant:
         u = np.asarray(agent_commands, dtype=float)
         if u.shape != (self.n_agents, 4):
             raise ValueError(f"agent_commands: expected shape ({self.n_agents}, 4), got {u.shape}")
+        if not self.lag:
+            self._set_commands_no_lag(u)
+            return
         if not np.isfinite(u).all():
             raise ValueError("agent_commands: non-finite value")
-        if self.lag:
-            self._omega = self.rotor_speeds_rad_s.ravel()
+        self._omega = self.rotor_speeds_rad_s.ravel()
         c = np.sqrt(self.rotors.squared_speeds(u)).ravel()
         d = self._omega - c if self.lag else np.zeros_like(c)
         k = self.rotors.wrench_matrix
@@ -122,6 +129,31 @@ class Plant:
         if not self.lag:
             self._omega = c
         self._const = self._wrench_at(0.0)
+
+    def _set_commands_no_lag(self, u: np.ndarray) -> None:
+        """``set_commands`` without motor lag on plain floats: eq. 21 inverted and clipped per
+        rotor, then the constant wrench (eq. 14) and rotor momentum. Same arithmetic as the
+        numpy path (``RotorModel.squared_speeds``, ``wrench_matrix``), several times cheaper
+        on 4N rotors; it runs once per control step."""
+        flat = u.ravel().tolist()
+        if not all(map(math.isfinite, flat)):
+            raise ValueError("agent_commands: non-finite value")
+        lo, hi, g, sqrt = self._omega2_min, self._omega2_max, self._g_inv_rows, math.sqrt
+        c = []
+        for j in range(0, len(flat), 4):
+            t, mx, my, mz = flat[j], flat[j + 1], flat[j + 2], flat[j + 3]
+            for g0, g1, g2, g3 in g:
+                o2 = t * g0 + mx * g1 + my * g2 + mz * g3
+                c.append(sqrt(hi if o2 > hi else lo if o2 < lo else o2))
+        c2 = [v * v for v in c]
+        self._w_c = tuple(sum(k * v for k, v in zip(row, c2)) for row in self._wrench_rows)
+        self._w_cd = self._w_dd = (0.0, 0.0, 0.0, 0.0)
+        self._h_c = sum(k * v for k, v in zip(self._momentum, c))
+        self._h_d = 0.0
+        self._held_s = 0.0
+        self._omega_list = c
+        w = self._w_c
+        self._const = (w[0], (w[1], w[2], w[3]), self._h_c, 0.0)
 
     def _wrench_at(self, s: float) -> tuple:
         """(U_F, (U_Mx, U_My, U_Mz), h_z, h_z_dot) at ``s`` seconds after ``set_commands``."""
@@ -176,14 +208,7 @@ class Plant:
                 self.landed = False
             else:
                 return
-        x, fe, body, f = self._x, self._force_ext, self.body, dynamics.derivative
-        k1 = f(x, w0[0], w0[1], w0[2], w0[3], fe, body)
-        hh = 0.5 * h
-        k2 = f([a + hh * b for a, b in zip(x, k1)], wm[0], wm[1], wm[2], wm[3], fe, body)
-        k3 = f([a + hh * b for a, b in zip(x, k2)], wm[0], wm[1], wm[2], wm[3], fe, body)
-        k4 = f([a + h * b for a, b in zip(x, k3)], w1[0], w1[1], w1[2], w1[3], fe, body)
-        h6 = h / 6.0
-        x = [a + h6 * (b + 2.0 * (c + d) + e) for a, b, c, d, e in zip(x, k1, k2, k3, k4)]
+        x = self._rk4(self._x, h, w0, wm, w1, self._force_ext)
         n = 1.0 / math.sqrt(x[6] * x[6] + x[7] * x[7] + x[8] * x[8] + x[9] * x[9])
         x[6] *= n
         x[7] *= n
@@ -224,6 +249,8 @@ class Plant:
     def rotor_speeds_rad_s(self) -> np.ndarray:
         """(N, 4) actual rotor speeds (the set-points when there is no motor lag)."""
         if not self.lag:
+            if self._omega_list is not None:
+                return np.array(self._omega_list).reshape(self.n_agents, 4)
             return self._omega.reshape(self.n_agents, 4).copy()
         e = math.exp(-self._held_s / self.rotors.time_constant_s)
         return (self._omega_c + self._omega_d * e).reshape(self.n_agents, 4)

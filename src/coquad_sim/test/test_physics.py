@@ -395,3 +395,36 @@ def test_motor_lag_spin_up_reaction_torque():
     moment = plant.wrench[1:] - [0.0, 0.0, h_dot]
     np.testing.assert_allclose(inertia @ plant.derivative()[10:13], moment, rtol=0.05,
                                atol=1e-6)
+
+
+def test_fused_rk4_equals_rk4_of_derivative():
+    """The plant's fused RK4 (dynamics.make_rk4) is the classical RK4 of ``derivative``."""
+    model = VehicleModel.from_description(VehicleDescription())
+    body = dynamics.RigidBody.from_model(model)
+    x = [0.3, -0.2, -1.5, 0.4, -0.1, 0.2, 0.9, 0.1, -0.2, 0.3, 0.5, -0.7, 0.2]
+    w0, wm, w1 = ((30.0, (0.5, -0.3, 0.1), 0.02, 0.4), (31.0, (0.4, -0.2, 0.2), 0.03, 0.3),
+                  (32.0, (0.3, -0.1, 0.3), 0.04, 0.2))
+    fe, h = (0.5, -1.0, 2.0), 1e-3
+    f = dynamics.derivative
+    k1 = f(x, w0[0], w0[1], w0[2], w0[3], fe, body)
+    k2 = f([a + 0.5 * h * b for a, b in zip(x, k1)], wm[0], wm[1], wm[2], wm[3], fe, body)
+    k3 = f([a + 0.5 * h * b for a, b in zip(x, k2)], wm[0], wm[1], wm[2], wm[3], fe, body)
+    k4 = f([a + h * b for a, b in zip(x, k3)], w1[0], w1[1], w1[2], w1[3], fe, body)
+    expected = [a + h / 6.0 * (b + 2.0 * (c + d) + e) for a, b, c, d, e in zip(x, k1, k2, k3, k4)]
+    np.testing.assert_allclose(dynamics.make_rk4(body)(x, h, w0, wm, w1, fe), expected,
+                               rtol=1e-14, atol=1e-15)
+
+
+def test_float_set_commands_equals_numpy_rotor_model():
+    """Without motor lag the plant's plain-float command path gives RotorModel's wrench."""
+    model = VehicleModel.from_description(VehicleDescription())
+    plant = Plant(model)
+    u = hover_commands(model) * 1.2
+    u[:, 1:] = [[0.3, -0.2, 0.05], [-0.1, 0.4, -0.02]][: model.n_agents]
+    u[0, 0] = 1e3                                        # beyond the rotor limits: clipped
+    plant.set_commands(u)
+    omega2 = plant.rotors.squared_speeds(u)
+    np.testing.assert_allclose(plant.wrench, plant.rotors.system_wrench(omega2), rtol=1e-12)
+    np.testing.assert_allclose(plant.rotor_speeds_rad_s, np.sqrt(omega2), rtol=1e-12)
+    np.testing.assert_allclose(plant.rotor_momentum_z,
+                               plant.rotors.angular_momentum_z(np.sqrt(omega2)), rtol=1e-12)

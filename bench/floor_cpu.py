@@ -1,0 +1,48 @@
+#!/usr/bin/env python3
+"""CPU time per step of each floor process (bench/floor.py), to set beside the graph's.
+
+The floor's processes are sampled from /proc for their whole life; the start-up CPU (imports,
+discovery) is measured by a run of ``--short`` steps and subtracted, so the numbers are per
+lockstep step of the relay chain.
+
+    python bench/floor_cpu.py --agents 2 --steps 10000 --domain-id 168
+"""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+import sys
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+import floor  # noqa: E402
+import procstat  # noqa: E402
+
+
+def total_cpu(n: int, steps: int, domain_id: int, out: Path) -> tuple[dict, float]:
+    s = procstat.Sampler(0.1).start()
+    res = floor.run_floor(n, steps, 250.0, domain_id, out, sampler=s)
+    s.stop()
+    return dict(s.cpu), res["real_time_factor"]
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("--agents", type=int, default=2)
+    ap.add_argument("--steps", type=int, default=10000)
+    ap.add_argument("--short", type=int, default=250)
+    ap.add_argument("--domain-id", type=int, default=168)
+    a = ap.parse_args()
+    out = Path("/tmp/bench-floor-cpu")
+    short, _ = total_cpu(a.agents, a.short, a.domain_id, out)
+    full, rtf = total_cpu(a.agents, a.steps, a.domain_id, out)
+    per = {k: (full[k] - short.get(k, 0.0)) / (a.steps - a.short) * 1e3 for k in full}
+    print(f"floor CPU per step, ms, N = {a.agents}, {a.steps} steps (RTF {rtf:.2f}), "
+          f"start-up ({a.short} steps) subtracted")
+    print("| " + " | ".join(per) + " | total |")
+    print("|" + "---:|" * (len(per) + 1))
+    print("| " + " | ".join(f"{v:.3f}" for v in per.values()) + f" | {sum(per.values()):.3f} |")
+
+
+if __name__ == "__main__":
+    main()
