@@ -22,9 +22,8 @@ import math
 
 import numpy as np
 
-from coquad_model import state as st
 from coquad_model.model import VehicleModel
-from coquad_model.rotations import body_rates_to_euler_rates, euler_from_quat, quat_from_euler
+from coquad_model.rotations import euler_from_quat, quat_from_euler
 from coquad_sim import dynamics
 from coquad_sim.config import PlantConfig
 from coquad_sim.disturbance import Disturbance, StateNoise
@@ -57,7 +56,12 @@ class Plant:
         self._weight_n = model.weight_n
         self._dt_s = self.config.physics_dt_s
         # rows of G^-1 (eq. 21 inverted) and the rotor limits, as floats for set_commands
-        self._g_inv_rows = [tuple(float(v) for v in row) for row in model.rotor_matrix_inv]
+        g_inv = [tuple(float(v) for v in row) for row in model.rotor_matrix_inv]
+        cols = [tuple(float(self.rotors.wrench_matrix[r, i]) for r in range(4))
+                for i in range(self._n_rotors)]
+        self._rotor_coeffs = [(*g_inv[i % 4], *cols[i], self._momentum[i])
+                              for i in range(self._n_rotors)]
+        self._agent_of = [4 * (i // 4) for i in range(self._n_rotors)]   # index of T_j
         self._omega2_min, self._omega2_max = self.rotors.omega2_min, self.rotors.omega2_max
         self._omega_list = None
         self.disturbance = Disturbance(self.config)
@@ -132,23 +136,29 @@ class Plant:
 
     def _set_commands_no_lag(self, u: np.ndarray) -> None:
         """``set_commands`` without motor lag on plain floats: eq. 21 inverted and clipped per
-        rotor, then the constant wrench (eq. 14) and rotor momentum. Same arithmetic as the
-        numpy path (``RotorModel.squared_speeds``, ``wrench_matrix``), several times cheaper
-        on 4N rotors; it runs once per control step."""
+        rotor, then the constant wrench (eq. 14) and rotor momentum: the quantities of the
+        numpy path (``RotorModel.squared_speeds``, ``wrench_matrix``; equal up to rounding, a
+        test checks it), several times cheaper on 4N rotors; it runs once per control step."""
         flat = u.ravel().tolist()
         if not all(map(math.isfinite, flat)):
             raise ValueError("agent_commands: non-finite value")
-        lo, hi, g, sqrt = self._omega2_min, self._omega2_max, self._g_inv_rows, math.sqrt
+        lo, hi, sqrt = self._omega2_min, self._omega2_max, math.sqrt
         c = []
-        for j in range(0, len(flat), 4):
-            t, mx, my, mz = flat[j], flat[j + 1], flat[j + 2], flat[j + 3]
-            for g0, g1, g2, g3 in g:
-                o2 = t * g0 + mx * g1 + my * g2 + mz * g3
-                c.append(sqrt(hi if o2 > hi else lo if o2 < lo else o2))
-        c2 = [v * v for v in c]
-        self._w_c = tuple(sum(k * v for k, v in zip(row, c2)) for row in self._wrench_rows)
+        f = m_x = m_y = m_z = h = 0.0
+        # rotor i of agent j: row i of G^-1, then its column of the wrench matrix and momentum
+        for (g0, g1, g2, g3, k0, k1, k2, k3, km), j in zip(self._rotor_coeffs, self._agent_of):
+            o2 = flat[j] * g0 + flat[j + 1] * g1 + flat[j + 2] * g2 + flat[j + 3] * g3
+            w = sqrt(hi if o2 > hi else lo if o2 < lo else o2)
+            c.append(w)
+            w2 = w * w
+            f += k0 * w2
+            m_x += k1 * w2
+            m_y += k2 * w2
+            m_z += k3 * w2
+            h += km * w
+        self._w_c = (f, m_x, m_y, m_z)
         self._w_cd = self._w_dd = (0.0, 0.0, 0.0, 0.0)
-        self._h_c = sum(k * v for k, v in zip(self._momentum, c))
+        self._h_c = h
         self._h_d = 0.0
         self._held_s = 0.0
         self._omega_list = c
@@ -283,14 +293,17 @@ class Plant:
 
     def true_state(self) -> np.ndarray:
         """(15,) noise-free state in the ``coquad_model.state`` layout."""
-        x = self._x
-        out = np.empty(st.SIZE)
-        out[0:6] = x[0:6]
-        euler = euler_from_quat(x[6:10])
-        out[st.EULER] = euler
-        out[st.EULER_RATE] = body_rates_to_euler_rates(euler, x[10:13])
-        out[st.BODY_RATE] = x[10:13]
-        return out
+        # plain floats: coquad_model.rotations.euler_from_quat and body_rates_to_euler_rates
+        # (eq. 6 inverted) written out, since this runs once per published state
+        px, py, pz, vx, vy, vz, w, x, y, z, p, q, r = self._x
+        phi = math.atan2(2.0 * (w * x + y * z), 1.0 - 2.0 * (x * x + y * y))
+        theta = math.asin(max(-1.0, min(1.0, 2.0 * (w * y - z * x))))
+        psi = math.atan2(2.0 * (w * z + x * y), 1.0 - 2.0 * (y * y + z * z))
+        cf, sf = math.cos(phi), math.sin(phi)
+        ct, tt = math.cos(theta), math.tan(theta)
+        return np.array([px, py, pz, vx, vy, vz, phi, theta, psi,
+                         p + (q * sf + r * cf) * tt, q * cf - r * sf, (q * sf + r * cf) / ct,
+                         p, q, r])
 
     def observed_state(self) -> np.ndarray:
         """(15,) state as published: the true state plus the (optional) seeded noise."""

@@ -428,3 +428,18 @@ def test_float_set_commands_equals_numpy_rotor_model():
     np.testing.assert_allclose(plant.rotor_speeds_rad_s, np.sqrt(omega2), rtol=1e-12)
     np.testing.assert_allclose(plant.rotor_momentum_z,
                                plant.rotors.angular_momentum_z(np.sqrt(omega2)), rtol=1e-12)
+
+
+def test_true_state_matches_rotations():
+    """The plain-float true_state is coquad_model.rotations' Euler angles and rates (eq. 6)."""
+    from coquad_model.rotations import body_rates_to_euler_rates, euler_from_quat
+    plant = Plant(VehicleModel.from_description(VehicleDescription()))
+    q = quat_from_euler(np.array([0.3, -0.4, 2.5]))
+    plant.set_state((1.0, -2.0, -3.0), (0.1, 0.2, -0.3), q, (0.4, -0.5, 0.6))
+    x = plant.true_state()
+    euler = euler_from_quat(q)
+    np.testing.assert_allclose(x[st.EULER], euler, atol=1e-15)
+    np.testing.assert_allclose(x[st.EULER_RATE],
+                               body_rates_to_euler_rates(euler, [0.4, -0.5, 0.6]), atol=1e-15)
+    np.testing.assert_allclose(x[st.POSITION], [1.0, -2.0, -3.0])
+    np.testing.assert_allclose(x[st.BODY_RATE], [0.4, -0.5, 0.6])
