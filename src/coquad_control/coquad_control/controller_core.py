@@ -156,14 +156,20 @@ class ControllerCore:
         return self.mode in (HOLD, FAILSAFE)
 
     def update(self, t_s: float, x: np.ndarray, ref: np.ndarray | None) -> str:
-        """One control step at sim time ``t_s``; returns the mode (see class)."""
-        state_ok = bool(np.isfinite(x).all())
+        """One control step at sim time ``t_s``; returns the mode (see class).
+
+        ``x`` and ``ref`` may be arrays or lists of floats (the node passes lists: cheaper)."""
+        if isinstance(x, np.ndarray):
+            x = x.tolist()
+        if isinstance(ref, np.ndarray):
+            ref = ref.tolist()
+        state_ok = all(map(math.isfinite, x))
         if state_ok and ref is None:
             self._set_zero()
             self.mode = IDLE
             self._bad_since = None
             return self.mode
-        if state_ok and bool(np.isfinite(ref).all()):
+        if state_ok and all(map(math.isfinite, ref)):
             self.law.compute(x, ref, self.command, self.error)
             if all(math.isfinite(c) for c in self.command):
                 self._last_good[:] = self.command

@@ -15,13 +15,11 @@ from rcl_interfaces.msg import SetParametersResult
 from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
 
-from coquad_control import reference as rf
 from coquad_control.controller_core import ControllerCore
 from coquad_control.params import CONTROLLER_PARAMETERS, RATE, controller_config
 from coquad_interfaces.msg import AttitudeReference, SystemCommand, SystemState, TrackingError
 from coquad_model.model import VehicleModel
 from coquad_ros import qos, topics
-from coquad_ros.conversions import state_to_array
 from coquad_ros.node_main import run_node
 from coquad_ros.parameters import declare, declare_vehicle
 
@@ -58,8 +56,8 @@ class ControllerNode(Node):
         self.create_subscription(AttitudeReference, topics.REFERENCE, self._on_reference,
                                  qos.CONTROL)
 
-        self._refs: dict[int, np.ndarray] = {}
-        self._newest: np.ndarray | None = None
+        self._refs: dict[int, list[float]] = {}
+        self._newest: list[float] | None = None
         self._newest_step = -1
         self._pending: SystemState | None = None
         self.steps = 0
@@ -108,12 +106,10 @@ class ControllerNode(Node):
 
     # --- step protocol ----------------------------------------------------------------
     def _on_reference(self, msg: AttitudeReference) -> None:
-        r = np.empty(rf.SIZE)
-        r[rf.EULER] = msg.euler_rad
-        r[rf.EULER_RATE] = msg.euler_rate_rad_s
-        r[rf.EULER_ACCEL] = msg.euler_accel_rad_s2
-        r[rf.Z], r[rf.Z_RATE], r[rf.Z_ACCEL] = (msg.z_ned_m, msg.z_rate_ned_m_s,
-                                                msg.z_accel_ned_m_s2)
+        # the (12,) layout of coquad_control.reference, as a list of floats
+        r = (msg.euler_rad.tolist() + msg.euler_rate_rad_s.tolist()
+             + msg.euler_accel_rad_s2.tolist()
+             + [msg.z_ned_m, msg.z_rate_ned_m_s, msg.z_accel_ned_m_s2])
         step = int(msg.step)
         self._refs[step] = r
         if len(self._refs) > _REF_BUFFER:
@@ -152,10 +148,13 @@ class ControllerNode(Node):
             f"({self.reference_timeouts} timeouts)", throttle_duration_sec=_THROTTLE_S)
         self._process(msg, self._newest)
 
-    def _process(self, msg: SystemState, ref: np.ndarray | None) -> None:
+    def _process(self, msg: SystemState, ref: list[float] | None) -> None:
         stamp = msg.header.stamp
         core = self.core
-        mode = core.update(stamp.sec + 1e-9 * stamp.nanosec, state_to_array(msg), ref)
+        # plain lists: the core and law work on floats (cheaper than a (15,) array here)
+        x = (msg.position_ned_m.tolist() + msg.velocity_ned_m_s.tolist() + msg.euler_rad.tolist()
+             + msg.euler_rate_rad_s.tolist() + msg.body_rate_frd_rad_s.tolist())
+        mode = core.update(stamp.sec + 1e-9 * stamp.nanosec, x, ref)
         u = core.command
         cmd = self._cmd
         cmd.header.stamp, cmd.step = stamp, msg.step

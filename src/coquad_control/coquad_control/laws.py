@@ -109,10 +109,11 @@ class FeedbackLaw:
         """Write ``(U1, U2, U3, U4)`` into ``u_out`` and the 8 errors into ``e_out``.
 
         ``x``: (15,) state (``coquad_model.state``); ``ref``: (12,) reference
-        (``coquad_control.reference``). Errors: 3 angle, 3 rate, z, z rate (``X - X_d``).
+        (``coquad_control.reference``); arrays or lists of floats.
+        Errors: 3 angle, 3 rate, z, z rate (``X - X_d``).
         """
-        xs = x.tolist()
-        rs = ref.tolist()
+        xs = x.tolist() if isinstance(x, np.ndarray) else x
+        rs = ref.tolist() if isinstance(ref, np.ndarray) else ref
         for i in range(3):
             ea = xs[6 + i] - rs[i]
             if i == 2:
