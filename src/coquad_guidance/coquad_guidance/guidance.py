@@ -115,12 +115,14 @@ class Guidance:
         return self.mission.phase
 
     def update(self, state: np.ndarray, t_s: float) -> tuple[np.ndarray, np.ndarray]:
-        """One control step from the measured (15,) state (``coquad_model.state`` layout).
+        """One control step from the measured (15,) state (``coquad_model.state`` layout; an
+        array, or a list of at least its first 9 floats).
 
         Returns ``(attitude (12,), position (13,))``: this object's arrays, overwritten on the
         next call (copy them to keep them). ``t_s`` [s] is the state's time (kept for logs).
         """
-        x, y, z, vx, vy, vz, phi, theta, psi = state[:9].tolist()
+        x, y, z, vx, vy, vz, phi, theta, psi = (state[:9].tolist()
+                                                if isinstance(state, np.ndarray) else state[:9])
         dt = self.dt_s
         h, v, pd, att, m = self.h_ref, self.v_ref, self.pd, self.att_ref, self.mission
         if not self.started:

@@ -16,7 +16,6 @@ import time
 
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from geometry_msgs.msg import PointStamped
-import numpy as np
 from rcl_interfaces.msg import SetParametersResult
 from rclpy.node import Node
 
@@ -54,7 +53,6 @@ class GuidanceNode(Node):
         self._diag_every = max(1, round(values["diagnostics_period_s"]
                                         * values["control_rate_hz"]))
 
-        self._state = np.zeros(15)
         self._ref = AttitudeReference()
         self._pos = PositionReference()
         self._pos.header.frame_id = topics.WORLD_FRAME_NED
@@ -85,10 +83,8 @@ class GuidanceNode(Node):
     # -- hot path -------------------------------------------------------------------------
     def _on_state(self, msg: SystemState) -> None:
         t0 = time.perf_counter_ns()
-        s = self._state
-        s[0:3] = msg.position_ned_m
-        s[3:6] = msg.velocity_ned_m_s
-        s[6:9] = msg.euler_rad
+        # the 9 states the guidance uses, as floats (Guidance.update takes a list)
+        s = msg.position_ned_m.tolist() + msg.velocity_ned_m_s.tolist() + msg.euler_rad.tolist()
         stamp = msg.header.stamp
         att, pos = self.guidance.update(s, stamp.sec + 1e-9 * stamp.nanosec)
         step = msg.step
@@ -98,9 +94,9 @@ class GuidanceNode(Node):
         ref.euler_rad = att[0:3]
         ref.euler_rate_rad_s = att[3:6]
         ref.euler_accel_rad_s2 = att[6:9]
-        ref.z_ned_m = att[9]
-        ref.z_rate_ned_m_s = att[10]
-        ref.z_accel_ned_m_s2 = att[11]
+        ref.z_ned_m = float(att[9])
+        ref.z_rate_ned_m_s = float(att[10])
+        ref.z_accel_ned_m_s2 = float(att[11])
         self._ref_pub.publish(ref)
         p = self._pos
         p.header.stamp = stamp
@@ -109,7 +105,7 @@ class GuidanceNode(Node):
         p.velocity_ned_m_s = pos[3:6]
         p.accel_ned_m_s2 = pos[6:9]
         p.setpoint_ned_m = pos[9:12]
-        p.yaw_rad = pos[12]
+        p.yaw_rad = float(pos[12])
         self._pos_pub.publish(p)
         if self._last_step >= 0 and step != self._last_step + 1:
             self._step_gaps += 1
