@@ -65,7 +65,7 @@ def run_direct(n: int, duration_s: float, domain_id: int, out: Path, extra=(),
                     sampler.mark("start" if what == "start" else "end")
             if any(p.poll() is not None for p in procs.values()):
                 break
-        time.sleep(0.5)                 # the recorder gets the last messages
+        time.sleep(3.0)   # the sim has stopped stepping: the recorder catches up (it lags)
     finally:
         for group in ([p for k, p in procs.items() if k != "recorder"], [procs["recorder"]]):
             for p in group:

@@ -4,7 +4,8 @@
 For each N, alternates floor and graph runs (same machine, same minute: the machine is shared
 and noisy), ``--repeat`` times each, and prints medians, the ratio graph/floor (of medians and
 the median of the paired ratios), the per-node CPU per step and the lossless check of the
-flight record (every per-step topic recorded once per step).
+flight record (every per-step topic recorded once per step). ``--direct`` adds, in each round,
+the same graph started without the launcher's monitor (bench/graph_direct.py).
 
     python bench/graph_rtf.py --agents 2 4 8 --repeat 3 --duration 20 --domain-id 122
 """
@@ -19,6 +20,7 @@ import sys
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 import floor  # noqa: E402
+import graph_direct  # noqa: E402
 import procstat  # noqa: E402
 
 PER_STEP = ("/clock", "/coquad/state", "/coquad/odom", "/coquad/reference",
@@ -60,12 +62,14 @@ def main() -> None:
     ap.add_argument("--out", type=Path, default=Path("/tmp/bench-graph"))
     ap.add_argument("--json", type=Path, help="write the results here")
     ap.add_argument("--set", action="append", default=[], help="passed to the launcher")
+    ap.add_argument("--direct", action="store_true",
+                    help="also run the graph without the launcher's monitor")
     a = ap.parse_args()
     extra = [x for s in a.set for x in ("--set", s)]
     steps = round(a.duration * 250.0)
     results = {}
     for n in a.agents:
-        fl, gr, ratios, cpus, loss = [], [], [], [], []
+        fl, gr, ratios, cpus, loss, dr, dcpus, dloss = [], [], [], [], [], [], [], []
         for r in range(a.repeat):
             f = floor.run_floor(n, steps, 250.0, a.domain_id + 1, a.out / f"floor{n}")
             g = run_graph(n, a.duration, a.domain_id, a.out / f"graph{n}", extra)
@@ -74,21 +78,38 @@ def main() -> None:
             ratios.append(g["rtf"] / f["real_time_factor"])
             cpus.append(g["cpu_ms_per_step"])
             loss.append(g["loss"])
-            print(f"  N={n} run {r + 1}: floor RTF {fl[-1]:.2f}  graph RTF {gr[-1]:.2f}  "
-                  f"ratio {ratios[-1]:.2f}  record {g['loss']}", flush=True)
+            line = (f"  N={n} run {r + 1}: floor RTF {fl[-1]:.2f}  graph RTF {gr[-1]:.2f}  "
+                    f"ratio {ratios[-1]:.2f}  record {g['loss']}")
+            if a.direct:
+                d = graph_direct.run_direct(n, a.duration, a.domain_id + 2,
+                                            a.out / f"direct{n}", extra)
+                ok, why = lossless(d["counts"], steps, n)
+                dr.append(d["rtf"] / f["real_time_factor"])
+                dcpus.append(d["cpu_ms_per_step"])
+                dloss.append(why)
+                line += f"  | no monitor: RTF {d['rtf']:.2f} ratio {dr[-1]:.2f} record {why}"
+            print(line, flush=True)
         cpu = {k: statistics.median(c[k] for c in cpus) for k in cpus[0]}
         results[n] = {"floor_rtf": statistics.median(fl), "graph_rtf": statistics.median(gr),
                       "ratio_of_medians": statistics.median(gr) / statistics.median(fl),
                       "median_paired_ratio": statistics.median(ratios),
                       "floor_runs": fl, "graph_runs": gr, "cpu_ms_per_step": cpu,
                       "lossless": all(x == "ok" for x in loss), "loss": loss}
+        if a.direct:
+            results[n]["direct_median_paired_ratio"] = statistics.median(dr)
+            results[n]["direct_ratios"] = dr
+            results[n]["direct_loss"] = dloss
+            results[n]["direct_cpu_ms_per_step"] = {
+                k: statistics.median(c[k] for c in dcpus) for k in dcpus[0]}
     print(f"\nlockstep RTF, set-point mission, {a.duration:g} s at 250 Hz, "
           f"median of {a.repeat} alternating runs")
-    print("| agents | floor RTF | graph RTF | graph/floor (median paired) | lossless |")
-    print("|-------:|----------:|----------:|----------------------------:|:--------:|")
+    print("| agents | floor RTF | graph RTF | graph/floor (median paired) | "
+          "no monitor: graph/floor | lossless |")
+    print("|-------:|----------:|----------:|----------------------------:|---:|:--------:|")
     for n, r in results.items():
+        nm = f"{r['direct_median_paired_ratio']:.2f}" if a.direct else "-"
         print(f"| {n} | {r['floor_rtf']:.2f} | {r['graph_rtf']:.2f} | "
-              f"{r['median_paired_ratio']:.2f} | {'yes' if r['lossless'] else 'NO'} |")
+              f"{r['median_paired_ratio']:.2f} | {nm} | {'yes' if r['lossless'] else 'NO'} |")
     if len(results) > 1:
         lo, hi = min(results), max(results)
         print(f"\nRTF({hi} agents) / RTF({lo} agents) = "
