@@ -239,7 +239,8 @@ def expected_endpoints(spec, started: set[str], other_hosts: bool) -> tuple[int,
     if any(p not in started for p in spec.publishers) and any(s in started for s in users):
         pubs += 1
     subs = len([s for s in users if s in started])
-    if pubs and any(s not in started for s in users):
+    # a replacement must listen to what it needs, but may keep its own clock
+    if pubs and any(s not in started for s in users) and spec.name != "/clock":
         subs += 1
     if pubs and "recorder" in spec.subscribers and "recorder" in started:
         subs += 1
@@ -316,18 +317,27 @@ class Monitor:
         return out
 
     def call_start(self, timeout_s: float) -> tuple[bool, str]:
+        """Call coquad/start until it succeeds; the sim refuses while its endpoints are
+        discovered but not yet matched ("not matched yet")."""
         from std_srvs.srv import Trigger
 
         from coquad_ros import topics
         client = self.node.create_client(Trigger, topics.START)
+        deadline = time.monotonic() + timeout_s
         try:
             if not client.wait_for_service(timeout_sec=timeout_s):
                 return False, "coquad/start not available"
-            fut = client.call_async(Trigger.Request())
-            self.executor.spin_until_future_complete(fut, timeout_sec=timeout_s)
-            if not fut.done():
-                return False, "coquad/start did not answer"
-            return fut.result().success, fut.result().message
+            while True:
+                fut = client.call_async(Trigger.Request())
+                self.executor.spin_until_future_complete(
+                    fut, timeout_sec=max(0.1, deadline - time.monotonic()))
+                if not fut.done():
+                    return False, "coquad/start did not answer"
+                ok, message = fut.result().success, fut.result().message
+                if ok or not message.startswith("not matched yet") \
+                        or time.monotonic() > deadline:
+                    return ok, message
+                self.executor.spin_once(timeout_sec=0.1)
         finally:
             self.node.destroy_client(client)
 
@@ -412,7 +422,7 @@ def fly(args: argparse.Namespace) -> int:
                 lines = "".join(f"\n    {m}" for m in missing)
                 say(f"graph not connected after {args.connect_timeout:.0f} s; missing:{lines}")
                 raise LaunchAbortedError(EXIT_CONNECT, "graph never connected")
-            if time.monotonic() > next_report:
+            if missing and time.monotonic() > next_report:
                 say("waiting for: " + "; ".join(missing[:6])
                     + (f" (+{len(missing) - 6} more)" if len(missing) > 6 else ""))
                 next_report = time.monotonic() + WAIT_REPORT_PERIOD_S
@@ -421,7 +431,7 @@ def fly(args: argparse.Namespace) -> int:
 
         # 2. start
         # a sim elsewhere (another host) is started too; a stand-in plant may have no service
-        ok, message = monitor.call_start(10.0 if "sim" in started else 2.0)
+        ok, message = monitor.call_start(args.connect_timeout if "sim" in started else 2.0)
         if not ok and "sim" in started and message.startswith("already running"):
             say("the sim was already started (by the launcher of another host)")
         elif not ok and "sim" in started:

@@ -43,10 +43,13 @@ class StepBarrier:
 
     def offer(self, j: int, step: int) -> Arrival:
         """Register agent ``j``'s command answering ``step``."""
-        if step == self.step:
-            if self.lost[j]:            # back: counted already, awaited again from now on
-                self.lost[j] = False
+        if self.lost[j] and step >= self.step - 1:
+            # back (it answers the current or the previous state): awaited again from the
+            # next step; for the current one it was counted already
+            self.lost[j] = False
+            if step == self.step:
                 return Arrival.ACCEPTED
+        if step == self.step:
             if self._arrived[j]:
                 self.duplicate[j] += 1
                 return Arrival.DUPLICATE

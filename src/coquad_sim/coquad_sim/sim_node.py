@@ -156,11 +156,29 @@ class SimNode(Node):
         return (self._state_pub.get_subscription_count() > 0
                 and all(s.get_publisher_count() > 0 for s in self._cmd_subs))
 
+    def _unmatched(self) -> list[str]:
+        """Endpoints DDS has discovered but not matched yet: a message sent now would be lost
+        there (the graph's counts come from discovery, the matched counts from the writers
+        and readers themselves)."""
+        out = [f"{p.topic_name}: {p.get_subscription_count()}/"
+               f"{self.count_subscribers(p.topic_name)} subscribers matched"
+               for p in (self._state_pub, self._clock_pub)
+               if p.get_subscription_count() < self.count_subscribers(p.topic_name)]
+        out += [f"{s.topic_name}: {s.get_publisher_count()}/"
+                f"{self.count_publishers(s.topic_name)} publishers matched"
+                for s in self._cmd_subs
+                if s.get_publisher_count() < self.count_publishers(s.topic_name)]
+        return out
+
     def _on_start(self, request, response):
+        unmatched = [] if self._running or self._finished else self._unmatched()
         if self._finished:
             response.success, response.message = False, "the run has finished"
         elif self._running:
             response.success, response.message = False, f"already running (step {self._step})"
+        elif unmatched:
+            response.success = False
+            response.message = "not matched yet, call again: " + "; ".join(unmatched)
         else:
             self._start()
             response.success, response.message = True, f"started ({self.config.mode})"

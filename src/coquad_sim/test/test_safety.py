@@ -138,6 +138,15 @@ def test_step_barrier():
     assert b.complete and b.missing() == ()
     b.begin(7)
     assert b.offer(2, 7) is Arrival.ACCEPTED and b.lost_agents() == ()   # it is back
+    b.time_out()
+    assert b.lost_agents() == (0, 1)
+    assert b.offer(0, 6) is Arrival.STALE and b.lost_agents() == (1,)  # answers k-1: back
+    b.begin(7)
+    b.offer(0, 7)
+    b.offer(2, 7)
+    b.offer(1, 3)                   # far behind: still lost
+    assert b.complete and b.lost_agents() == (1,)
+    b.lost[1] = False
     for j in (0, 1):
         b.offer(j, 7)
     assert b.complete
