@@ -84,7 +84,8 @@ def run_tools(executor, commands: list[list[str]], timeout_s: float = 60.0):
 def test_topics_nodes_echo_hz_against_a_publisher(talker, ros_domain):
     ex, count = talker
     assert os.environ["ROS_DOMAIN_ID"] == str(ros_domain)
-    results = run_tools(ex, [
+    # generous discovery timeouts: seven tools start at once on a possibly busy machine
+    results = run_tools(ex, [["--timeout", "30", *c] for c in (
         ["topics", "-t", "--expect", "/coquad/state"],
         ["topics", "-v", "--expect", "/coquad/state"],
         ["nodes", "--expect", "/inspect_talker"],
@@ -93,7 +94,7 @@ def test_topics_nodes_echo_hz_against_a_publisher(talker, ros_domain):
          "position_ned_m"],
         ["hz", "/coquad/state", "--duration", "3", "--json"],
         ["services", "-t", "--expect", "/inspect_talker/get_parameters"],
-    ])
+    )], timeout_s=120.0)
     for (rc, _out, err) in results:
         assert rc == 0, err
     topics, verbose, nodes, echo, ns_echo, hz, services = (r[1] for r in results)
