@@ -26,6 +26,7 @@ from pathlib import Path
 import signal
 import subprocess
 import sys
+import threading
 import time
 
 import yaml
@@ -35,6 +36,7 @@ DEFAULT_PARAMS = ROOT / "config" / "coquad.yaml"
 SCRIPTS = Path(__file__).resolve().parent
 STOP_TIMEOUTS_S = (8.0, 3.0)        # SIGINT -> SIGTERM, SIGTERM -> SIGKILL
 PROGRESS_PERIOD_S = 2.0
+POLL_S = 0.1                        # flight loop: children and the newest state
 WAIT_REPORT_PERIOD_S = 5.0
 
 EXIT_OK, EXIT_USAGE, EXIT_CONNECT, EXIT_NODE_DIED, EXIT_INTERRUPTED, EXIT_REPORT = range(6)
@@ -278,9 +280,13 @@ class Monitor:
         self.first_state_wall = None
         self.last_state_wall = 0.0
         self.setpoint = None
-        self.node.create_subscription(SystemState, topics.STATE, self._on_state, qos.CONTROL)
-        self.node.create_subscription(PositionReference, topics.POSITION_REFERENCE,
-                                      self._on_posref, qos.TELEMETRY)
+        # The monitor only needs the newest state: keep-last-1 readers it takes from when it
+        # polls (poll()), so it does not wake at every step of the graph (it used to cost
+        # more CPU per step than any node).
+        self._state_sub = self.node.create_subscription(SystemState, topics.STATE,
+                                                        self._on_state, qos.LATEST)
+        self._posref_sub = self.node.create_subscription(
+            PositionReference, topics.POSITION_REFERENCE, self._on_posref, qos.LATEST)
 
     @staticmethod
     def _started(args) -> set[str]:
@@ -299,6 +305,14 @@ class Monitor:
 
     def spin_once(self, timeout_s: float) -> None:
         self.executor.spin_once(timeout_sec=timeout_s)
+
+    def poll(self) -> None:
+        """Take the newest state and position reference without spinning the executor."""
+        for sub, on_msg in ((self._state_sub, self._on_state),
+                            (self._posref_sub, self._on_posref)):
+            taken = sub.handle.take_message(sub.msg_type, sub.raw)
+            if taken is not None:
+                on_msg(taken[0])
 
     def missing(self) -> list[str]:
         """What the graph still lacks: '<topic>: n/m publishers' and services."""
@@ -451,7 +465,8 @@ def fly(args: argparse.Namespace) -> int:
                 # e.g. the sim of another host has stopped or is gone
                 say(f"no state for {args.stall_timeout:g} s at t = {monitor.sim_time_s():.2f} s")
                 raise LaunchAbortedError(EXIT_CONNECT, "the graph stopped (no state)")
-            monitor.spin_once(0.1)
+            wait_for_exit(children, POLL_S)
+            monitor.poll()
             if not args.quiet and time.monotonic() > next_progress:
                 say(progress_line(monitor, wall0, sim_t0))
                 next_progress = time.monotonic() + PROGRESS_PERIOD_S
@@ -499,6 +514,18 @@ class NodeDiedError(Exception):
     def __init__(self, child: Child, in_flight: bool = False):
         super().__init__(child.name)
         self.child, self.in_flight = child, in_flight
+
+
+def wait_for_exit(children: list[Child], timeout_s: float) -> None:
+    """Wait up to ``timeout_s`` for a child to exit (the flight loop's poll interval)."""
+    live = [c for c in children if c.poll() is None]
+    if not live:
+        threading.Event().wait(timeout_s)
+        return
+    try:
+        live[0].proc.wait(timeout=timeout_s)
+    except subprocess.TimeoutExpired:
+        pass
 
 
 def progress_line(monitor: Monitor, wall0: float, sim_t0: float) -> str:

@@ -37,3 +37,9 @@ GOAL = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1,
 RECORDER = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1000,
                       reliability=ReliabilityPolicy.RELIABLE,
                       durability=DurabilityPolicy.VOLATILE)
+
+#: observers that only want the newest sample and take it when they poll (the launcher's
+#: monitor): best effort keep-last 1 matches the reliable writers and costs them nothing.
+LATEST = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1,
+                    reliability=ReliabilityPolicy.BEST_EFFORT,
+                    durability=DurabilityPolicy.VOLATILE)
