@@ -1,8 +1,7 @@
-"""Message <-> array conversion and stamps. Kept minimal: this runs in the lockstep hot path."""
+"""Message <-> array conversion. Kept minimal: this runs in the lockstep hot path."""
 
 from __future__ import annotations
 
-from builtin_interfaces.msg import Time
 import numpy as np
 
 from coquad_interfaces.msg import SystemState
@@ -28,13 +27,3 @@ def fill_state(msg: SystemState, x: np.ndarray) -> SystemState:
     msg.euler_rate_rad_s = x[st.EULER_RATE]
     msg.body_rate_frd_rad_s = x[st.BODY_RATE]
     return msg
-
-
-def time_from_ns(ns: int) -> Time:
-    """builtin_interfaces/Time from integer nanoseconds."""
-    return Time(sec=ns // 1_000_000_000, nanosec=ns % 1_000_000_000)
-
-
-def ns_from_time(t: Time) -> int:
-    """Integer nanoseconds of a builtin_interfaces/Time."""
-    return t.sec * 1_000_000_000 + t.nanosec
