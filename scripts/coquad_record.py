@@ -30,6 +30,7 @@ import time
 from mcap.writer import CompressionType, Writer
 import rclpy
 from rclpy.node import Node
+from rclpy.qos import DurabilityPolicy, QoSProfile
 from rclpy.time import Time
 
 from coquad_ros import qos
@@ -137,8 +138,20 @@ class Recorder(Node):
                   sequence=counts[topic])
             counts[topic] += 1
 
-        self._subs.append(self.create_subscription(msg_type, topic, on_message, qos.RECORDER,
-                                                   raw=True))
+        self._subs.append(self.create_subscription(msg_type, topic, on_message,
+                                                   self._profile_for(topic), raw=True))
+
+    def _profile_for(self, topic: str) -> QoSProfile:
+        """RECORDER, transient local where every writer offers it: their history then reaches
+        the recorder even if a writer matched it only after its first samples (nothing lost);
+        volatile otherwise, which matches any writer (a driver's, a tool's)."""
+        infos = self.get_publishers_info_by_topic(topic)
+        if infos and all(i.qos_profile.durability == DurabilityPolicy.TRANSIENT_LOCAL
+                         for i in infos):
+            return QoSProfile(history=qos.RECORDER.history, depth=qos.RECORDER.depth,
+                              reliability=qos.RECORDER.reliability,
+                              durability=DurabilityPolicy.TRANSIENT_LOCAL)
+        return qos.RECORDER
 
     def close(self) -> None:
         if self._file.closed:

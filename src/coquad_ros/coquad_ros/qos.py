@@ -11,10 +11,16 @@ from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPo
 
 _DEPTH = 100
 
-#: state, references, system command, per-agent commands.
+#: state, references, system command, per-agent commands. TRANSIENT_LOCAL because DDS matches
+#: a writer and a reader separately on each side: a reader can see the writer (and the graph
+#: be "connected") before the writer has matched the reader, and a volatile sample written in
+#: that window never reaches it (seen: step 0 of a lockstep run lost, the failsafe flew it).
+#: With transient-local writer and reader, the writer sends its history when it matches.
+#: A reader that joins late (a restarted node) first gets up to _DEPTH old samples: every
+#: message carries its step, and the step protocol ignores stale ones.
 CONTROL = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=_DEPTH,
                      reliability=ReliabilityPolicy.RELIABLE,
-                     durability=DurabilityPolicy.VOLATILE)
+                     durability=DurabilityPolicy.TRANSIENT_LOCAL)
 
 #: telemetry for tools (odometry, markers, tracking errors, diagnostics): reliable too, so that
 #: the recorder loses nothing and RViz/Foxglove's default (reliable) subscriptions match.
