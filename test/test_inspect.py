@@ -101,7 +101,7 @@ def test_topics_nodes_echo_hz_against_a_publisher(talker, ros_domain):
     assert "/coquad/state [coquad_interfaces/msg/SystemState]  1 publisher, 0 subscribers" \
         in topics
     assert "publisher: /inspect_talker  [coquad_interfaces/msg/SystemState]  " \
-        "reliability reliable, durability volatile" in verbose
+        "reliability reliable, durability transient_local" in verbose
     assert "/inspect_talker" in nodes.split() and "/team_a/ns_talker" in nodes.split()
     assert not any("coquad_inspect" in n for n in nodes.split())   # its own node is hidden
     assert "frame_id: ned" in echo and "position_ned_m:\n- 1.5\n- -2.25\n- -3.0" in echo
