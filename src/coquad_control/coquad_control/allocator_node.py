@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import math
 
-from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
+from diagnostic_msgs.msg import DiagnosticArray
 import numpy as np
 from rcl_interfaces.msg import SetParametersResult
 from rclpy.clock import Clock, ClockType
@@ -20,6 +20,7 @@ from coquad_control.allocator import Allocator
 from coquad_control.params import ALLOCATOR_PARAMETERS, allocator_config
 from coquad_interfaces.msg import AgentCommand, SystemCommand
 from coquad_model.model import VehicleModel
+from coquad_ros import diagnostics as diag
 from coquad_ros import qos, topics
 from coquad_ros.node_main import run_node
 from coquad_ros.parameters import declare, declare_vehicle
@@ -103,20 +104,18 @@ class AllocatorNode(Node):
             pub.publish(m)
 
     def _publish_diagnostics(self) -> None:
-        st = DiagnosticStatus(name="allocator", hardware_id="coquad")
         if self.invalid_commands:
-            st.level, st.message = DiagnosticStatus.ERROR, "non-finite system commands"
+            level, message = diag.ERROR, "non-finite system commands"
         elif self.saturated_commands:
-            st.level, st.message = DiagnosticStatus.WARN, "saturation"
+            level, message = diag.WARN, "saturation"
         else:
-            st.level, st.message = DiagnosticStatus.OK, "ok"
+            level, message = diag.OK, "ok"
         kv = {"mode": self.allocator.config.mode, "moment_force_weight_ratio":
               f"{self.allocator.ratio:.6g}", "commands": self.commands,
               "saturated_commands": self.saturated_commands, "yaw_reduced": self.yaw_reduced,
               "roll_pitch_reduced": self.roll_pitch_reduced,
               "thrust_clipped": self.thrust_clipped, "invalid_commands": self.invalid_commands}
-        st.values = [KeyValue(key=k, value=str(v)) for k, v in kv.items()]
-        arr = DiagnosticArray(status=[st])
+        arr = diag.status_array("allocator", level, message, kv.items())
         arr.header.stamp = self.get_clock().now().to_msg()
         self._diag_pub.publish(arr)
 

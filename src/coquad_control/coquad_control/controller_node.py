@@ -9,7 +9,7 @@ received and no reference publisher in the graph, it commands zero thrust at onc
 
 from __future__ import annotations
 
-from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
+from diagnostic_msgs.msg import DiagnosticArray
 import numpy as np
 from rcl_interfaces.msg import SetParametersResult
 from rclpy.clock import Clock, ClockType
@@ -19,6 +19,7 @@ from coquad_control.controller_core import ControllerCore
 from coquad_control.params import CONTROLLER_PARAMETERS, RATE, controller_config
 from coquad_interfaces.msg import AttitudeReference, SystemCommand, SystemState, TrackingError
 from coquad_model.model import VehicleModel
+from coquad_ros import diagnostics as diag
 from coquad_ros import qos, topics
 from coquad_ros.node_main import run_node
 from coquad_ros.parameters import declare, declare_vehicle
@@ -178,23 +179,21 @@ class ControllerNode(Node):
     # --- diagnostics ------------------------------------------------------------------
     def _publish_diagnostics(self) -> None:
         core = self.core
-        st = DiagnosticStatus(name="controller", hardware_id="coquad")
         if core.mode == "failsafe":
-            st.level, st.message = DiagnosticStatus.ERROR, "failsafe: non-finite input"
+            level, message = diag.ERROR, "failsafe: non-finite input"
         elif core.mode == "hold":
-            st.level, st.message = DiagnosticStatus.WARN, "holding last good command"
+            level, message = diag.WARN, "holding last good command"
         elif self._pending is not None:
-            st.level, st.message = DiagnosticStatus.WARN, "waiting for reference"
+            level, message = diag.WARN, "waiting for reference"
         else:
-            st.level, st.message = DiagnosticStatus.OK, core.mode
+            level, message = diag.OK, core.mode
         c = core.config
         kv = {"controller": c.controller, "tlqr.design": c.tlqr.design,
               "control_rate_hz": f"{c.rate_hz:g}", "mode": core.mode, "steps": self.steps,
               "bad_input_steps": core.bad_input_steps, "failsafe_steps": core.failsafe_steps,
               "reference_timeouts": self.reference_timeouts,
               "newest_reference_step": self._newest_step}
-        st.values = [KeyValue(key=k, value=str(v)) for k, v in kv.items()]
-        arr = DiagnosticArray(status=[st])
+        arr = diag.status_array("controller", level, message, kv.items())
         arr.header.stamp = self.get_clock().now().to_msg()
         self._diag_pub.publish(arr)
 

@@ -14,7 +14,7 @@ from __future__ import annotations
 import math
 import time
 
-from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
+from diagnostic_msgs.msg import DiagnosticArray
 from geometry_msgs.msg import PointStamped
 from rcl_interfaces.msg import SetParametersResult
 from rclpy.node import Node
@@ -25,6 +25,7 @@ from coquad_guidance.params import GUIDANCE_PARAMETERS, config_from_parameters
 from coquad_interfaces.msg import AttitudeReference, PositionReference, SystemState
 from coquad_interfaces.srv import SetGoal
 from coquad_model.rotations import enu_to_ned
+from coquad_ros import diagnostics as diag
 from coquad_ros import qos, topics
 from coquad_ros.node_main import run_node
 from coquad_ros.parameters import declare
@@ -168,12 +169,11 @@ class GuidanceNode(Node):
     def _publish_diagnostics(self) -> None:
         g = self.guidance
         c = g.mission.cmd
-        status = DiagnosticStatus(name="guidance: mission", hardware_id="coquad_guidance")
         if not g.started:
-            status.level, status.message = DiagnosticStatus.OK, "waiting for the first state"
+            level, message = diag.OK, "waiting for the first state"
         else:
-            status.level = DiagnosticStatus.OK if self._step_gaps == 0 else DiagnosticStatus.WARN
-            status.message = f"{self._values['mission']}: {g.phase}"
+            level = diag.OK if self._step_gaps == 0 else diag.WARN
+            message = f"{self._values['mission']}: {g.phase}"
         n = max(1, self._n_states)
         kv = {
             "mission": self._values["mission"],
@@ -189,8 +189,7 @@ class GuidanceNode(Node):
             "callback_mean_us": f"{self._cb_ns_total / n / 1e3:.1f}",
             "callback_max_us": f"{self._cb_ns_max / 1e3:.1f}",
         }
-        status.values = [KeyValue(key=k, value=v) for k, v in kv.items()]
-        arr = DiagnosticArray(status=[status])
+        arr = diag.status_array("guidance: mission", level, message, kv.items())
         arr.header.stamp = self.get_clock().now().to_msg()
         self._diag_pub.publish(arr)
 

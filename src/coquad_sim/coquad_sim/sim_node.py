@@ -11,7 +11,7 @@ from dataclasses import replace
 from functools import partial
 import time
 
-from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
+from diagnostic_msgs.msg import DiagnosticArray
 from nav_msgs.msg import Odometry
 from rcl_interfaces.msg import SetParametersResult
 from rclpy.node import Node
@@ -23,6 +23,7 @@ from coquad_interfaces.msg import AgentCommand, SystemState
 from coquad_model import state as st
 from coquad_model.model import VehicleModel
 from coquad_model.rotations import quat_from_euler
+from coquad_ros import diagnostics as diag
 from coquad_ros import qos, topics
 from coquad_ros.conversions import fill_state
 from coquad_ros.node_main import run_node
@@ -336,19 +337,18 @@ class SimNode(Node):
         self._diag_step, self._diag_wall = self._step, now
         wd, br, ar = self.watchdog, self.barrier, self.arrivals
         engaged = [f"agent_{j + 1}" for j in range(self.n_agents) if wd.engaged[j]]
-        status = DiagnosticStatus(name="sim: plant", hardware_id="coquad_sim")
         if self._finished:
-            status.level, status.message = DiagnosticStatus.OK, (
+            level, message = diag.OK, (
                 f"finished at t = {self._sim_time_s():g} s (step {self._step})")
         elif not self._running:
-            status.level, status.message = DiagnosticStatus.OK, (
+            level, message = diag.OK, (
                 f"idle: waiting for {topics.START}" + (" (autostart: waiting for the graph)"
                                                        if self.config.autostart else ""))
         elif engaged:
-            status.level = DiagnosticStatus.WARN
-            status.message = f"failsafe '{wd.failsafe}' engaged: {', '.join(engaged)}"
+            level = diag.WARN
+            message = f"failsafe '{wd.failsafe}' engaged: {', '.join(engaged)}"
         else:
-            status.level, status.message = DiagnosticStatus.OK, f"running ({self.config.mode})"
+            level, message = diag.OK, f"running ({self.config.mode})"
         values = [
             ("mode", self.config.mode),
             ("state", "finished" if self._finished else
@@ -378,8 +378,7 @@ class SimNode(Node):
                 (a + "missing", ar.missing[j]),
                 (a + "failsafe_engagements", wd.engagements[j]),
             ]
-        status.values = [KeyValue(key=k, value=str(v)) for k, v in values]
-        arr = DiagnosticArray(status=[status])
+        arr = diag.status_array("sim: plant", level, message, values)
         arr.header.stamp.sec, arr.header.stamp.nanosec = divmod(self._stamp_ns(self._step),
                                                                 1_000_000_000)
         self._diag_pub.publish(arr)
