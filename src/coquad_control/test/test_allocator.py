@@ -138,6 +138,7 @@ def test_remix_reproduces_the_command_when_nothing_saturates():
 
 
 def test_limits_are_respected_and_yaw_is_given_up_first():
+    """Errata 11: no negative or excess rotor thrust; yaw is given up before roll/pitch."""
     alloc = Allocator(MODEL)
     q = MODEL.vehicle.quad
     lo, hi = q.rotor_speed_min_rad_s**2, q.rotor_speed_max_rad_s**2

@@ -159,6 +159,7 @@ def test_model_bundle_and_hover_margin():
 
 @pytest.mark.parametrize("n", [2, 3, 4, 8])
 def test_layouts_from_configuration(n):
+    """Errata 4: the number of agents is data (eq. 4-5 and 14 for N agents)."""
     v = VehicleDescription(agents=line_layout(n))
     m = VehicleModel.from_description(v)
     assert m.mixing.shape == (4, 4 * n)

@@ -151,6 +151,7 @@ def test_rotation_stays_orthonormal_and_matches_eq2():
 
 # ---------------------------------------------------------------- the paper's equations
 def test_translation_matches_eq15_at_any_attitude():
+    """Errata 8: eq. 15 holds exactly (eq. 19 is only its small-angle form)."""
     model = default_model()
     plant = Plant(model, AIR)
     rng = np.random.default_rng(3)
