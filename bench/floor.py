@@ -222,9 +222,11 @@ def _sim(node, n: int, steps: int, rate_hz: float, out: Path | None) -> None:
 
 
 def run_floor(n: int, steps: int, rate_hz: float, domain_id: int, workdir: Path,
-              sampler=None) -> dict:
+              sampler=None, placement: dict | None = None) -> dict:
     """Start the 5 floor processes, run ``steps`` lockstep steps, return the sim's result
-    plus the recorder's counts."""
+    plus the recorder's counts. ``placement``: {role: coquad_tools.scheduling.Placement}, as
+    the launcher gives the graph's nodes of the same names (``--priority``, ``--cpus``)."""
+    placement = placement or {}
     workdir.mkdir(parents=True, exist_ok=True)
     env = dict(os.environ, ROS_DOMAIN_ID=str(domain_id), PYTHONUNBUFFERED="1")
     env.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
@@ -235,7 +237,8 @@ def run_floor(n: int, steps: int, rate_hz: float, domain_id: int, workdir: Path,
         procs[role] = subprocess.Popen(
             [sys.executable, __file__, "--role", role, "--agents", str(n), "--steps",
              str(steps), "--rate", str(rate_hz), "--out", str(out)], env=env,
-            stdout=subprocess.DEVNULL, stderr=open(workdir / f"{role}.log", "wb"))
+            stdout=subprocess.DEVNULL, stderr=open(workdir / f"{role}.log", "wb"),
+            preexec_fn=placement[role].apply if role in placement else None)
     if sampler is not None:
         sampler.pids.update({r: p.pid for r, p in procs.items()})
     try:

@@ -1,11 +1,11 @@
 #!/usr/bin/env python3
 """The lockstep graph without the launcher's monitor: same nodes, commands and parameters.
 
-``scripts/coquad_launch.py`` watches the flight through a ``SingleThreadedExecutor`` node that
-subscribes to ``coquad/state`` and ``coquad/position_reference``: one more reader per step
-and, on 2 cores, a process that competes with the graph (``graph_rtf.py`` measures its CPU).
-This script starts the same node processes with the launcher's own ``node_command`` and
-``write_overrides`` (so the same parameters), with ``sim:autostart=true`` instead of the start
+``scripts/coquad_launch.py`` watches the flight through a node that reads the newest
+``coquad/state`` and ``coquad/position_reference`` every 0.1 s: on 2 cores, a process that
+competes with the graph (``graph_rtf.py`` measures its CPU). This script starts the same node
+processes with the launcher's own ``node_command``, ``write_overrides`` and scheduling
+(``--priority``, ``--cpus``), with ``sim:autostart=true`` instead of the start
 service, and subscribes to nothing. The RTF is the sim's: simulated duration over the wall
 time between its ``start:`` and ``finished:`` log lines (rcutils stamps them with the wall
 clock). Then it stops the nodes (recorder last) and checks the record as graph_rtf.py does.
@@ -52,7 +52,8 @@ def run_direct(n: int, duration_s: float, domain_id: int, out: Path, extra=(),
     for name in NODES:
         procs[name] = subprocess.Popen(
             coquad_launch.node_command(name, args, overrides, out), env=env,
-            stdout=open(logs[name], "wb"), stderr=subprocess.STDOUT)
+            stdout=open(logs[name], "wb"), stderr=subprocess.STDOUT,
+            preexec_fn=args.placement[name].apply)
         sampler.pids[name] = procs[name].pid
     stamps: dict[str, float] = {}
     deadline = time.monotonic() + timeout_s

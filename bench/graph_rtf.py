@@ -18,7 +18,9 @@ from pathlib import Path
 import statistics
 import sys
 
+sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "scripts"))
 sys.path.insert(0, str(Path(__file__).resolve().parent))
+import coquad_launch  # noqa: E402
 import floor  # noqa: E402
 import graph_direct  # noqa: E402
 import procstat  # noqa: E402
@@ -62,16 +64,32 @@ def main() -> None:
     ap.add_argument("--out", type=Path, default=Path("/tmp/bench-graph"))
     ap.add_argument("--json", type=Path, help="write the results here")
     ap.add_argument("--set", action="append", default=[], help="passed to the launcher")
+    ap.add_argument("--priority", action="append", default=[], metavar="NODE=SPEC",
+                    help="passed to the launcher (see its --help); the floor's process of "
+                         "the same role gets the same")
+    ap.add_argument("--cpus", action="append", default=[], metavar="NODE=LIST",
+                    help="passed to the launcher; the floor's process of the same role gets "
+                         "the same")
+    ap.add_argument("--floor-scheduling", choices=("same", "default"), default="same",
+                    help="'default': the floor's processes keep the OS default scheduling")
     ap.add_argument("--direct", action="store_true",
                     help="also run the graph without the launcher's monitor")
     a = ap.parse_args()
     extra = [x for s in a.set for x in ("--set", s)]
+    extra += [x for s in a.priority for x in ("--priority", s)]
+    extra += [x for s in a.cpus for x in ("--cpus", s)]
+    from coquad_ros.graph import NODE_NAMES
+    placement = coquad_launch.parse_placements(a.priority, a.cpus, NODE_NAMES)
+    floor_placement = placement if a.floor_scheduling == "same" else {}
+    print("scheduling: " + "; ".join(f"{k} {v}" for k, v in placement.items())
+          + f" (floor: {a.floor_scheduling})", flush=True)
     steps = round(a.duration * 250.0)
     results = {}
     for n in a.agents:
         fl, gr, ratios, cpus, loss, dr, dcpus, dloss = [], [], [], [], [], [], [], []
         for r in range(a.repeat):
-            f = floor.run_floor(n, steps, 250.0, a.domain_id + 1, a.out / f"floor{n}")
+            f = floor.run_floor(n, steps, 250.0, a.domain_id + 1, a.out / f"floor{n}",
+                                placement=floor_placement)
             g = run_graph(n, a.duration, a.domain_id, a.out / f"graph{n}", extra)
             fl.append(f["real_time_factor"])
             gr.append(g["rtf"])

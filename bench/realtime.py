@@ -10,6 +10,7 @@ tick, an agent is *missing* when no command answering the state just integrated 
 arrived (``agent_j.missing``), *late* when it answers an older step.
 
     python bench/realtime.py --rates 250 500 --duration 60 --domain-id 127
+    python bench/realtime.py --rates 250 500 --duration 60 --domain-id 127 --fifo 50
 """
 
 from __future__ import annotations
@@ -22,7 +23,9 @@ import sys
 import threading
 import time
 
+sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "scripts"))
 sys.path.insert(0, str(Path(__file__).resolve().parent))
+import coquad_launch  # noqa: E402
 import procstat  # noqa: E402
 
 
@@ -94,13 +97,14 @@ def pct(xs: list[float], p: float) -> float:
     return s[min(len(s) - 1, int(round(p / 100.0 * (len(s) - 1))))]
 
 
-def run(rate_hz: float, duration_s: float, domain_id: int, out: Path, n: int) -> dict:
+def run(rate_hz: float, duration_s: float, domain_id: int, out: Path, n: int,
+        extra=()) -> dict:
     probe = Probe(n, domain_id)
     try:
         rc, log = procstat.run_launcher(
             ["--mode", "realtime", "--duration", str(duration_s), "--agents", str(n),
              "--set", f"**:control_rate_hz={rate_hz}", "--out", str(out), "--domain-id",
-             str(domain_id), "--quiet", "--no-report"])
+             str(domain_id), "--quiet", "--no-report", *extra])
         time.sleep(0.2)
     finally:
         probe.close()
@@ -133,8 +137,26 @@ def main() -> None:
     ap.add_argument("--domain-id", type=int, default=127)
     ap.add_argument("--out", type=Path, default=Path("/tmp/bench-realtime"))
     ap.add_argument("--json", type=Path)
+    ap.add_argument("--priority", action="append", default=[], metavar="NODE=SPEC",
+                    help="passed to the launcher, e.g. sim=fifo:50 (see its --help)")
+    ap.add_argument("--cpus", action="append", default=[], metavar="NODE=LIST",
+                    help="passed to the launcher")
+    ap.add_argument("--set", action="append", default=[], metavar="NODE:NAME=VALUE",
+                    help="passed to the launcher")
+    ap.add_argument("--fifo", type=int, metavar="P", default=None,
+                    help="passed to the launcher: the critical path on SCHED_FIFO P, one CPU")
     a = ap.parse_args()
-    res = [run(r, a.duration, a.domain_id, a.out / f"{r:g}", a.agents) for r in a.rates]
+    from coquad_ros.graph import NODE_NAMES
+    placement = coquad_launch.parse_placements(a.priority, a.cpus, NODE_NAMES, a.fifo)
+    print("scheduling: " + "; ".join(f"{k} {v}" for k, v in placement.items())
+          + "; probe: default (with --fifo the chain has the first CPU, the probe the "
+          "others)", flush=True)
+    extra = [x for s in a.priority for x in ("--priority", s)]
+    extra += [x for s in a.cpus for x in ("--cpus", s)]
+    extra += ["--fifo", str(a.fifo)] if a.fifo is not None else []
+    extra += [x for s in a.set for x in ("--set", s)]
+    res = [run(r, a.duration, a.domain_id, a.out / f"{r:g}", a.agents, extra)
+           for r in a.rates]
     print(f"\nreal-time mode, set-point mission, {a.duration:g} s, {a.agents} agents; latency = "
           "state k published -> last agent_j/cmd of step k (probe clock)")
     print("| control rate | samples | p50 [ms] | p99 [ms] | max [ms] | missed periods (sim) "

@@ -31,6 +31,8 @@ import time
 
 import yaml
 
+from coquad_tools import scheduling
+
 ROOT = Path(__file__).resolve().parents[1]
 DEFAULT_PARAMS = ROOT / "config" / "coquad.yaml"
 SCRIPTS = Path(__file__).resolve().parent
@@ -38,6 +40,11 @@ STOP_TIMEOUTS_S = (8.0, 3.0)        # SIGINT -> SIGTERM, SIGTERM -> SIGKILL
 PROGRESS_PERIOD_S = 2.0
 POLL_S = 0.1                        # flight loop: children and the newest state
 WAIT_REPORT_PERIOD_S = 5.0
+
+# processes off the lockstep's critical path (docs/interfaces.md, "The step protocol")
+DEFAULT_PRIORITY = {"guidance": "nice:10", "recorder": "nice:10"}
+DEFAULT_CPUS = {"guidance": "last", "recorder": "last"}
+CRITICAL_PATH = ("sim", "controller", "allocator")
 
 EXIT_OK, EXIT_USAGE, EXIT_CONNECT, EXIT_NODE_DIED, EXIT_INTERRUPTED, EXIT_REPORT = range(6)
 
@@ -81,11 +88,33 @@ def parse_args(argv: list[str]) -> argparse.Namespace:
     p.add_argument("--compare", action="store_true",
                    help="fly the mission with TLQR and PD and overlay the results")
     p.add_argument("--quiet", action="store_true", help="no progress lines")
+    p.add_argument("--priority", action="append", default=argparse.SUPPRESS,
+                   metavar="NODE=nice:N|fifo:P|default",
+                   help="OS priority of one node's process: absolute niceness N (-20..19) or "
+                        "SCHED_FIFO priority P (1..99, needs CAP_SYS_NICE); repeatable. "
+                        "Default: " + _defaults_text(DEFAULT_PRIORITY)
+                        + ", the others the launcher's")
+    p.add_argument("--cpus", action="append", default=argparse.SUPPRESS,
+                   metavar="NODE=LIST|first|last|all",
+                   help="CPUs one node's process may run on (a taskset -c list, 'first', "
+                        "'last' or 'all'); repeatable. Default: " + _defaults_text(DEFAULT_CPUS)
+                        + ", the others all the launcher's: the processes off the critical "
+                        "path yield to and stay out of the way of sim, controller and "
+                        "allocator on a machine with few cores")
+    p.add_argument("--fifo", type=int, metavar="P", default=None,
+                   help="real-time set-up: sim, controller and allocator on SCHED_FIFO "
+                        "priority P, all three on the first CPU (needs CAP_SYS_NICE); "
+                        "--priority and --cpus still override it per node")
     args = p.parse_args(argv)
     from coquad_ros.graph import NODE_NAMES
     for name in args.without + args.only:
         if name not in NODE_NAMES:
             p.error(f"unknown node {name!r}; nodes are {', '.join(NODE_NAMES)}")
+    try:
+        args.placement = parse_placements(getattr(args, "priority", []),
+                                          getattr(args, "cpus", []), NODE_NAMES, args.fifo)
+    except ValueError as exc:
+        p.error(str(exc))
     if args.agents is not None and args.agents < 2:
         p.error("--agents must be >= 2")
     if args.duration is None:
@@ -95,6 +124,52 @@ def parse_args(argv: list[str]) -> argparse.Namespace:
     if not args.params.is_file():
         p.error(f"--params: no such file {args.params}")
     return args
+
+
+def _defaults_text(defaults: dict) -> str:
+    return ", ".join(f"{k}={v}" for k, v in defaults.items())
+
+
+def _node_items(option: str, items: list[str], nodes) -> dict:
+    specs = {}
+    for item in items:
+        node, sep, spec = item.partition("=")
+        if not sep or node not in nodes:
+            raise ValueError(f"{option} {item!r}: expected NODE=VALUE, NODE one of "
+                             f"{', '.join(nodes)}")
+        specs[node] = spec
+    return specs
+
+
+def parse_placements(priority: list[str], cpus: list[str], nodes,
+                     fifo: int | None = None) -> dict:
+    """--priority, --cpus and --fifo over their defaults -> {node: scheduling.Placement},
+    every field set (a child inherits nothing, whatever the launcher's own scheduling)."""
+    mine = scheduling.Placement(nice=os.getpriority(os.PRIO_PROCESS, 0),
+                                cpus=frozenset(os.sched_getaffinity(0)))
+    prio, cpu = dict(DEFAULT_PRIORITY), dict(DEFAULT_CPUS)
+    if fifo is not None:
+        # measured (docs/performance.md): one CPU for the whole chain beats FIFO spread over
+        # all of them, where the chain's wake-ups cross CPUs and meet the off-path nodes
+        for node in CRITICAL_PATH:
+            prio[node], cpu[node] = f"fifo:{fifo}", "first"
+    prio.update(_node_items("--priority", priority, nodes))
+    cpu.update(_node_items("--cpus", cpus, nodes))
+    placements = {}
+    for node in nodes:
+        p = mine
+        try:
+            if prio.get(node, "default") != "default":
+                p = scheduling.parse_priority(prio[node], p)
+            if cpu.get(node, "all") != "all":
+                p = scheduling.parse_cpus(cpu[node], p)
+        except ValueError as exc:
+            raise ValueError(f"{node}: {exc}") from None
+        refused = scheduling.check_allowed(p)
+        if refused:
+            raise ValueError(f"{node}: {refused}")
+        placements[node] = p
+    return placements
 
 
 # --------------------------------------------------------------------------- parameters
@@ -149,20 +224,25 @@ def n_agents_of(args: argparse.Namespace) -> int:
 
 
 # --------------------------------------------------------------------------- processes
-def _die_with_parent() -> None:
-    """Child pre-exec: get SIGKILL when the launcher dies, whatever killed it."""
-    libc = ctypes.CDLL("libc.so.6", use_errno=True)
-    libc.prctl(1, signal.SIGKILL)   # PR_SET_PDEATHSIG
-    if os.getppid() == 1:           # the launcher died before prctl took effect
-        os._exit(1)
+def _pre_exec(placement: scheduling.Placement | None):
+    def run() -> None:
+        """Child pre-exec: get SIGKILL when the launcher dies, whatever killed it."""
+        libc = ctypes.CDLL("libc.so.6", use_errno=True)
+        libc.prctl(1, signal.SIGKILL)   # PR_SET_PDEATHSIG
+        if os.getppid() == 1:           # the launcher died before prctl took effect
+            os._exit(1)
+        if placement is not None:
+            placement.apply()
+    return run
 
 
 class Child:
-    def __init__(self, name: str, cmd: list[str], env: dict, log_path: Path):
+    def __init__(self, name: str, cmd: list[str], env: dict, log_path: Path,
+                 placement: scheduling.Placement | None = None):
         self.name, self.cmd, self.log_path = name, cmd, log_path
         self._log = open(log_path, "wb")
         self.proc = subprocess.Popen(cmd, env=env, stdout=self._log, stderr=subprocess.STDOUT,
-                                     stdin=subprocess.DEVNULL, preexec_fn=_die_with_parent)
+                                     stdin=subprocess.DEVNULL, preexec_fn=_pre_exec(placement))
 
     def poll(self):
         return self.proc.poll()
@@ -223,6 +303,16 @@ def stop_children(children: list[Child], say) -> None:
 
 
 # --------------------------------------------------------------------------- monitor
+def wall_clock_nodes(params: Path, overrides: Path) -> set[str]:
+    """Nodes set to ``use_sim_time: false``: they keep the wall clock and do not subscribe
+    to /clock (a real-time set-up: docs/performance.md)."""
+    from coquad_model.params import load_node_parameters
+    from coquad_ros.graph import CLOCK_USERS
+    return {name for name in CLOCK_USERS
+            if not {**load_node_parameters(params, name),
+                    **load_node_parameters(overrides, name)}.get("use_sim_time", False)}
+
+
 def expected_endpoints(spec, started: set[str], other_hosts: bool) -> tuple[int, int]:
     """(publishers, subscribers) of one topic the launcher waits for before the start.
 
@@ -252,7 +342,10 @@ def expected_endpoints(spec, started: set[str], other_hosts: bool) -> tuple[int,
 class Monitor:
     """The launcher's own rclpy node: graph checks, start, progress, end of mission."""
 
-    def __init__(self, args: argparse.Namespace, n_agents: int, domain_id: int | None):
+    def __init__(self, args: argparse.Namespace, n_agents: int, domain_id: int | None,
+                 wall_clock: set[str] = frozenset()):
+        import dataclasses
+
         import rclpy
         from rclpy.context import Context
         from rclpy.executors import SingleThreadedExecutor
@@ -271,9 +364,12 @@ class Monitor:
         self.executor.add_node(self.node)
         self.ns = args.namespace
         started = self._started(args)
+        specs = [dataclasses.replace(s, subscribers=tuple(
+                     n for n in s.subscribers if n not in wall_clock))
+                 if s.name == topics.CLOCK else s for s in topic_specs(n_agents)]
         self.expected = [(resolve(spec.name, self.ns), *expected_endpoints(spec, started,
                                                                           bool(args.only)))
-                         for spec in topic_specs(n_agents)]
+                         for spec in specs]
         # services only of the nodes this launcher starts: a stand-in node need not offer them
         self.services = [resolve(s.name, self.ns) for s in SERVICES if s.server in started]
         self.last_state = None
@@ -409,9 +505,10 @@ def fly(args: argparse.Namespace) -> int:
     try:
         for name in names:
             children.append(Child(name, node_command(name, args, overrides, out), env,
-                                  out / "logs" / f"{name}.log"))
+                                  out / "logs" / f"{name}.log", args.placement[name]))
         say("started " + ", ".join(f"{c.name} (pid {c.proc.pid})" for c in children))
-        monitor = Monitor(args, n_agents, domain)
+        say("scheduling: " + "; ".join(f"{n} {args.placement[n]}" for n in names))
+        monitor = Monitor(args, n_agents, domain, wall_clock_nodes(args.params, overrides))
 
         def dead_child():
             return next((c for c in children if c.poll() is not None), None)

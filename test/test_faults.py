@@ -108,14 +108,27 @@ def test_controller_killed_in_flight(probe, ros_domain, tmp_path):
 
 
 def test_launcher_killed_takes_its_children(probe, ros_domain, tmp_path):
-    """kill -9 the launcher in flight: every node it started dies too (PR_SET_PDEATHSIG)."""
+    """kill -9 the launcher in flight: every node it started dies too (PR_SET_PDEATHSIG).
+    On the way, every node runs with the scheduling the launcher gave it (--priority, --cpus
+    and their defaults), DDS threads included."""
     launcher = WatchedLauncher(start_launcher(tmp_path / "run", ros_domain, "--duration", "60",
-                                              "--no-report", *SHORT_MISSION))
+                                              "--no-report", "--priority", "controller=nice:5",
+                                              *SHORT_MISSION))
     try:
         pids = launcher.child_pids()
         probe.spin_until(lambda: probe.states > 50, 90.0, "the graph flying (50 states)",
                          launcher)
         assert len(alive(pids.values())) == 5, f"not every node is running: {pids}"
+        mine, cpus = os.getpriority(os.PRIO_PROCESS, 0), set(os.sched_getaffinity(0))
+        expected = {"sim": (mine, cpus), "allocator": (mine, cpus), "controller": (5, cpus),
+                    "guidance": (10, {max(cpus)}), "recorder": (10, {max(cpus)})}
+        for name, pid in pids.items():
+            threads = [int(t) for t in os.listdir(f"/proc/{pid}/task")]
+            assert len(threads) > 5, f"{name}: DDS threads not started yet"
+            got = {(os.getpriority(os.PRIO_PROCESS, t), frozenset(os.sched_getaffinity(t)))
+                   for t in threads}
+            nice, want_cpus = expected[name]
+            assert got == {(nice, frozenset(want_cpus))}, f"{name}: {got}"
         launcher.proc.kill()
         launcher.wait(20.0, "the killed launcher to be reaped")
         wait_all_gone(pids.values(), 20.0, "nodes of a SIGKILLed launcher")

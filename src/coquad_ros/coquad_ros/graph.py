@@ -43,7 +43,10 @@ NODES = (
     NodeSpec("recorder", "", "coquad_record.py"),
 )
 NODE_NAMES = tuple(n.name for n in NODES)
-_RT = ("guidance", "controller", "allocator", "recorder")
+# nodes whose ROS clock follows /clock (use_sim_time, the default in config/coquad.yaml);
+# one set to use_sim_time false does not subscribe to it
+CLOCK_USERS = ("guidance", "controller", "allocator")
+_RT = (*CLOCK_USERS, "recorder")
 
 
 def topic_specs(n_agents: int) -> tuple[TopicSpec, ...]:

@@ -1,0 +1,132 @@
+"""The launcher's --priority and --cpus: parsing, defaults, refusals, and what a child gets.
+
+The graph test that the launched nodes really run with them is in test_faults.py
+(test_launcher_killed_takes_its_children reads every node's niceness and CPUs from /proc).
+"""
+
+from __future__ import annotations
+
+import os
+from pathlib import Path
+import subprocess
+import sys
+
+import pytest
+
+SCRIPTS = Path(__file__).resolve().parents[1] / "scripts"
+sys.path.insert(0, str(SCRIPTS))
+
+import coquad_launch  # noqa: E402
+
+from coquad_tools.scheduling import Placement, parse_cpus, parse_priority  # noqa: E402
+
+NODES = ("sim", "guidance", "controller", "allocator", "recorder")
+ALLOWED = frozenset(os.sched_getaffinity(0))
+
+
+@pytest.mark.parametrize(("text", "expected"), [
+    ("nice:10", Placement(nice=10)), ("nice:-20", Placement(nice=-20)),
+    ("nice:19", Placement(nice=19)), ("fifo:1", Placement(fifo=1)),
+    ("fifo:99", Placement(fifo=99)),
+])
+def test_priority_parsed(text, expected):
+    assert parse_priority(text) == expected
+
+
+def test_fifo_replaces_nice_and_nice_replaces_fifo():
+    assert parse_priority("fifo:50", Placement(nice=5)) == Placement(fifo=50)
+    assert parse_priority("nice:5", Placement(fifo=50)) == Placement(nice=5)
+
+
+@pytest.mark.parametrize(("text", "says"), [
+    ("nice", "expected nice:N or fifo:P"), ("rr:5", "expected nice:N or fifo:P"),
+    ("nice:x", "not an integer"), ("nice:20", "-20..19"), ("fifo:0", "1..99"),
+    ("fifo:100", "1..99"),
+])
+def test_bad_priority_refused(text, says):
+    with pytest.raises(ValueError, match=says):
+        parse_priority(text)
+
+
+def test_cpus_parsed():
+    last = max(ALLOWED)
+    assert parse_cpus("last").cpus == {last}
+    assert parse_cpus("first").cpus == {min(ALLOWED)}
+    assert parse_cpus(str(last)).cpus == {last}
+    lo = min(ALLOWED)
+    assert parse_cpus(f"{lo}-{lo}").cpus == {lo}
+    if {0, 1} <= ALLOWED:
+        assert parse_cpus("0-1").cpus == {0, 1} == parse_cpus("0,1").cpus
+
+
+@pytest.mark.parametrize("text", ["", "x", "1-", "-1", "0,,1"])
+def test_bad_cpu_list_refused(text):
+    with pytest.raises(ValueError, match="CPU list"):
+        parse_cpus(text)
+
+
+def test_cpu_outside_the_allowed_set_refused():
+    with pytest.raises(ValueError, match="may use CPUs"):
+        parse_cpus(str(max(ALLOWED) + 1))
+
+
+def test_defaults_put_guidance_and_recorder_off_the_critical_path():
+    p = coquad_launch.parse_placements([], [], NODES)
+    mine = os.getpriority(os.PRIO_PROCESS, 0)
+    for node in ("guidance", "recorder"):
+        assert p[node] == Placement(nice=10, cpus=frozenset({max(ALLOWED)}))
+    for node in ("sim", "controller", "allocator"):
+        assert p[node] == Placement(nice=mine, cpus=ALLOWED)   # explicit: nothing inherited
+
+
+def test_overrides_and_back_to_the_launchers_own():
+    mine = os.getpriority(os.PRIO_PROCESS, 0)
+    p = coquad_launch.parse_placements(
+        ["controller=nice:15", "guidance=default"], ["recorder=all", "sim=last"], NODES)
+    assert p["controller"] == Placement(nice=15, cpus=ALLOWED)
+    assert p["guidance"] == Placement(nice=mine, cpus=frozenset({max(ALLOWED)}))
+    assert p["recorder"] == Placement(nice=10, cpus=ALLOWED)
+    assert p["sim"].cpus == {max(ALLOWED)}
+
+
+def test_fifo_preset_puts_the_critical_path_on_one_cpu():
+    p = coquad_launch.parse_placements(["allocator=fifo:60"], ["controller=all"], NODES, 50)
+    first = frozenset({min(ALLOWED)})
+    assert p["sim"] == Placement(fifo=50, cpus=first)
+    assert p["controller"] == Placement(fifo=50, cpus=ALLOWED)
+    assert p["allocator"] == Placement(fifo=60, cpus=first)
+    assert p["guidance"] == Placement(nice=10, cpus=frozenset({max(ALLOWED)}))
+
+
+@pytest.mark.parametrize(("prio", "cpus", "says"), [
+    (["planner=nice:1"], [], "--priority 'planner=nice:1': expected NODE=VALUE"),
+    (["sim"], [], "--priority 'sim': expected NODE=VALUE"),
+    ([], ["sim:1"], "--cpus 'sim:1': expected NODE=VALUE"),
+    (["sim=nice:99"], [], "sim: 'nice:99'"),
+])
+def test_bad_option_names_node_and_value(prio, cpus, says):
+    with pytest.raises(ValueError, match=says):
+        coquad_launch.parse_placements(prio, cpus, NODES)
+
+
+def test_launcher_exits_with_usage_error():
+    r = subprocess.run([sys.executable, str(SCRIPTS / "coquad_launch.py"), "--priority",
+                        "sim=fifo:0"], capture_output=True, text=True, timeout=60)
+    assert r.returncode == 2 and "sim: 'fifo:0': fifo must be in 1..99" in r.stderr
+
+
+def test_child_runs_with_its_placement():
+    """What Placement.apply sets in a child's pre-exec is what the child (and the threads it
+    starts later, as DDS does) runs with."""
+    p = Placement(nice=min(19, os.getpriority(os.PRIO_PROCESS, 0) + 7),
+                  cpus=frozenset({max(ALLOWED)}))
+    code = ("import os, threading\n"
+            "out = []\n"
+            "t = threading.Thread(target=lambda: out.append((os.getpriority(os.PRIO_PROCESS, 0),"
+            " sorted(os.sched_getaffinity(0)))))\n"
+            "t.start(); t.join()\n"
+            "print(os.getpriority(os.PRIO_PROCESS, 0), sorted(os.sched_getaffinity(0)), out[0])")
+    r = subprocess.run([sys.executable, "-c", code], preexec_fn=p.apply, capture_output=True,
+                       text=True, timeout=30, check=True)
+    cpus = [max(ALLOWED)]
+    assert r.stdout.split(maxsplit=1) == [str(p.nice), f"{cpus} ({p.nice}, {cpus})\n"]
