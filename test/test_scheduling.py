@@ -6,6 +6,7 @@ The graph test that the launched nodes really run with them is in test_faults.py
 
 from __future__ import annotations
 
+import json
 import os
 from pathlib import Path
 import subprocess
@@ -130,3 +131,27 @@ def test_child_runs_with_its_placement():
                        text=True, timeout=30, check=True)
     cpus = [max(ALLOWED)]
     assert r.stdout.split(maxsplit=1) == [str(p.nice), f"{cpus} ({p.nice}, {cpus})\n"]
+
+
+def test_wall_clock_nodes_read_from_params_and_overrides(tmp_path):
+    params = tmp_path / "p.yaml"
+    params.write_text("/**:\n  ros__parameters:\n    use_sim_time: true\n"
+                      "/**/guidance:\n  ros__parameters:\n    use_sim_time: false\n")
+    overrides = tmp_path / "o.yaml"
+    overrides.write_text("/**/controller:\n  ros__parameters:\n    use_sim_time: false\n")
+    assert coquad_launch.wall_clock_nodes(params, overrides) == {"guidance", "controller"}
+    overrides.write_text("{}\n")
+    assert coquad_launch.wall_clock_nodes(params, overrides) == {"guidance"}
+
+
+@pytest.mark.graph
+def test_wall_clock_controller_and_allocator_fly(ros_domain, tmp_path):
+    """use_sim_time false for the critical path (the real-time set-up): they do not subscribe
+    to /clock, the launcher does not wait for them there, and the mission flies."""
+    from graph_run import launch
+    r = launch(tmp_path / "run", ros_domain, "--duration", "2", "--no-report",
+               "--set", "controller:use_sim_time=false", "--set", "allocator:use_sim_time=false")
+    assert r.code == 0, r.output
+    counts = json.loads((r.out / "record_counts.json").read_text())
+    assert counts["/coquad/state"] == 501, counts          # steps 0..500: the whole mission
+    assert counts["/agent_2/cmd"] >= 500, counts           # every state answered
