@@ -205,10 +205,33 @@ def write_overrides(args: argparse.Namespace, path: Path) -> dict:
             name, value = rest.split("=", 1)
         except ValueError:
             raise SystemExit(f"--set {item!r}: expected NODE:NAME=VALUE") from None
-        sections.setdefault(node if node != "**" else "/**", {})[name] = parse_value(value)
+        value = _typed_like(parse_value(value), _file_value(args.params, node, name))
+        sections.setdefault(node if node != "**" else "/**", {})[name] = value
     doc = {_section_key(k): {"ros__parameters": v} for k, v in sections.items() if v}
     path.write_text(yaml.safe_dump(doc, sort_keys=False))
     return sections
+
+
+def _file_value(params: Path, node: str, name: str):
+    """The value ``--params`` gives parameter ``name`` of ``node`` (any node for '**')."""
+    from coquad_model.params import load_node_parameters
+    from coquad_ros.graph import NODE_NAMES
+    for n in (NODE_NAMES if node == "**" else (node,)):
+        value = load_node_parameters(params, n).get(name)
+        if value is not None:
+            return value
+    return None
+
+
+def _typed_like(value, template):
+    """``--set ...=500`` for a parameter the parameters file holds as 250.0: 500.0 (ROS 2
+    refuses an integer for a double parameter). Lists element-wise; anything else as given."""
+    def like(v, t):
+        is_int = isinstance(v, int) and not isinstance(v, bool)
+        return float(v) if is_int and isinstance(t, float) else v
+    if isinstance(value, list) and isinstance(template, list) and template:
+        return [like(v, template[0]) for v in value]
+    return like(value, template)
 
 
 def _section_key(node: str) -> str:
