@@ -366,7 +366,7 @@ class Monitor:
     """The launcher's own rclpy node: graph checks, start, progress, end of mission."""
 
     def __init__(self, args: argparse.Namespace, n_agents: int, domain_id: int | None,
-                 wall_clock: set[str] = frozenset()):
+                 wall_clock: frozenset[str] | set[str] = frozenset()):
         import dataclasses
 
         import rclpy
