@@ -148,9 +148,9 @@ def main() -> None:
     a = ap.parse_args()
     from coquad_ros.graph import NODE_NAMES
     placement = coquad_launch.parse_placements(a.priority, a.cpus, NODE_NAMES, a.fifo)
-    print("scheduling: " + "; ".join(f"{k} {v}" for k, v in placement.items())
-          + "; probe: default (with --fifo the chain has the first CPU, the probe the "
-          "others)", flush=True)
+    # the probe (this process) keeps the default: with --fifo it shares the CPUs the chain
+    # leaves and may stamp a state late (docs/performance.md); the sim's counters do not
+    print("scheduling: " + "; ".join(f"{k} {v}" for k, v in placement.items()), flush=True)
     extra = [x for s in a.priority for x in ("--priority", s)]
     extra += [x for s in a.cpus for x in ("--cpus", s)]
     extra += ["--fifo", str(a.fifo)] if a.fifo is not None else []
