@@ -5,6 +5,9 @@ Installs requirements-bench.txt (RotorPy, for bench/core.py) into the running ve
 rotorpy is missing. Each benchmark uses its own ROS domain id (--domain-base + offset).
 
     python bench/run_all.py [--quick] [--domain-base 120]
+
+The real-time bench runs twice: at the launcher's default scheduling and with the real-time
+set-up (SCHED_FIFO; skipped, and said so, where this process may not grant it).
 """
 
 from __future__ import annotations
@@ -17,6 +20,12 @@ import sys
 
 HERE = Path(__file__).resolve().parent
 ROOT = HERE.parent
+sys.path.insert(0, str(ROOT / "scripts"))
+from coquad_tools.scheduling import Placement, check_allowed  # noqa: E402
+
+# docs/performance.md, fourth pass: the critical path on SCHED_FIFO, one CPU, off /clock
+REALTIME_SETUP = ("--fifo", "50", "--set", "controller:use_sim_time=false",
+                  "--set", "allocator:use_sim_time=false")
 
 
 def ensure_rotorpy() -> None:
@@ -45,9 +54,15 @@ def main() -> int:
             "--duration", "10" if q else "20", "--domain-id", str(d + 2)),
         run("realtime.py", "--rates", "250", "500", "--duration", "15" if q else "60",
             "--domain-id", str(d + 7)),
-        run("memory.py", "--agents", "2", "8", "--duration", "10" if q else "20",
-            "--domain-id", str(d + 8)),
     ]
+    refused = check_allowed(Placement(fifo=50))
+    if refused:
+        print(f"\n## realtime.py with the real-time set-up: skipped ({refused})\n", flush=True)
+    else:
+        codes.append(run("realtime.py", "--rates", "250", "500", "--duration",
+                         "15" if q else "60", "--domain-id", str(d + 7), *REALTIME_SETUP))
+    codes.append(run("memory.py", "--agents", "2", "8", "--duration", "10" if q else "20",
+                     "--domain-id", str(d + 8)))
     return max(codes)
 
 
