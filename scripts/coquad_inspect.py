@@ -191,11 +191,13 @@ def import_message(type_name: str):
         raise ValueError(f"{pkg}.{kind} has no type {name}") from None
 
 
-def subscription_qos(publishers) -> QoSProfile:
-    """A QoS that matches every publisher: reliable / transient-local only if all offer it."""
+def subscription_qos(publishers, history: bool = True) -> QoSProfile:
+    """A QoS that matches every publisher: reliable / transient-local only if all offer it
+    (and ``history``: a rate measurement must not count the samples a transient-local writer
+    keeps for late joiners, which arrive at once)."""
     reliable = bool(publishers) and all(
         p.qos_profile.reliability == ReliabilityPolicy.RELIABLE for p in publishers)
-    latched = bool(publishers) and all(
+    latched = history and bool(publishers) and all(
         p.qos_profile.durability == DurabilityPolicy.TRANSIENT_LOCAL for p in publishers)
     return QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=10,
                       reliability=ReliabilityPolicy.RELIABLE if reliable
@@ -333,14 +335,16 @@ def cmd_services(ins: Inspector, args) -> int:
     return 0
 
 
-def _subscribe(ins: Inspector, topic: str, timeout_s: float, callback, raw: bool):
+def _subscribe(ins: Inspector, topic: str, timeout_s: float, callback, raw: bool,
+               history: bool = True):
     """Wait for a publisher of ``topic``, import its type, subscribe; None if not in time."""
     if not ins.spin_until(lambda: ins.topic_type(topic) is not None, timeout_s):
         return None
     type_name = ins.topic_type(topic)
     cls = import_message(type_name)
     pubs, _ = ins.endpoints(topic)
-    return ins.node.create_subscription(cls, topic, callback, subscription_qos(pubs), raw=raw)
+    return ins.node.create_subscription(cls, topic, callback, subscription_qos(pubs, history),
+                                        raw=raw)
 
 
 def cmd_echo(ins: Inspector, args) -> int:
@@ -406,7 +410,7 @@ def cmd_hz(ins: Inspector, args) -> int:
         total[0] += 1
 
     try:
-        sub = _subscribe(ins, topic, args.timeout, on_msg, raw=True)
+        sub = _subscribe(ins, topic, args.timeout, on_msg, raw=True, history=False)
     except (ImportError, ValueError) as exc:
         print(f"coquad_inspect: cannot load the type of {topic}: {exc}", file=sys.stderr)
         return 2

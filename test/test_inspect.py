@@ -148,6 +148,27 @@ def test_message_printing_and_type_import():
     assert tool.format_value(tool.get_field(m, "header.stamp.sec")) == "3"
 
 
+def test_subscription_qos_matches_and_hz_takes_no_history():
+    """hz subscribes volatile even to a transient-local writer: the history it would get on
+    joining (up to the reader's depth of 10) arrives in one burst and is not the topic's rate
+    (it opened a CI run's window, which read 75 Hz for 50 on a busy machine)."""
+    from rclpy.qos import DurabilityPolicy, ReliabilityPolicy
+
+    from coquad_ros import qos
+    tool = _load_tool()
+
+    class Pub:
+        def __init__(self, profile):
+            self.qos_profile = profile
+    latched, plain = [Pub(qos.CONTROL)], [Pub(qos.CONTROL), Pub(qos.TELEMETRY)]
+    q = tool.subscription_qos(latched)
+    assert (q.reliability, q.durability) == (ReliabilityPolicy.RELIABLE,
+                                             DurabilityPolicy.TRANSIENT_LOCAL)
+    assert tool.subscription_qos(latched, history=False).durability == DurabilityPolicy.VOLATILE
+    assert tool.subscription_qos(plain).durability == DurabilityPolicy.VOLATILE
+    assert tool.subscription_qos([Pub(qos.LATEST)]).reliability == ReliabilityPolicy.BEST_EFFORT
+
+
 def test_interval_stats():
     tool = _load_tool()
     s = tool.interval_stats([0.0, 0.1, 0.2, 0.4])
