@@ -41,9 +41,11 @@ PROGRESS_PERIOD_S = 2.0
 POLL_S = 0.1                        # flight loop: children and the newest state
 WAIT_REPORT_PERIOD_S = 5.0
 
-# processes off the lockstep's critical path (docs/interfaces.md, "The step protocol")
-DEFAULT_PRIORITY = {"guidance": "nice:10", "recorder": "nice:10"}
-DEFAULT_CPUS = {"guidance": "last", "recorder": "last"}
+# the recorder only listens: it yields to the others and stays on one CPU. Guidance has one
+# step of slack only (docs/interfaces.md, "The step protocol"): lowering it too measured no
+# faster and made its first reference late (docs/performance.md, fourth pass)
+DEFAULT_PRIORITY = {"recorder": "nice:10"}
+DEFAULT_CPUS = {"recorder": "last"}
 CRITICAL_PATH = ("sim", "controller", "allocator")
 
 EXIT_OK, EXIT_USAGE, EXIT_CONNECT, EXIT_NODE_DIED, EXIT_INTERRUPTED, EXIT_REPORT = range(6)
@@ -98,9 +100,8 @@ def parse_args(argv: list[str]) -> argparse.Namespace:
                    metavar="NODE=LIST|first|last|all",
                    help="CPUs one node's process may run on (a taskset -c list, 'first', "
                         "'last' or 'all'); repeatable. Default: " + _defaults_text(DEFAULT_CPUS)
-                        + ", the others all the launcher's: the processes off the critical "
-                        "path yield to and stay out of the way of sim, controller and "
-                        "allocator on a machine with few cores")
+                        + ", the others all the launcher's: the recorder yields to and stays "
+                        "out of the way of the graph on a machine with few cores")
     p.add_argument("--fifo", type=int, metavar="P", default=None,
                    help="real-time set-up: sim, controller and allocator on SCHED_FIFO "
                         "priority P, all three on the first CPU (needs CAP_SYS_NICE); "

@@ -71,22 +71,22 @@ def test_cpu_outside_the_allowed_set_refused():
         parse_cpus(str(max(ALLOWED) + 1))
 
 
-def test_defaults_put_guidance_and_recorder_off_the_critical_path():
+def test_defaults_put_the_recorder_out_of_the_way():
     p = coquad_launch.parse_placements([], [], NODES)
     mine = os.getpriority(os.PRIO_PROCESS, 0)
-    for node in ("guidance", "recorder"):
-        assert p[node] == Placement(nice=10, cpus=frozenset({max(ALLOWED)}))
-    for node in ("sim", "controller", "allocator"):
+    assert p["recorder"] == Placement(nice=10, cpus=frozenset({max(ALLOWED)}))
+    for node in ("sim", "guidance", "controller", "allocator"):
         assert p[node] == Placement(nice=mine, cpus=ALLOWED)   # explicit: nothing inherited
 
 
 def test_overrides_and_back_to_the_launchers_own():
     mine = os.getpriority(os.PRIO_PROCESS, 0)
     p = coquad_launch.parse_placements(
-        ["controller=nice:15", "guidance=default"], ["recorder=all", "sim=last"], NODES)
+        ["controller=nice:15", "guidance=nice:12", "recorder=default"],
+        ["recorder=all", "sim=last"], NODES)
     assert p["controller"] == Placement(nice=15, cpus=ALLOWED)
-    assert p["guidance"] == Placement(nice=mine, cpus=frozenset({max(ALLOWED)}))
-    assert p["recorder"] == Placement(nice=10, cpus=ALLOWED)
+    assert p["guidance"] == Placement(nice=12, cpus=ALLOWED)
+    assert p["recorder"] == Placement(nice=mine, cpus=ALLOWED)
     assert p["sim"].cpus == {max(ALLOWED)}
 
 
@@ -96,7 +96,7 @@ def test_fifo_preset_puts_the_critical_path_on_one_cpu():
     assert p["sim"] == Placement(fifo=50, cpus=first)
     assert p["controller"] == Placement(fifo=50, cpus=ALLOWED)
     assert p["allocator"] == Placement(fifo=60, cpus=first)
-    assert p["guidance"] == Placement(nice=10, cpus=frozenset({max(ALLOWED)}))
+    assert p["recorder"] == Placement(nice=10, cpus=frozenset({max(ALLOWED)}))
 
 
 @pytest.mark.parametrize(("prio", "cpus", "says"), [
