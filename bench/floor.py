@@ -117,26 +117,11 @@ def role_main(role: str, n: int, steps: int, rate_hz: float, out: Path | None) -
 
 
 def _recorder(node, n: int, out: Path | None) -> None:
-    from diagnostic_msgs.msg import DiagnosticArray
-    from nav_msgs.msg import Odometry
-    from rosgraph_msgs.msg import Clock
-    from visualization_msgs.msg import MarkerArray
-
-    from coquad_interfaces.msg import (
-        AgentCommand,
-        AttitudeReference,
-        PositionReference,
-        SystemCommand,
-        SystemState,
-        TrackingError,
-    )
-    from coquad_ros import qos, topics
-    spec = [(Clock, topics.CLOCK), (SystemState, topics.STATE), (Odometry, topics.ODOMETRY),
-            (MarkerArray, topics.MARKERS), (AttitudeReference, topics.REFERENCE),
-            (PositionReference, topics.POSITION_REFERENCE),
-            (SystemCommand, topics.SYSTEM_COMMAND), (TrackingError, topics.TRACKING_ERROR),
-            (DiagnosticArray, topics.DIAGNOSTICS)]
-    spec += [(AgentCommand, topics.agent_command(j + 1)) for j in range(n)]
+    from coquad_ros import qos
+    from coquad_ros.graph import topic_specs
+    from coquad_ros.msgdefs import message_class
+    # every topic the graph's recorder records (docs/interfaces.md, as data)
+    spec = [(message_class(t.type), t.name) for t in topic_specs(n) if "recorder" in t.subscribers]
     counts = {}
     subs = []
     for t, name in spec:

@@ -23,7 +23,6 @@ from __future__ import annotations
 
 import argparse
 from collections import deque
-import importlib
 import math
 import os
 import sys
@@ -32,6 +31,8 @@ import time
 import rclpy
 from rclpy.executors import ExternalShutdownException
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
+
+from coquad_ros.msgdefs import message_class
 
 SPIN_SLICE_S = 0.05
 _OWN_PREFIX = "_coquad_inspect_"
@@ -174,21 +175,6 @@ def _make_executor(context):
         from rclpy.executors import SingleThreadedExecutor
         return SingleThreadedExecutor(context=context)
 
-
-def import_message(type_name: str):
-    """``pkg/msg/Type`` (or ``pkg/Type``) -> the Python message class (rosidl_runtime_py's
-    get_message, without needing it installed)."""
-    parts = type_name.split("/")
-    if len(parts) == 2:
-        parts = [parts[0], "msg", parts[1]]
-    if len(parts) != 3 or not all(parts):
-        raise ValueError(f"not a message type: {type_name!r}")
-    pkg, kind, name = parts
-    module = importlib.import_module(f"{pkg}.{kind}")
-    try:
-        return getattr(module, name)
-    except AttributeError:
-        raise ValueError(f"{pkg}.{kind} has no type {name}") from None
 
 
 def subscription_qos(publishers, history: bool = True) -> QoSProfile:
@@ -341,7 +327,7 @@ def _subscribe(ins: Inspector, topic: str, timeout_s: float, callback, raw: bool
     if not ins.spin_until(lambda: ins.topic_type(topic) is not None, timeout_s):
         return None
     type_name = ins.topic_type(topic)
-    cls = import_message(type_name)
+    cls = message_class(type_name)
     pubs, _ = ins.endpoints(topic)
     return ins.node.create_subscription(cls, topic, callback, subscription_qos(pubs, history),
                                         raw=raw)

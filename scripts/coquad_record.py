@@ -34,7 +34,7 @@ from rclpy.qos import DurabilityPolicy, QoSProfile
 from rclpy.time import Time
 
 from coquad_ros import qos
-from coquad_ros.msgdefs import message_definition
+from coquad_ros.msgdefs import message_class, message_definition
 from coquad_ros.node_main import make_executor
 
 # Discovery is periodic: topics that appear later (a node started late) are still recorded.
@@ -118,7 +118,7 @@ class Recorder(Node):
             metadata={"offered_qos_profiles": ""})
         self._channels[topic] = channel
         self.counts[topic] = 0
-        msg_type = _import_type(type_name)
+        msg_type = message_class(type_name)
         write = self._writer.add_message
         counts = self.counts
         monotonic = time.monotonic
@@ -163,11 +163,6 @@ class Recorder(Node):
         self.close()
         super().destroy_node()
 
-
-def _import_type(type_name: str):
-    import importlib
-    pkg, kind, name = type_name.split("/")
-    return getattr(importlib.import_module(f"{pkg}.{kind}"), name)
 
 
 def main(argv: list[str] | None = None) -> int:

@@ -128,12 +128,13 @@ def test_message_printing_and_type_import():
     from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 
     from coquad_interfaces.msg import SystemState
-    assert tool.import_message("coquad_interfaces/msg/SystemState") is SystemState
-    assert tool.import_message("coquad_interfaces/SystemState") is SystemState
+    from coquad_ros.msgdefs import message_class
+    assert message_class("coquad_interfaces/msg/SystemState") is SystemState
+    assert message_class("coquad_interfaces/SystemState") is SystemState
     with pytest.raises(ValueError, match="no type"):
-        tool.import_message("coquad_interfaces/msg/NoSuchType")
+        message_class("coquad_interfaces/msg/NoSuchType")
     with pytest.raises(ValueError, match="not a message type"):
-        tool.import_message("SystemState")
+        message_class("SystemState")
     m = SystemState(step=7)
     m.header.stamp.sec = 3
     lines = tool.to_yaml(m)

@@ -8,6 +8,7 @@ PlotJuggler and ``ros2 bag`` decode a recording with nothing but these schemas.
 from __future__ import annotations
 
 from functools import cache
+import importlib
 from pathlib import Path
 import re
 
@@ -25,11 +26,22 @@ def _msg_path(full_type: str) -> Path:
 
 def _split(full_type: str) -> tuple[str, str, str]:
     parts = full_type.split("/")
-    if len(parts) == 3:
-        return parts[0], parts[1], parts[2]
     if len(parts) == 2:
-        return parts[0], "msg", parts[1]
-    raise ValueError(f"not a message type name: {full_type!r}")
+        parts = [parts[0], "msg", parts[1]]
+    if len(parts) != 3 or not all(parts):
+        raise ValueError(f"not a message type name: {full_type!r}")
+    return parts[0], parts[1], parts[2]
+
+
+def message_class(full_type: str):
+    """``pkg/msg/Type`` (or ``pkg/Type``) -> the Python message class (what
+    rosidl_runtime_py's get_message does, without needing it installed)."""
+    pkg, kind, name = _split(full_type)
+    module = importlib.import_module(f"{pkg}.{kind}")
+    try:
+        return getattr(module, name)
+    except AttributeError:
+        raise ValueError(f"{pkg}.{kind} has no type {name}") from None
 
 
 def _dependencies(text: str, pkg: str) -> list[str]:
