@@ -160,7 +160,7 @@ def fly(n: int, duration_s: float, out: Path, domain_id: int, extra=(),
 
 # --- the flight record -------------------------------------------------------------------
 
-PER_STEP = ("/clock", "/coquad/state", "/coquad/odom", "/coquad/reference",
+PER_STEP = ("/coquad/state", "/coquad/odom", "/coquad/reference",
             "/coquad/position_reference")
 ANSWERS = ("/coquad/system_command", "/coquad/tracking_error")
 

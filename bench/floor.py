@@ -11,7 +11,7 @@ same sizes), same topics, hops, QoS profiles (coquad_ros.qos) and executor patte
     allocator  system_command -> N x /agent_j/cmd
     recorder   every topic, raw bytes, counted (no file)
 
-Guidance, controller and allocator also subscribe to /clock (as rclpy's sim-time source does).
+Nobody reads /clock (the graph's nodes take their time from their inputs' stamps).
 Nothing is computed: every callback copies the step and stamp and publishes a preallocated
 message. The sim reports ``steps / wall`` for the measured window, so the RTF of the floor is
 ``steps * period / wall``.
@@ -64,7 +64,6 @@ def role_main(role: str, n: int, steps: int, rate_hz: float, out: Path | None,
               shape: str = "graph") -> None:
     import rclpy
     from rclpy.node import Node
-    from rosgraph_msgs.msg import Clock
 
     from coquad_interfaces.msg import (
         AgentCommand,
@@ -81,8 +80,6 @@ def role_main(role: str, n: int, steps: int, rate_hz: float, out: Path | None,
     def nop(_m):
         return None
     graph = shape == "graph"
-    if graph and role in ("guidance", "controller", "allocator"):
-        node.create_subscription(Clock, topics.CLOCK, nop, qos.CLOCK)
 
     if role == "guidance":
         ref, pos = AttitudeReference(), PositionReference()
@@ -244,7 +241,6 @@ def _sim(node, n: int, steps: int, rate_hz: float, out: Path | None, shape: str)
     while time.monotonic() < deadline:
         ex.spin_once(timeout_sec=0.05)
         if (p_first.get_subscription_count() >= readers
-                and (not graph or p_clock.get_subscription_count() >= 4)
                 and (shape != "ring4" or all(p.get_subscription_count() for p in p_imu))
                 and all(s.get_publisher_count() > 0 for s in subs)
                 and node.count_subscribers(topics.agent_command(n)) >= (2 if graph else 1)):

@@ -29,6 +29,7 @@ import rclpy
 from rclpy.context import Context
 from rclpy.serialization import serialize_message
 
+from coquad_ros import topics
 from coquad_tools.recorder import Recorder
 
 
@@ -75,6 +76,7 @@ def run(steps: int, real: bool, ctx) -> dict[str, float]:
         rec_cbs[s.topic_name] = s.callback
     pc = time.perf_counter_ns
     t = {"sim": 0, "guidance": 0, "controller": 0, "allocator": 0, "recorder": 0}
+    sim.gate.window_steps = 0      # no back-pressure: nothing spins the recorder's progress
     sim._start()                                   # publishes state 0
     for _ in range(steps):
         state = out["state"][-1]
@@ -95,12 +97,14 @@ def run(steps: int, real: bool, ctx) -> dict[str, float]:
         t["allocator"] += t4 - t3
         t["sim"] += t5 - t4
         if rec_cbs:
-            msgs = [out["clock"][-1], out["state"][-1], out["odom"][-1], out["ref"][-1],
-                    out["pos"][-1], out["cmd"][-1], out["err"][-1], *out["agent"][-n:]]
-            datas = [serialize_message(m) for m in msgs]
-            cb = next(iter(rec_cbs.values()))
+            sent = [(topics.STATE, out["state"][-1]), (topics.ODOMETRY, out["odom"][-1]),
+                    (topics.REFERENCE, out["ref"][-1]), (topics.POSITION_REFERENCE, out["pos"][-1]),
+                    (topics.SYSTEM_COMMAND, out["cmd"][-1]), (topics.TRACKING_ERROR, out["err"][-1]),
+                    *((topics.agent_command(j + 1), m) for j, m in enumerate(out["agent"][-n:]))]
+            datas = [(rec_cbs["/" + t], serialize_message(m)) for t, m in sent
+                     if "/" + t in rec_cbs]
             t6 = pc()
-            for d in datas:
+            for cb, d in datas:
                 cb(d)
             t["recorder"] += pc() - t6
         for v in out.values():
@@ -132,7 +136,7 @@ def main() -> None:
     names = list(rounds[0])
     med = {k: statistics.median(r[k] for r in rounds) for k in names}
     print(f"hot-path callback cost, us per step (median of {a.rounds} rounds of {a.steps} "
-          f"steps, publish {a.publish}; recorder = its callback on the 9+N per-step messages)")
+          f"steps, publish {a.publish}; recorder = its callbacks on the 6+N per-step messages)")
     common.table([*names, "total"], [common.totalled(med, names, ".1f")])
 
 

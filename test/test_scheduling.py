@@ -14,7 +14,6 @@ import sys
 import pytest
 
 from coquad_bringup import cli
-from coquad_bringup.overrides import wall_clock_nodes
 from coquad_bringup.scheduling import Placement, parse_cpus, parse_priority
 
 NODES = ("sim", "guidance", "controller", "allocator", "recorder")
@@ -129,18 +128,10 @@ def test_child_runs_with_its_placement():
     assert r.stdout.split(maxsplit=1) == [str(p.nice), f"{cpus} ({p.nice}, {cpus})\n"]
 
 
-def test_wall_clock_nodes_read_from_the_effective_parameters():
-    params = {"guidance": {"use_sim_time": False}, "controller": {"use_sim_time": True},
-              "allocator": {}}
-    assert wall_clock_nodes(params) == {"guidance", "allocator"}
-    params["controller"]["use_sim_time"] = False
-    assert wall_clock_nodes(params) == {"guidance", "controller", "allocator"}
-
-
 @pytest.mark.graph
 def test_wall_clock_controller_and_allocator_fly(ros_domain, tmp_path):
-    """use_sim_time false for the critical path (the real-time set-up): they do not subscribe
-    to /clock, the launcher does not wait for them there, and the mission flies."""
+    """use_sim_time false on the critical path: those nodes keep the wall clock and the
+    mission flies as with the default (their clocks on the states' stamps)."""
     from coquad_testing.graph_run import launch
     r = launch(tmp_path / "run", ros_domain, "--duration", "2", "--no-report",
                "--set", "controller:use_sim_time=false", "--set", "allocator:use_sim_time=false")

@@ -24,7 +24,7 @@ from coquad_bringup.exits import (
     EXIT_USAGE,
 )
 from coquad_bringup.monitor import Monitor, progress_line
-from coquad_bringup.overrides import UsageError, build_overrides, wall_clock_nodes
+from coquad_bringup.overrides import UsageError, build_overrides
 from coquad_bringup.supervisor import Child, node_command, stop_children, wait_for_exit
 
 PROGRESS_PERIOD_S = 2.0
@@ -85,7 +85,7 @@ def fly(args: argparse.Namespace) -> int:
 
     old = {s: signal.signal(s, on_signal) for s in (signal.SIGINT, signal.SIGTERM)}
     children: list[Child] = []
-    monitor = Monitor(args, plan.n_agents, domain, wall_clock_nodes(plan.node_parameters))
+    monitor = Monitor(args, plan.n_agents, domain)
     code, reason = EXIT_OK, "mission flown"
     wall0, sim_t0 = time.monotonic(), 0.0
     flew = False

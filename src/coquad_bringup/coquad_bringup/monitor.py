@@ -12,10 +12,7 @@ from coquad_bringup.readiness import expected_endpoints
 class Monitor:
     """The launcher's own rclpy node: graph checks, start, progress, end of mission."""
 
-    def __init__(self, args: argparse.Namespace, n_agents: int, domain_id: int | None,
-                 wall_clock: frozenset[str] | set[str] = frozenset()):
-        import dataclasses
-
+    def __init__(self, args: argparse.Namespace, n_agents: int, domain_id: int | None):
         import rclpy
         from rclpy.context import Context
         from rclpy.executors import SingleThreadedExecutor
@@ -34,10 +31,7 @@ class Monitor:
         self.executor.add_node(self.node)
         self.ns = args.namespace
         started = self.started(args)
-        specs = [dataclasses.replace(s, subscribers=tuple(
-                     n for n in s.subscribers if n not in wall_clock))
-                 if s.name == topics.CLOCK else s
-                 for s in topic_specs(n_agents, getattr(args, "sensing", "ideal"))]
+        specs = topic_specs(n_agents, getattr(args, "sensing", "ideal"))
         nowhere = frozenset(args.without) if args.only else frozenset()
         self.expected = [(resolve(spec.name, self.ns),
                           *expected_endpoints(spec, started, bool(args.only), nowhere))

@@ -196,10 +196,3 @@ def build_overrides(args: argparse.Namespace) -> Plan:
     n_agents = schema.n_agents(effective["sim"])
     return Plan(scenario, controller, mode, float(duration), n_agents, sections, effective)
 
-
-def wall_clock_nodes(node_parameters: dict[str, dict[str, Any]]) -> set[str]:
-    """Nodes set to ``use_sim_time: false``: they keep the wall clock and do not subscribe
-    to /clock (a real-time set-up: docs/performance.md)."""
-    from coquad_ros.graph import CLOCK_USERS
-    return {name for name in CLOCK_USERS
-            if not node_parameters.get(name, {}).get("use_sim_time", False)}

@@ -28,6 +28,7 @@ from coquad_ros import diagnostics as diag
 from coquad_ros import qos, topics
 from coquad_ros.node_main import run_node
 from coquad_ros.parameters import declare_specs
+from coquad_ros.step_clock import StepClock
 
 
 class AllocatorNode(Node):
@@ -53,6 +54,7 @@ class AllocatorNode(Node):
                                                qos.TELEMETRY)
         self.create_subscription(SystemCommand, topics.SYSTEM_COMMAND, self._on_command,
                                  qos.CONTROL)
+        self._step_clock = StepClock(self)
         self.commands = 0
         self.invalid_commands = 0
         self.saturated_commands = 0
@@ -85,6 +87,7 @@ class AllocatorNode(Node):
         return SetParametersResult(successful=True)
 
     def _on_command(self, msg: SystemCommand) -> None:
+        self._step_clock.tick(msg.header.stamp)
         u = self._u
         u[0] = msg.thrust_n
         u[1:] = msg.moment_frd_nm

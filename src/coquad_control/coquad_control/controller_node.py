@@ -31,6 +31,7 @@ from coquad_ros import qos, topics
 from coquad_ros.conversions import reference_to_list, state_to_list
 from coquad_ros.node_main import run_node
 from coquad_ros.parameters import declare_specs
+from coquad_ros.step_clock import StepClock
 
 _THROTTLE_S = 2.0
 
@@ -58,6 +59,7 @@ class ControllerNode(Node):
         self.create_subscription(SystemState, topics.STATE, self._on_state, qos.CONTROL)
         self.create_subscription(AttitudeReference, topics.REFERENCE, self._on_reference,
                                  qos.CONTROL)
+        self._step_clock = StepClock(self)
 
         self.matcher = ReferenceMatcher()
         self.steps = 0
@@ -115,6 +117,7 @@ class ControllerNode(Node):
             self._process(*ready)
 
     def _on_state(self, msg: SystemState) -> None:
+        self._step_clock.tick(msg.header.stamp)
         if self.matcher.pending is not None:   # a newer state overtook the buffered one
             self._on_ref_timeout()
         ready = self.matcher.add_state(int(msg.step), msg)

@@ -31,6 +31,7 @@ from coquad_model.params import vehicle_from_parameters
 from coquad_ros import qos, topics
 from coquad_ros.node_main import run_node
 from coquad_ros.parameters import declare_specs
+from coquad_ros.step_clock import StepClock
 
 
 class EstimatorNode(EstimatorFusion, Node):
@@ -60,11 +61,17 @@ class EstimatorNode(EstimatorFusion, Node):
         if c.step_source == "manifest":
             self.create_subscription(SensorStep, topics.SENSOR_STEP, self._on_manifest,
                                      qos.CONTROL)
+        self._step_clock = StepClock(self)
         self._next_step = None
         self._hw_step = 0
         self.get_logger().info(
             f"estimator ready: {n} agents, profile {c.profile}, step source {c.step_source}, "
             f"history {c.history_s:g} s; waiting for the sensors")
+
+    def _step(self, k: int, t_ns: int, stamp, taken: dict[str, list]) -> None:
+        if stamp is not None:
+            self._step_clock.tick(stamp)
+        super()._step(k, t_ns, stamp, taken)
 
     # ------------------------------------------------------------------ inputs
     def _on_sensor(self, name: str, msg) -> None:

@@ -29,6 +29,7 @@ from coquad_ros import qos, topics
 from coquad_ros.conversions import fill_position_reference, fill_reference, state_to_list
 from coquad_ros.node_main import run_node
 from coquad_ros.parameters import declare_specs
+from coquad_ros.step_clock import StepClock
 
 #: [s] at most one goal log line per this (the counters in /diagnostics count all)
 _LOG_THROTTLE_S = 1.0
@@ -63,6 +64,7 @@ class GuidanceNode(Node):
         self._diag_pub = self.create_publisher(DiagnosticArray, topics.DIAGNOSTICS,
                                                qos.TELEMETRY)
         self.create_subscription(SystemState, topics.STATE, self._on_state, qos.CONTROL)
+        self._step_clock = StepClock(self)
         self.create_subscription(PointStamped, topics.GOAL, self._on_goal_topic, qos.GOAL)
         self.create_service(SetGoal, topics.SET_GOAL, self._on_set_goal,
                             qos_profile=qos.SERVICE)
@@ -76,6 +78,7 @@ class GuidanceNode(Node):
     def _on_state(self, msg: SystemState) -> None:
         t0 = time.perf_counter_ns()
         stamp = msg.header.stamp
+        self._step_clock.tick(stamp)
         att, pos = self.guidance.update(state_to_list(msg), stamp.sec + 1e-9 * stamp.nanosec)
         step = msg.step
         ref = self._ref

@@ -44,10 +44,6 @@ NODES = (
     NodeSpec("estimator", "coquad_estimation", "estimator"),
 )
 NODE_NAMES = tuple(n.name for n in NODES)
-# nodes whose ROS clock follows /clock (use_sim_time, the default in config/coquad.yaml);
-# one set to use_sim_time false does not subscribe to it
-CLOCK_USERS = ("guidance", "controller", "allocator")
-_RT = (*CLOCK_USERS, "recorder")
 #: sensing profiles (``--sensing``): ideal, the sim publishes the state; otherwise the sim
 #: publishes sensors and the truth, the estimator the state (issue 15)
 SENSING_PROFILES = ("ideal", "mocap", "outdoor")
@@ -85,8 +81,9 @@ def topic_specs(n_agents: int, sensing: str = "ideal") -> tuple[TopicSpec, ...]:
         raise ValueError(f"sensing: must be one of {SENSING_PROFILES}, got {sensing!r}")
     ideal = sensing == "ideal"
     fixed = (
-        TopicSpec(topics.CLOCK, "rosgraph_msgs/msg/Clock", "CLOCK", ("sim",),
-                  _RT if ideal else (*_RT, "estimator")),
+        # no reader in the graph: the nodes' clocks follow their inputs' stamps
+        # (coquad_ros.step_clock), the recorder's the states'; published for ROS tools
+        TopicSpec(topics.CLOCK, "rosgraph_msgs/msg/Clock", "CLOCK", ("sim",), ()),
         TopicSpec(topics.STATE, "coquad_interfaces/msg/SystemState", "CONTROL",
                   ("sim",) if ideal else ("estimator",),
                   ("guidance", "controller", "recorder")),
@@ -122,7 +119,7 @@ def topic_specs(n_agents: int, sensing: str = "ideal") -> tuple[TopicSpec, ...]:
 STEP_TOPICS = (topics.STATE, topics.REFERENCE, topics.POSITION_REFERENCE,
                topics.SYSTEM_COMMAND, topics.TRACKING_ERROR)
 #: topics with one message per step and no step field: their stamp (t_k) says how far they are
-STAMPED_STEP_TOPICS = (topics.CLOCK, topics.ODOMETRY)
+STAMPED_STEP_TOPICS = (topics.ODOMETRY,)
 #: agent command topics (``agent_j/cmd``): per step, with its step
 AGENT_COMMAND_PATTERN = r"agent_\d+/cmd"
 

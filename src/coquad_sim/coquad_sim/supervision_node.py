@@ -85,6 +85,8 @@ class SimSupervision:
         writers (a test's probe, a tool) are not the contract's and do not count."""
         out = []
         for s in self._cmd_subs:
+            if self.count_publishers(s.topic_name) < 2:
+                continue        # one writer, no conflict: skip the costlier endpoint query
             allocators = [i for i in self.get_publishers_info_by_topic(s.topic_name)
                           if i.node_name == "allocator"
                           and i.node_namespace == self.get_namespace()]

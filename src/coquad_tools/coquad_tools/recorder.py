@@ -1,20 +1,20 @@
 """recorder: write every topic of the coquad graph to an MCAP file (ros2msg schemas, CDR).
 
-Subscribes to every topic it discovers (including /clock and every /agent_j/cmd), taking the
-serialized bytes as they come (no deserialisation in the hot path), and writes them with the
-full message definitions, so that Foxglove, PlotJuggler and ``ros2 bag`` open the file.
-``log_time`` is the time at receipt: with ``use_sim_time`` the sim time of the last ``/clock``,
-taken from the recorder's own raw ``/clock`` subscription (parsed from the CDR bytes), else the
-wall clock. The recorder then turns ``use_sim_time`` off on itself, so that rclpy's time
-source drops its ``/clock`` reader: a second reader would be one more wake-up per step in this
-process and one more reader for the sim to write to, for a time the recorder does not use.
+Subscribes to every topic it discovers (every /agent_j/cmd included), taking the serialized
+bytes as they come (no deserialisation in the hot path), and writes them with the full message
+definitions, so that Foxglove, PlotJuggler and ``ros2 bag`` open the file. ``/clock`` is not
+recorded: its t_k is the stamp of state k (``ros2 bag play --clock`` makes a clock again), and
+a reader would cost the sim one more delivery per step. ``log_time`` is the time at receipt:
+with ``use_sim_time`` the sim time of the newest state (or ground truth) received, parsed from
+its CDR bytes, else the wall clock. The recorder turns ``use_sim_time`` off on itself, so that
+rclpy's time source drops its ``/clock`` reader (its timers run on the wall clock).
 
     ros2 run coquad_tools recorder --out run.mcap [--topics-regex '.*'] [ROS args]
 
 It is part of the step protocol's back-pressure (docs/interfaces.md): it publishes
 ``coquad/record_progress``, the newest step that every per-step topic it has seen has reached
 in the record (``coquad_ros.graph.STEP_TOPICS``, agent commands, and by their stamps
-/clock and the odometry), every ``PROGRESS_EVERY_STEPS`` steps and every
+the odometry), every ``PROGRESS_EVERY_STEPS`` steps and every
 ``PROGRESS_PERIOD_S`` when it moved.
 In lockstep the sim does not run further ahead than ``sim.record_window_steps``, so no
 writer's history (``CONTROL``/``TELEMETRY``: keep last 100) is overwritten before the
@@ -68,8 +68,13 @@ SILENT_TOPIC_S = 5.0
 PROGRESS_PERIOD_S = 0.2
 EXIT_WRITE_FAILED = 3
 DRAIN_QUIET_S, DRAIN_MAX_S = 0.3, 10.0
+#: [s] the recorder takes what came in batches this far apart: one wake-up of its thread per
+#: batch instead of one per message (it only listens; the back-pressure window is 50 steps)
+BATCH_PERIOD_S = 0.005
+DRAIN_BATCH_MAX = 10_000
 SKIP = ("/rosout", "/parameter_events")
-CLOCK_TOPIC = "/clock"
+#: not recorded (see the module docstring)
+NOT_RECORDED = ("/clock",)
 _TIME_LE, _TIME_BE = struct.Struct("<iI"), struct.Struct(">iI")
 
 
@@ -103,18 +108,19 @@ class Recorder(Node):
         self._channels: dict[str, int] = {}
         self._schemas: dict[str, int] = {}
         self.counts: dict[str, int] = {}
+        self.received = 0          # messages taken, every topic (written or not)
         self._subs = []
         self.last_message_wall = time.monotonic()
         self._sim_time = bool(self.get_parameter("use_sim_time").value)
-        #: [ns] ROS time of the last /clock received (sim time only)
-        self.last_clock_ns = 0
-        self._clock_sub = None
+        #: [ns] sim time: the stamp of the newest state or ground truth (sim time only)
+        self.sim_time_ns = 0
         #: the write error that stopped the recording (disk full), else None
         self.failed: OSError | None = None
         ns = self.get_namespace()
         self._step_topics = {resolve(t, ns) for t in STEP_TOPICS}
         self._stamped_topics = {resolve(t, ns) for t in STAMPED_STEP_TOPICS}
         self._state_topic = resolve(topics.STATE, ns)
+        self._time_topics = {self._state_topic, resolve(topics.GROUND_TRUTH, ns)}
         #: (step, stamp [ns]) of the newest state: how the stamps of /clock and the odometry
         #: map to steps
         self._step_stamp: tuple[int, int] | None = None
@@ -127,7 +133,7 @@ class Recorder(Node):
         self._progress_pub = self.create_publisher(RecordProgress, topics.RECORD_PROGRESS,
                                                    qos.CONTROL)
         if self._sim_time:
-            self._take_over_clock()
+            self.set_parameters([Parameter("use_sim_time", Parameter.Type.BOOL, False)])
         self.create_timer(PROGRESS_PERIOD_S, self._publish_progress, clock=rclpy.clock.Clock())
         self.create_timer(FLUSH_PERIOD_S, self._flush, clock=rclpy.clock.Clock())
         self.create_timer(DISCOVERY_PERIOD_S, self._discover,
@@ -138,31 +144,18 @@ class Recorder(Node):
         if self.failed is not None:
             return
         for name, types in self.get_topic_names_and_types():
-            if name in self._channels or name.endswith(SKIP) or not self._pattern.fullmatch(name):
+            if name in self._channels or name.endswith(SKIP) or name in NOT_RECORDED \
+                    or not self._pattern.fullmatch(name):
                 continue
             if not self.count_publishers(name):
                 continue
             self._add(name, types[0])
 
-    def _take_over_clock(self) -> None:
-        """Replace the time source's /clock reader by our raw one (see the module docstring).
-
-        If /clock is recorded, the recording subscription is that reader (created now, not at
-        discovery, so the time is known from the first /clock on)."""
-        self.set_parameters([Parameter("use_sim_time", Parameter.Type.BOOL, False)])
-        if self._pattern.fullmatch(CLOCK_TOPIC):
-            self._add(CLOCK_TOPIC, "rosgraph_msgs/msg/Clock")
-        else:
-            from rosgraph_msgs.msg import Clock
-            self._clock_sub = self.create_subscription(
-                Clock, CLOCK_TOPIC, self._on_clock_only, qos.RECORDER, raw=True)
-
-    def _set_clock(self, data: bytes) -> int:
-        ns = self.last_clock_ns = stamp_ns(data)
-        return ns
-
-    def _on_clock_only(self, data: bytes) -> None:
-        self._set_clock(data)
+    def _set_time(self, data: bytes) -> int:
+        ns = stamp_ns(data)
+        if ns > self.sim_time_ns:
+            self.sim_time_ns = ns
+        return self.sim_time_ns
 
     def _add(self, topic: str, type_name: str) -> None:
         if type_name not in self._schemas:
@@ -181,14 +174,15 @@ class Recorder(Node):
         if not self._sim_time:
             def stamp(_data) -> int:
                 return time.time_ns()      # the ROS time of a node without sim time
-        elif topic == CLOCK_TOPIC:
-            stamp = self._set_clock
+        elif topic in self._time_topics:
+            stamp = self._set_time
         else:
             def stamp(_data) -> int:
-                return self.last_clock_ns
+                return self.sim_time_ns
         track = self._tracker(topic)
 
         def on_message(data: bytes, channel=channel, topic=topic) -> None:
+            self.received += 1
             self.last_message_wall = monotonic()
             t = stamp(data)
             try:
@@ -274,7 +268,7 @@ class Recorder(Node):
         m = self._progress_msg
         m.step = self._reported_step = self.recorded_step
         m.messages = sum(self.counts.values())
-        m.header.stamp.sec, m.header.stamp.nanosec = divmod(self.last_clock_ns, 1_000_000_000)
+        m.header.stamp.sec, m.header.stamp.nanosec = divmod(self.sim_time_ns, 1_000_000_000)
         self._progress_pub.publish(m)
 
     def _flush(self) -> None:
@@ -310,6 +304,14 @@ class Recorder(Node):
         super().destroy_node()
 
 
+def drain(executor, rec: Recorder) -> None:
+    """Run what the executor has queued, until a call runs no message (or a timer ran)."""
+    for _ in range(DRAIN_BATCH_MAX):
+        n = rec.received
+        executor.spin_once(timeout_sec=0.0)
+        if rec.received == n:
+            return
+
 
 def main(argv: list[str] | None = None) -> int:
     argv = list(sys.argv if argv is None else argv)
@@ -337,6 +339,8 @@ def main(argv: list[str] | None = None) -> int:
     try:
         while not stop["flag"] and rclpy.ok() and rec.failed is None:
             executor.spin_once(timeout_sec=0.1)
+            drain(executor, rec)
+            time.sleep(BATCH_PERIOD_S)
         deadline = time.monotonic() + DRAIN_MAX_S
         while (rec.failed is None and time.monotonic() - rec.last_message_wall < DRAIN_QUIET_S
                and time.monotonic() < deadline):
