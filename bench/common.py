@@ -160,15 +160,26 @@ def fly(n: int, duration_s: float, out: Path, domain_id: int, extra=(),
 
 # --- the flight record -------------------------------------------------------------------
 
-PER_STEP = ("/coquad/state", "/coquad/odom", "/coquad/reference",
-            "/coquad/position_reference")
+PER_STEP = ("/coquad/state", "/coquad/reference", "/coquad/position_reference")
 ANSWERS = ("/coquad/system_command", "/coquad/tracking_error")
 
 
+def odometry_decimation() -> int:
+    """The sim's default ``odometry_decimation`` (the launcher's parameters file)."""
+    import yaml
+
+    from coquad_bringup.config import default_params_file
+    doc = yaml.safe_load(default_params_file().read_text())
+    return int(doc["/**/sim"]["ros__parameters"]["odometry_decimation"])
+
+
 def lossless(counts: dict, steps: int, n: int) -> tuple[bool, str]:
-    """Every state-side topic has steps+1 messages (steps 0..steps); every answer has one per
-    state the graph answered before shutdown (steps or steps+1)."""
+    """Every state-side topic has steps+1 messages (steps 0..steps), the odometry one per
+    ``odometry_decimation`` steps; every answer has one per state the graph answered before
+    shutdown (steps or steps+1)."""
     bad = [f"{t}={counts.get(t)}" for t in PER_STEP if counts.get(t) != steps + 1]
+    if counts.get("/coquad/odom") != steps // odometry_decimation() + 1:
+        bad.append(f"/coquad/odom={counts.get('/coquad/odom')}")
     answers = list(ANSWERS) + [f"/agent_{j + 1}/cmd" for j in range(n)]
     bad += [f"{t}={counts.get(t)}" for t in answers if counts.get(t) not in (steps, steps + 1)]
     return not bad, ", ".join(bad) or "ok"

@@ -5,7 +5,8 @@ Same processes (sim, guidance, controller, allocator, recorder), same message ty
 same sizes), same topics, hops, QoS profiles (coquad_ros.qos) and executor pattern
 (EventsExecutor in a ``spin_once`` loop) per step as the coquad lockstep graph:
 
-    sim        /clock, /coquad/state, /coquad/odom (+ markers every 25 steps) -> wait for N cmds
+    sim        /clock, /coquad/state (+ odometry every odometry_decimation steps, markers every
+               25) -> wait for N cmds
     guidance   state -> /coquad/reference + /coquad/position_reference
     controller state -> /coquad/system_command + /coquad/tracking_error
     allocator  system_command -> N x /agent_j/cmd
@@ -194,6 +195,7 @@ def _sim(node, n: int, steps: int, rate_hz: float, out: Path | None, shape: str)
     else:
         p_first = p_state = node.create_publisher(SystemState, topics.STATE, qos.CONTROL)
     period_ns = round(1e9 / rate_hz)
+    odom_every = common.odometry_decimation()
     st = {"k": 0, "got": 0, "done": False, "t0": 0.0, "t1": 0.0}
 
     def publish(k):
@@ -213,8 +215,9 @@ def _sim(node, n: int, steps: int, rate_hz: float, out: Path | None, shape: str)
             p_clock.publish(clock)
         p_state.publish(state)
         if graph:
-            odom.header.stamp = state.header.stamp
-            p_odom.publish(odom)
+            if k % odom_every == 0:
+                odom.header.stamp = state.header.stamp
+                p_odom.publish(odom)
             if k % 25 == 0:
                 p_mark.publish(markers)
 

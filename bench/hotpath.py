@@ -97,10 +97,12 @@ def run(steps: int, real: bool, ctx) -> dict[str, float]:
         t["allocator"] += t4 - t3
         t["sim"] += t5 - t4
         if rec_cbs:
-            sent = [(topics.STATE, out["state"][-1]), (topics.ODOMETRY, out["odom"][-1]),
-                    (topics.REFERENCE, out["ref"][-1]), (topics.POSITION_REFERENCE, out["pos"][-1]),
-                    (topics.SYSTEM_COMMAND, out["cmd"][-1]), (topics.TRACKING_ERROR, out["err"][-1]),
-                    *((topics.agent_command(j + 1), m) for j, m in enumerate(out["agent"][-n:]))]
+            last = {t: out[key][-1] for t, key in (
+                (topics.STATE, "state"), (topics.ODOMETRY, "odom"), (topics.REFERENCE, "ref"),
+                (topics.POSITION_REFERENCE, "pos"), (topics.SYSTEM_COMMAND, "cmd"),
+                (topics.TRACKING_ERROR, "err")) if out[key]}
+            sent = [*last.items(), *((topics.agent_command(j + 1), m)
+                                     for j, m in enumerate(out["agent"][-n:]))]
             datas = [(rec_cbs["/" + t], serialize_message(m)) for t, m in sent
                      if "/" + t in rec_cbs]
             t6 = pc()

@@ -16,8 +16,8 @@ DURATION_S = 8
 MISSION = ("--set", "guidance:setpoint_xy_ned_m=[2.0,1.0]", "--duration", str(DURATION_S))
 STEPS = DURATION_S * 250 + 1
 PER_STEP = ["/coquad/state", "/coquad/reference", "/coquad/position_reference",
-            "/coquad/system_command", "/coquad/tracking_error", "/agent_1/cmd", "/agent_2/cmd",
-            "/coquad/odom", "/clock"]
+            "/coquad/system_command", "/coquad/tracking_error", "/agent_1/cmd", "/agent_2/cmd"]
+ODOMETRY_EVERY = 5          # sim.odometry_decimation, the default
 BURNER = "import itertools\nfor _ in itertools.count(): pass\n"
 
 
@@ -47,5 +47,6 @@ def test_two_loaded_lockstep_runs_record_everything_identically(ros_domain, tmp_
         assert len(a) >= STEPS - 1 and len(b) >= STEPS - 1, (topic, len(a), len(b))
         n = min(len(a), len(b))
         assert a[:n] == b[:n], f"{topic}: the two runs' serialized messages differ"
-    waits = [r.metrics["sim_diagnostics"]["values"].get("record_waits") for r in runs]
+    a, b = (recorded(r.out / "run.mcap", "/coquad/odom") for r in runs)
+    assert len(a) == len(b) == (STEPS - 1) // ODOMETRY_EVERY + 1 and a == b    waits = [r.metrics["sim_diagnostics"]["values"].get("record_waits") for r in runs]
     print(f"\nsteps the sim held for the recorder: {waits}")

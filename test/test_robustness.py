@@ -30,7 +30,7 @@ class Sink:
     def __init__(self):
         self.p, self.m = [], []
 
-    def state(self, k, ns, x, xl, q, markers):
+    def state(self, k, ns, x, xl, q, odometry, markers):
         self.p.append(xl[0:3])
 
     def agents(self, k, ns, rows, saturated):

@@ -83,6 +83,9 @@
     # [-] relative margin on the agent's thrust and moment range before a command is
     # rejected as out of range
     command_range_margin: 0.05
+    # [steps] publish coquad/odom every this many control steps (5: 50 Hz at 250 Hz; 1: every
+    # step). The state carries every step; the odometry is its ENU view for ROS tools
+    odometry_decimation: 5
     # [steps] publish coquad/markers every this many control steps (25: 10 Hz at 250 Hz)
     marker_decimation: 25
     # [s] diagnostics period (sim time while running, wall time while idle)

@@ -58,6 +58,10 @@ class Plan:
                 "without": args.without, "only": args.only, "namespace": args.namespace,
                 "respawn": args.respawn,
                 "truth_vehicle": self.truth_vehicle(),
+                # the verdict's count of the odometry (a driver's may come at any rate)
+                "odometry_decimation": self.node_parameters["sim"].get(
+                    "odometry_decimation", schema.default_of("sim", "odometry_decimation"))
+                if "sim" in started else None,
                 **goal}
 
     def truth_vehicle(self) -> dict:

@@ -1,9 +1,9 @@
 """The messages of a runner's ``Record``, filled as the nodes fill them, serialized (CDR).
 
-One reused message per topic, as each node keeps one: the sim's state, /clock, odometry and
-markers (``coquad_sim.telemetry``), the guidance's references, the controller's command and
-tracking error, the allocator's agent commands, the sim's statuses; with sensing the sim's
-sensor messages and manifests as it filled them, its truth and the estimator's state.
+One reused message per topic, as each node keeps one: the sim's state, odometry and markers
+(``coquad_sim.telemetry``), the guidance's references, the controller's command and tracking
+error, the allocator's agent commands, the sim's statuses; with sensing the sim's sensor
+messages and manifests as it filled them, its truth and the estimator's state.
 """
 
 from __future__ import annotations
@@ -48,11 +48,8 @@ def step_messages(r, types: dict) -> Iterator[tuple[str, int, bytes]]:
     agents = [{row[0]: row for row in rows} for rows in r.agent_rows]
     for i, srow in enumerate(r.states):
         k = srow[0]
-        ns, q, markers = r.extra[i]
+        ns, q, odometry, markers = r.extra[i]
         sec, nsec = divmod(ns, 1_000_000_000)
-        clock = m[topics.CLOCK]
-        clock.clock.sec, clock.clock.nanosec = sec, nsec
-        yield topics.CLOCK, ns, ser(clock)
         x = np.array([v for part in srow[2:] for v in part])
         if r.estimates:           # sensing: the sim's sensors, the truth, the estimator's state
             _ns, measured, manifest = r.sensor_msgs[i]
@@ -68,7 +65,8 @@ def step_messages(r, types: dict) -> Iterator[tuple[str, int, bytes]]:
         s = m[rec.STATE]
         s.header.stamp.sec, s.header.stamp.nanosec, s.step = sec, nsec, k
         yield rec.STATE, ns, ser(fill_state(s, est))
-        yield rec.ODOM, ns, ser(telemetry.fill_odometry(m[rec.ODOM], x, q, sec, nsec))
+        if odometry:
+            yield rec.ODOM, ns, ser(telemetry.fill_odometry(m[rec.ODOM], x, q, sec, nsec))
         if markers:
             yield rec.MARKERS, ns, ser(telemetry.fill_markers(m[rec.MARKERS], r.model, x, sec,
                                                                nsec))

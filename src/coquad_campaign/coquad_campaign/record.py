@@ -31,7 +31,7 @@ class Record:
         self.model = model
         self.n_agents = model.n_agents
         self.states: list[tuple] = []
-        self.extra: list[tuple] = []         # (ns, q, markers?) per state, for odom/markers
+        self.extra: list[tuple] = []   # (ns, q, odometry?, markers?) per state, for odom/markers
         self.references: list[tuple] = []
         self.position_references: list[tuple] = []
         self.commands: list[tuple] = []
@@ -47,10 +47,10 @@ class Record:
         self.sensor_types: dict[str, type] = {}
 
     # --- the sink (hot path: appends only) -------------------------------------------------
-    def state(self, k: int, ns: int, x, xl, q, markers: bool) -> None:
+    def state(self, k: int, ns: int, x, xl, q, odometry: bool, markers: bool) -> None:
         t = ns // 1_000_000_000 + (ns % 1_000_000_000) * 1e-9
         self.states.append((k, t, xl[0:3], xl[3:6], xl[6:9], xl[9:12], xl[12:15]))
-        self.extra.append((ns, q, markers))
+        self.extra.append((ns, q, odometry, markers))
 
     def wind(self, k: int, ns: int, wind_ned_m_s) -> None:
         self.winds[k] = (ns, tuple(wind_ned_m_s))
@@ -85,8 +85,8 @@ class Record:
 
     # --- what the report reads -------------------------------------------------------------
     def counts(self) -> dict[str, int]:
-        c = {topics.CLOCK: len(self.states), STATE: len(self.states), ODOM: len(self.states),
-             MARKERS: sum(1 for e in self.extra if e[2]), REFERENCE: len(self.references),
+        c = {STATE: len(self.states), ODOM: sum(1 for e in self.extra if e[2]),
+             MARKERS: sum(1 for e in self.extra if e[3]), REFERENCE: len(self.references),
              POSREF: len(self.position_references), COMMAND: len(self.commands),
              ERROR: len(self.errors), DIAGNOSTICS: len(self.diagnostic_msgs),
              WIND: len(self.winds)}
@@ -135,7 +135,6 @@ class Record:
         from diagnostic_msgs.msg import DiagnosticArray
         from geometry_msgs.msg import Vector3Stamped
         from nav_msgs.msg import Odometry
-        from rosgraph_msgs.msg import Clock
         from visualization_msgs.msg import MarkerArray
 
         from coquad_interfaces.msg import (
@@ -146,7 +145,7 @@ class Record:
             SystemState,
             TrackingError,
         )
-        types = {topics.CLOCK: Clock, STATE: SystemState, ODOM: Odometry, MARKERS: MarkerArray,
+        types = {STATE: SystemState, ODOM: Odometry, MARKERS: MarkerArray,
                  REFERENCE: AttitudeReference, POSREF: PositionReference,
                  COMMAND: SystemCommand, ERROR: TrackingError, DIAGNOSTICS: DiagnosticArray,
                  WIND: Vector3Stamped}

@@ -142,6 +142,7 @@ class Flight:
         shadow = self.shadow = SimShadow(plant, self.plant_config, self.config, wd, publish)
         diag_steps = max(1, round(self.config.diagnostics_period_s * rate))
         decimation = self.config.marker_decimation
+        odometry_every = self.config.odometry_decimation
         noise = plant.noise.enabled
         wind_every = wind_every_step(plant)
         wd.reset(0.0)
@@ -163,9 +164,11 @@ class Flight:
                 x = plant.observed_state()
                 xl = x.tolist()
             if sink is not None:
-                q = quat_from_euler(x[ly.EULER]) if noise else plant.quaternion
+                odometry = k % odometry_every == 0
+                q = None if not odometry else \
+                    quat_from_euler(x[ly.EULER]) if noise else plant.quaternion
                 sink.state(k, ns, x, x.tolist() if estimator is not None else xl, q,
-                           k % decimation == 0)
+                           odometry, k % decimation == 0)
                 if wind_every or k % decimation == 0:
                     sink.wind(k, ns, plant.wind.velocity_ned_m_s)
             if k - shadow._diag_step >= diag_steps:

@@ -53,6 +53,9 @@ SIM_PARAMETERS: tuple[ParameterSpec, ...] = (
     ParameterSpec("command_range_margin", 0.05,
                   "[-] relative margin on the agent's thrust and moment range before a command "
                   "is rejected as out of range", 0.0, 1.0),
+    ParameterSpec("odometry_decimation", 5,
+                  "[steps] publish coquad/odom every this many control steps (5: 50 Hz at 250 "
+                  "Hz; 1: every step)", 1, 100000),
     ParameterSpec("marker_decimation", 25,
                   "[steps] publish coquad/markers every this many control steps", 1, 100000,
                   False),
@@ -171,6 +174,7 @@ class NodeConfig:
     watchdog_timeout_s: float = 0.5
     failsafe: str = "level"
     command_range_margin: float = 0.05
+    odometry_decimation: int = 5
     marker_decimation: int = 25
     diagnostics_period_s: float = 1.0
 
@@ -189,6 +193,8 @@ class NodeConfig:
                 f"must be one of {FAILSAFES}, got {self.failsafe!r}")
         require(finite(self.command_range_margin) and 0 <= self.command_range_margin <= 1,
                 "command_range_margin", "must be in [0, 1]")
+        require(isinstance(self.odometry_decimation, int) and self.odometry_decimation >= 1,
+                "odometry_decimation", "must be an integer >= 1")
         require(isinstance(self.marker_decimation, int) and self.marker_decimation >= 1,
                 "marker_decimation", "must be an integer >= 1")
         require(finite(self.diagnostics_period_s) and self.diagnostics_period_s > 0,

@@ -286,7 +286,8 @@ class SimNode(SimSensors, SimSupervision, Node):
         msg.step = k
         fill_state(msg, x)
         self._state_pub.publish(msg)
-        self._publish_odometry(x, sec, nsec)
+        if k % self.config.odometry_decimation == 0:
+            self._publish_odometry(x, sec, nsec)
         if k % self.config.marker_decimation == 0:
             self._publish_markers(x, sec, nsec)
         if self._wind_every or k % self.config.marker_decimation == 0:

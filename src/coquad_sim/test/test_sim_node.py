@@ -118,7 +118,10 @@ def test_lockstep_advances_on_commands_and_finishes(ros_context):
         assert sim.watchdog.rejected == [0, 0] and sim.barrier.timeouts == [0, 0]
         spin_until(ex, lambda: any(s.message.startswith("finished") for a in agents.diag
                                    for s in a.status), "the final 'finished' diagnostic")
-        spin_until(ex, lambda: len(agents.odom) >= 101, "odometry of every step")
+        # odometry_decimation 5: steps 0, 5, ..., 100
+        spin_until(ex, lambda: len(agents.odom) >= 21, "odometry of every fifth step")
+        assert [stamp.sec * 10**9 + stamp.nanosec for stamp in (o.header.stamp
+                for o in agents.odom)] == [k * 4_000_000 for k in range(0, 101, 5)]
         o = agents.odom[-1]
         assert o.header.frame_id == "map" and o.child_frame_id == "base_link"
         assert o.pose.pose.position.z == pytest.approx(2.0)      # ENU: altitude up

@@ -116,13 +116,14 @@ def _data_findings(f: Flight, m: dict) -> list[dict]:
         if n:
             out.append({"kind": "data_lost", "topic": name, "missing": n,
                         "text": f"{name}: {n} steps missing"})
-    for suffix in ("/coquad/odom", "/clock"):
-        count = sum(c for t, c in f.counts.items() if t.endswith(suffix))
-        if count and count < len(st):
-            out.append({"kind": "data_lost", "topic": suffix.lstrip("/"),
-                        "missing": len(st) - count,
-                        "text": f"{suffix.lstrip('/')}: {len(st) - count} fewer than states"})
     run = m["run"]
+    every = run.get("odometry_decimation")        # None: not the sim's odometry
+    count = sum(c for t, c in f.counts.items() if t.endswith("/coquad/odom"))
+    expected = int(np.count_nonzero(st.step % every == 0)) if every else 0
+    if count and count < expected:
+        out.append({"kind": "data_lost", "topic": "coquad/odom", "missing": expected - count,
+                    "text": f"coquad/odom: {expected - count} fewer than the states' steps "
+                            f"divisible by {every}"})
     duration, recorded, dt = (run.get("duration_s"), run.get("recorded_sim_time_s"),
                               run.get("control_period_s"))
     if duration and recorded is not None and dt and recorded < duration - 1.5 * dt \
