@@ -48,5 +48,6 @@ def test_two_loaded_lockstep_runs_record_everything_identically(ros_domain, tmp_
         n = min(len(a), len(b))
         assert a[:n] == b[:n], f"{topic}: the two runs' serialized messages differ"
     a, b = (recorded(r.out / "run.mcap", "/coquad/odom") for r in runs)
-    assert len(a) == len(b) == (STEPS - 1) // ODOMETRY_EVERY + 1 and a == b    waits = [r.metrics["sim_diagnostics"]["values"].get("record_waits") for r in runs]
+    assert len(a) == len(b) == (STEPS - 1) // ODOMETRY_EVERY + 1 and a == b
+    waits = [r.metrics["sim_diagnostics"]["values"].get("record_waits") for r in runs]
     print(f"\nsteps the sim held for the recorder: {waits}")
