@@ -145,6 +145,8 @@ def main() -> None:
                     help="passed to the launcher")
     ap.add_argument("--fifo", type=int, metavar="P", default=None,
                     help="passed to the launcher: the critical path on SCHED_FIFO P, one CPU")
+    ap.add_argument("--cpu-latency", type=int, metavar="US", default=None,
+                    help="passed to the launcher: CPU latency request (/dev/cpu_dma_latency)")
     a = ap.parse_args()
     from coquad_ros.graph import NODE_NAMES
     placement = cli.parse_placements(a.priority, a.cpus, NODE_NAMES, a.fifo)
@@ -153,6 +155,7 @@ def main() -> None:
     print(common.scheduling_line(placement), flush=True)
     extra = common.forward("--priority", a.priority) + common.forward("--cpus", a.cpus)
     extra += ["--fifo", str(a.fifo)] if a.fifo is not None else []
+    extra += ["--cpu-latency", str(a.cpu_latency)] if a.cpu_latency is not None else []
     extra += common.forward("--set", a.set)
     res = [run(r, a.duration, a.domain_id, a.out / f"{r:g}", a.agents, extra)
            for r in a.rates]

@@ -7,7 +7,8 @@ rotorpy is missing. Each benchmark uses its own ROS domain id (--domain-base + o
     python bench/run_all.py [--quick] [--domain-base 120]
 
 The real-time bench runs twice: at the launcher's default scheduling and with the real-time
-set-up (SCHED_FIFO; skipped, and said so, where this process may not grant it).
+set-up (SCHED_FIFO, the CPU latency request; skipped, and said so, where this process may not
+grant them).
 """
 
 from __future__ import annotations
@@ -18,13 +19,14 @@ from pathlib import Path
 import subprocess
 import sys
 
+from coquad_bringup import cpu_latency
 from coquad_bringup.scheduling import Placement, check_allowed
 
 HERE = Path(__file__).resolve().parent
 ROOT = HERE.parent
-# docs/performance-history.md, fourth pass: the critical path on SCHED_FIFO, one CPU, off /clock
-REALTIME_SETUP = ("--fifo", "50", "--set", "controller:use_sim_time=false",
-                  "--set", "allocator:use_sim_time=false")
+# docs/performance.md: the critical path on SCHED_FIFO, one CPU, idle CPUs polling (no node
+# reads /clock any more: the use_sim_time overrides of the fourth pass are not needed)
+REALTIME_SETUP = ("--fifo", "50", "--cpu-latency", "0")
 
 
 def ensure_rotorpy() -> None:
@@ -54,7 +56,7 @@ def main() -> int:
         run("realtime.py", "--rates", "250", "500", "--duration", "15" if q else "60",
             "--domain-id", str(d + 7)),
     ]
-    refused = check_allowed(Placement(fifo=50))
+    refused = check_allowed(Placement(fifo=50)) or cpu_latency.check_allowed()
     if refused:
         print(f"\n## realtime.py with the real-time set-up: skipped ({refused})\n", flush=True)
     else:

@@ -1,4 +1,4 @@
-"""The launcher's --priority and --cpus: parsing, defaults, refusals, and what a child gets.
+"""The launcher's --priority, --cpus, --cpu-latency: parsing, defaults, refusals, effects.
 
 The graph test that the launched nodes really run with them is in test_faults.py
 (test_launcher_killed_takes_its_children reads every node's niceness and CPUs from /proc).
@@ -8,12 +8,14 @@ from __future__ import annotations
 
 import json
 import os
+import struct
 import subprocess
 import sys
 
 import pytest
 
-from coquad_bringup import cli
+from coquad_bringup import cli, cpu_latency
+from coquad_bringup.cpu_latency import CpuLatency
 from coquad_bringup.scheduling import Placement, parse_cpus, parse_priority
 
 NODES = ("sim", "guidance", "controller", "allocator", "recorder")
@@ -141,3 +143,23 @@ def test_wall_clock_controller_and_allocator_fly(ros_domain, tmp_path):
     counts = json.loads((r.out / "record_counts.json").read_text())
     assert counts["/coquad/state"] == 501, counts          # steps 0..500: the whole mission
     assert counts["/agent_2/cmd"] >= 500, counts           # every state answered
+
+
+def test_cpu_latency_request_is_written_and_held_until_released(tmp_path):
+    device = tmp_path / "cpu_dma_latency"
+    device.write_bytes(b"")
+    req = CpuLatency(0, device=str(device))
+    with req:
+        assert device.read_bytes() == struct.pack("i", 0)   # a signed 32-bit value in us
+        assert req._fd is not None                          # held: the file stays open
+    assert req._fd is None
+    CpuLatency(None, device=str(tmp_path / "absent")).hold()   # no request: nothing opened
+    with pytest.raises(ValueError, match=">= 0"):
+        CpuLatency(-1)
+    assert "does not exist" in cpu_latency.check_allowed(str(tmp_path / "absent"))
+
+
+def test_cpu_latency_option_refused_in_one_line(capsys):
+    with pytest.raises(SystemExit):
+        cli.parse_args(["--cpu-latency", "-3"])
+    assert "--cpu-latency -3: must be >= 0" in capsys.readouterr().err

@@ -7,7 +7,7 @@ import math
 import os
 from pathlib import Path
 
-from coquad_bringup import scheduling, sensing
+from coquad_bringup import cpu_latency, scheduling, sensing
 from coquad_bringup.config import default_params_file
 from coquad_bringup.exits import EXIT_USAGE
 
@@ -100,6 +100,11 @@ def parse_args(argv: list[str]) -> argparse.Namespace:
                    help="real-time set-up: sim, controller and allocator on SCHED_FIFO "
                         "priority P, all three on the first CPU (needs CAP_SYS_NICE); "
                         "--priority and --cpus still override it per node")
+    p.add_argument("--cpu-latency", type=int, metavar="US", default=None,
+                   help="hold a CPU latency request of US microseconds (/dev/cpu_dma_latency, "
+                        "Linux PM QoS) while the graph runs: 0 keeps idle CPUs polling, so "
+                        "waking a node costs no exit to the hypervisor; part of the real-time "
+                        "set-up (needs root)")
     sensing.add_option(p)
     args = p.parse_args(argv)
     sensing.apply(args, p.error)
@@ -118,6 +123,10 @@ def parse_args(argv: list[str]) -> argparse.Namespace:
                                           getattr(args, "cpus", []), NODE_NAMES, args.fifo)
     except ValueError as exc:
         p.error(str(exc))
+    if args.cpu_latency is not None:
+        why = "must be >= 0" if args.cpu_latency < 0 else cpu_latency.check_allowed()
+        if why:
+            p.error(f"--cpu-latency {args.cpu_latency}: {why}")
     if args.agents is not None and args.agents < 2:
         p.error("--agents must be >= 2")
     if args.duration is not None and not (math.isfinite(args.duration) and args.duration > 0):

@@ -15,6 +15,7 @@ import sys
 import time
 
 from coquad_bringup import census, rundir
+from coquad_bringup.cpu_latency import CpuLatency
 from coquad_bringup.exits import (
     EXIT_CONNECT,
     EXIT_INTERRUPTED,
@@ -85,6 +86,7 @@ def fly(args: argparse.Namespace) -> int:
 
     old = {s: signal.signal(s, on_signal) for s in (signal.SIGINT, signal.SIGTERM)}
     children: list[Child] = []
+    latency = CpuLatency(getattr(args, "cpu_latency", None))
     monitor = Monitor(args, plan.n_agents, domain)
     code, reason = EXIT_OK, "mission flown"
     wall0, sim_t0 = time.monotonic(), 0.0
@@ -101,6 +103,14 @@ def fly(args: argparse.Namespace) -> int:
             rundir.write_text(out / "launch_params.yaml", plan.overrides_yaml)
         except rundir.RunDirError as exc:
             return rundir.fail(exc)
+        try:
+            latency.hold()
+        except OSError as exc:
+            print(f"[coquad_launch] --cpu-latency: {latency.device}: {exc.strerror or exc}",
+                  file=sys.stderr, flush=True)
+            return EXIT_USAGE
+        if latency.us is not None:
+            say(f"CPU latency request: {latency.us} us ({latency.device}) while the graph runs")
         flew = True
         for name in names:
             children.append(Child(name, node_command(name, args, out / "launch_params.yaml",
@@ -137,6 +147,7 @@ def fly(args: argparse.Namespace) -> int:
         sim_elapsed = monitor.sim_time_s() - sim_t0
         monitor.close()
         stop_children(children, say)
+        latency.release()
         for s, h in old.items():
             signal.signal(s, h)
     if not flew:
