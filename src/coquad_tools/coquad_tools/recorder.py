@@ -13,7 +13,7 @@ rclpy's time source drops its ``/clock`` reader (its timers run on the wall cloc
 
 It is part of the step protocol's back-pressure (docs/interfaces.md): it publishes
 ``coquad/record_progress``, the newest step that every per-step topic it has seen has reached
-in the record (``coquad_ros.graph.STEP_TOPICS``, agent commands, and by their stamps
+in the record (``coquad_ros.graph.STEP_TOPICS``, agent commands, and by its stamps
 the odometry), every ``PROGRESS_EVERY_STEPS`` steps and every
 ``PROGRESS_PERIOD_S`` when it moved.
 In lockstep the sim does not run further ahead than ``sim.record_window_steps``, so no
@@ -129,6 +129,7 @@ class Recorder(Node):
         self._heard: dict[str, float] = {}    # per-step topic -> wall time of its last message
         self.recorded_step = -1
         self._reported_step = -1
+        self._moved = False        # a message moved a per-step topic since update_progress
         self._progress_msg = RecordProgress()
         self._progress_pub = self.create_publisher(RecordProgress, topics.RECORD_PROGRESS,
                                                    qos.CONTROL)
@@ -228,7 +229,7 @@ class Recorder(Node):
                 heard[topic] = self.last_message_wall
                 if is_state and k > 0:
                     self._step_stamp = (k, stamp_ns(data))
-                self._progressed()
+                self._moved = True
         elif topic in self._stamped_topics and self._written_by_sim(topic):
             # the step from the stamp, not from a count: a subscription that matched after
             # the first messages (or a sample the transport lost for good) would leave a count
@@ -240,7 +241,7 @@ class Recorder(Node):
                 k_ref, ns_ref = self._step_stamp
                 reached[topic] = round(stamp_ns(data) * k_ref / ns_ref)
                 heard[topic] = self.last_message_wall
-                self._progressed()
+                self._moved = True
         else:
             return None
         return track
@@ -250,6 +251,13 @@ class Recorder(Node):
         return len(infos) == 1 and infos[0].node_name == "sim" and \
             infos[0].node_namespace == self.get_namespace()
 
+    def update_progress(self) -> None:
+        """The record's progress from what the messages taken since the last call moved (once
+        per batch: ``drain``)."""
+        if self._moved:
+            self._moved = False
+            self._progressed()
+
     def _progressed(self) -> None:
         now = time.monotonic()
         live = [k for t, k in self._reached.items() if now - self._heard[t] < SILENT_TOPIC_S]
@@ -257,7 +265,8 @@ class Recorder(Node):
         k = min(live) if live else max(self._reached.values())
         if k != self.recorded_step:
             self.recorded_step = k
-            if k % PROGRESS_EVERY_STEPS == 0:
+            # a batch may move it several steps at once: report on entering each block
+            if k // PROGRESS_EVERY_STEPS != self._reported_step // PROGRESS_EVERY_STEPS:
                 self._publish_progress()
 
     def _publish_progress(self) -> None:
@@ -305,12 +314,14 @@ class Recorder(Node):
 
 
 def drain(executor, rec: Recorder) -> None:
-    """Run what the executor has queued, until a call runs no message (or a timer ran)."""
+    """Run what the executor has queued, until a call runs no message (or a timer ran); then
+    the record's progress, once for the batch."""
     for _ in range(DRAIN_BATCH_MAX):
         n = rec.received
         executor.spin_once(timeout_sec=0.0)
         if rec.received == n:
-            return
+            break
+    rec.update_progress()
 
 
 def main(argv: list[str] | None = None) -> int:
