@@ -63,6 +63,7 @@ class ControllerNode(Node):
 
         self.matcher = ReferenceMatcher()
         self.steps = 0
+        self._reported_mode = None
         steady = Clock(clock_type=ClockType.STEADY_TIME)
         self._timeout_timer = self.create_timer(self._ref_timeout_s, self._on_ref_timeout,
                                                 clock=steady, autostart=False)
@@ -157,6 +158,8 @@ class ControllerNode(Node):
         err.degraded = core.degraded
         self._err_pub.publish(err)
         self.steps += 1
+        if mode != self._reported_mode:
+            self._publish_diagnostics()     # the record has the step of the change, not ~1 s later
         if err.degraded:
             self.get_logger().warn(
                 f"non-finite state or reference at step {msg.step}: {mode} "
@@ -166,6 +169,7 @@ class ControllerNode(Node):
     # --- diagnostics ------------------------------------------------------------------
     def _publish_diagnostics(self) -> None:
         core = self.core
+        self._reported_mode = core.mode
         if core.mode == "failsafe":
             level, message = diag.ERROR, "failsafe: non-finite input"
         elif core.mode == "hold":
