@@ -165,12 +165,9 @@ ANSWERS = ("/coquad/system_command", "/coquad/tracking_error")
 
 
 def odometry_decimation() -> int:
-    """The sim's default ``odometry_decimation`` (the launcher's parameters file)."""
-    import yaml
-
-    from coquad_bringup.config import default_params_file
-    doc = yaml.safe_load(default_params_file().read_text())
-    return int(doc["/**/sim"]["ros__parameters"]["odometry_decimation"])
+    """The sim's default ``odometry_decimation`` (the parameter schema)."""
+    from coquad_bringup.schema import default_of
+    return int(default_of("sim", "odometry_decimation"))
 
 
 def lossless(counts: dict, steps: int, n: int) -> tuple[bool, str]:

@@ -8,6 +8,7 @@ import sys
 from mcap.reader import make_reader
 import pytest
 
+from coquad_bringup.schema import default_of
 from coquad_testing.graph_run import assert_flown, launch
 
 pytestmark = pytest.mark.graph
@@ -17,7 +18,7 @@ MISSION = ("--set", "guidance:setpoint_xy_ned_m=[2.0,1.0]", "--duration", str(DU
 STEPS = DURATION_S * 250 + 1
 PER_STEP = ["/coquad/state", "/coquad/reference", "/coquad/position_reference",
             "/coquad/system_command", "/coquad/tracking_error", "/agent_1/cmd", "/agent_2/cmd"]
-ODOMETRY_EVERY = 5          # sim.odometry_decimation, the default
+ODOMETRY_EVERY = default_of("sim", "odometry_decimation")
 BURNER = "import itertools\nfor _ in itertools.count(): pass\n"
 
 
