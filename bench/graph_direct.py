@@ -4,7 +4,7 @@
 The launcher (``python -m coquad_bringup``) watches the flight through a node that reads the
 newest ``coquad/state`` and ``coquad/position_reference`` every 0.1 s: on 2 cores, a process
 that competes with the graph (``graph_rtf.py`` measures its CPU). This script starts the same
-node processes with the launcher's own ``parse_args``, ``write_overrides``, ``node_command``
+node processes with the launcher's own ``parse_args``, ``build_overrides``, ``node_command``
 and ``Child`` (scheduling: ``--priority``, ``--cpus``), with ``sim:autostart=true`` instead of
 the start service, and subscribes to nothing. The RTF is the sim's: simulated duration over
 the wall time between its ``start:`` and ``finished:`` log lines (rcutils stamps them with the
@@ -37,7 +37,7 @@ def run_direct(n: int, duration_s: float, domain_id: int, out: Path, extra=(),
     args = cli.parse_args(["--duration", str(duration_s), "--agents", str(n), "--out", str(out),
                            "--set", "sim:autostart=true", *extra])
     params = out / "launch_params.yaml"
-    overrides.write_overrides(args, params)
+    params.write_text(overrides.build_overrides(args).overrides_yaml)
     env = common.env_for(domain_id)
     (out / "record_counts.json").unlink(missing_ok=True)
     sampler = common.Sampler(0.2).start()

@@ -27,18 +27,16 @@ import numpy as np
 from rclpy.clock import Clock as RosClock
 from rclpy.clock import ClockType
 from rclpy.node import Node
-from rosgraph_msgs.msg import Clock
 from std_srvs.srv import Trigger
 
-from coquad_interfaces.msg import SystemState
 from coquad_model.model import VehicleModel
 from coquad_model.rotations import quat_from_matrix, rot_z
 from coquad_px4 import px4_qos
 from coquad_px4 import topics as px4_topics
 from coquad_px4.normalisation import Px4Allocation, geometry_from_quadrotor
 from coquad_px4.standin_commander import StandInCommander
-from coquad_ros import qos, topics
-from coquad_testing.standins import RigidBody
+from coquad_ros import topics
+from coquad_testing.standins import RigidBody, StepPublisher
 from px4_msgs.msg import (
     OffboardControlMode,
     VehicleCommand,
@@ -108,8 +106,7 @@ class Px4StandInPlant(Node):
                                      partial(self._on_torque, v), px4_qos.PX4_READER)
             self.create_subscription(VehicleCommand, f"{ns}/{px4_topics.VEHICLE_COMMAND}",
                                      partial(self._on_command, v), px4_qos.PX4_READER)
-        self._clock_pub = self.create_publisher(Clock, topics.CLOCK, qos.CLOCK)
-        self._state_pub = self.create_publisher(SystemState, topics.STATE, qos.CONTROL)
+        self._out = StepPublisher(self, control_rate_hz)
         self.create_service(Trigger, topics.START, self._on_start)
         self.create_timer(0.05, self._tick, clock=self._steady)
 
@@ -221,20 +218,9 @@ class Px4StandInPlant(Node):
     def _publish(self, k: int) -> None:
         self.step = k
         self._wait_since = self._wall()
-        ns = round(k * 1e9 / self.rate_hz)
-        sec, nsec = divmod(ns, 1_000_000_000)
-        clock = Clock()
-        clock.clock.sec, clock.clock.nanosec = sec, nsec
-        self._clock_pub.publish(clock)
         x = self.body.state()
         self.last_state = x
-        msg = SystemState()
-        msg.header.stamp.sec, msg.header.stamp.nanosec = sec, nsec
-        msg.header.frame_id = topics.WORLD_FRAME_NED
-        msg.step = k
-        msg.position_ned_m, msg.velocity_ned_m_s = x[0:3], x[3:6]
-        msg.euler_rad, msg.euler_rate_rad_s, msg.body_rate_frd_rad_s = x[6:9], x[9:12], x[12:15]
-        self._state_pub.publish(msg)
+        self._out.publish(k, x)
         for v in self.vehicles:
             self._publish_odometry(v, self._t_us(k))
         if k >= self.final_step:

@@ -37,6 +37,7 @@ from coquad_interfaces.msg import (
 from coquad_model.model import VehicleModel
 from coquad_model.params import load_node_parameters, vehicle_from_parameters
 from coquad_ros import qos, topics
+from coquad_ros.conversions import fill_state
 
 
 def default_model(params: Path | None = None) -> VehicleModel:
@@ -142,6 +143,27 @@ class RigidBody:
         return np.concatenate([self.p, self.v, (phi, theta, psi), rates, self.w])
 
 
+class StepPublisher:
+    """A plant's side of the step protocol's output: ``/clock`` and ``coquad/state`` of step k
+    with stamp t_k = k / rate, from the (15,) state ``x`` (docs/interfaces.md)."""
+
+    def __init__(self, node: Node, rate_hz: float) -> None:
+        self.rate_hz = rate_hz
+        self._clock_pub = node.create_publisher(Clock, topics.CLOCK, qos.CLOCK)
+        self._state_pub = node.create_publisher(SystemState, topics.STATE, qos.CONTROL)
+
+    def publish(self, k: int, x) -> None:
+        sec, nsec = divmod(round(k * 1e9 / self.rate_hz), 1_000_000_000)
+        clock = Clock()
+        clock.clock.sec, clock.clock.nanosec = sec, nsec
+        self._clock_pub.publish(clock)
+        msg = SystemState()
+        msg.header.stamp.sec, msg.header.stamp.nanosec = sec, nsec
+        msg.header.frame_id = topics.WORLD_FRAME_NED
+        msg.step = k
+        self._state_pub.publish(fill_state(msg, x))
+
+
 class StandInPlant(Node):
     """Lockstep plant: ``/clock`` + ``coquad/state`` out, ``agent_j/cmd`` in; it honours the
     recorder's back-pressure (``coquad/record_progress``, ``RECORD_WINDOW_STEPS``) as the sim
@@ -165,8 +187,7 @@ class StandInPlant(Node):
         self.max_abs_state = 0.0
         self.last_state = np.zeros(15)
         self._lock = threading.Lock()
-        self._clock_pub = self.create_publisher(Clock, topics.CLOCK, qos.CLOCK)
-        self._state_pub = self.create_publisher(SystemState, topics.STATE, qos.CONTROL)
+        self._out = StepPublisher(self, control_rate_hz)
         for j in range(self.n):
             self.create_subscription(AgentCommand, topics.agent_command(j + 1),
                                      partial(self._on_command, j), qos.CONTROL)
@@ -215,21 +236,10 @@ class StandInPlant(Node):
     def _publish(self, k: int) -> None:
         self.step = k
         self._have = [False] * self.n
-        ns = round(k * 1e9 / self.rate_hz)
-        sec, nsec = divmod(ns, 1_000_000_000)
-        clock = Clock()
-        clock.clock.sec, clock.clock.nanosec = sec, nsec
-        self._clock_pub.publish(clock)
         x = self.body.state()
         self.last_state = x
         self.max_abs_state = max(self.max_abs_state, float(np.max(np.abs(x))))
-        msg = SystemState()
-        msg.header.stamp.sec, msg.header.stamp.nanosec = sec, nsec
-        msg.header.frame_id = topics.WORLD_FRAME_NED
-        msg.step = k
-        msg.position_ned_m, msg.velocity_ned_m_s = x[0:3], x[3:6]
-        msg.euler_rad, msg.euler_rate_rad_s, msg.body_rate_frd_rad_s = x[6:9], x[9:12], x[12:15]
-        self._state_pub.publish(msg)
+        self._out.publish(k, x)
         if k >= self.final_step:
             self.finished.set()
 
