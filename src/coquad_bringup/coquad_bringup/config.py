@@ -1,11 +1,35 @@
-"""The launcher's default parameters file, installed into this package's share directory."""
+"""The launcher's installed configuration: the default parameters file and the Fast DDS
+participant profile of the graph's processes, both in this package's share directory."""
 
 from __future__ import annotations
 
+from collections.abc import MutableMapping
 from pathlib import Path
 
 from ament_index_python.packages import get_package_share_directory
 
+#: Fast DDS reads its XML profiles from the first of these that is set (3.x, then 2.x's name)
+FASTDDS_PROFILE_VARIABLES = ("FASTDDS_DEFAULT_PROFILES_FILE", "FASTRTPS_DEFAULT_PROFILES_FILE")
+
+
+def _share() -> Path:
+    return Path(get_package_share_directory("coquad_bringup")) / "config"
+
 
 def default_params_file() -> Path:
-    return Path(get_package_share_directory("coquad_bringup")) / "config" / "coquad.yaml"
+    return _share() / "coquad.yaml"
+
+
+def fastdds_profile_file() -> Path:
+    """config/fastdds.xml: announce every 1 s (the file says why)."""
+    return _share() / "fastdds.xml"
+
+
+def middleware_environment(env: MutableMapping[str, str]) -> str:
+    """Point ``env`` at coquad's Fast DDS profile unless it names one already; return the
+    profile file in effect. Other middlewares ignore the variable."""
+    for name in FASTDDS_PROFILE_VARIABLES:
+        if env.get(name):
+            return env[name]
+    env[FASTDDS_PROFILE_VARIABLES[0]] = str(fastdds_profile_file())
+    return env[FASTDDS_PROFILE_VARIABLES[0]]

@@ -14,7 +14,7 @@ import signal
 import sys
 import time
 
-from coquad_bringup import census, rundir
+from coquad_bringup import census, config, rundir
 from coquad_bringup.cpu_latency import CpuLatency
 from coquad_bringup.exits import (
     EXIT_CONNECT,
@@ -55,6 +55,7 @@ def say(text: str) -> None:
 
 
 def _environment(args) -> tuple[dict, int | None]:
+    config.middleware_environment(os.environ)   # the children and the launcher's own node
     env = dict(os.environ)
     if args.domain_id is not None:
         env["ROS_DOMAIN_ID"] = str(args.domain_id)

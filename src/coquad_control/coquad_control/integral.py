@@ -22,7 +22,6 @@ the ground are the law's (``laws.py``).
 
 from __future__ import annotations
 
-import control
 import numpy as np
 
 from coquad_control.lqr_design import (
@@ -50,6 +49,7 @@ def augmented(a: np.ndarray, b: np.ndarray, c: np.ndarray, dt_s: float
 def design_lqi(a: np.ndarray, b: np.ndarray, c: np.ndarray, q: np.ndarray, qi: np.ndarray,
                r: np.ndarray, dt_s: float, qi_name: str = "Q_i") -> LqrGain:
     """Discrete LQI gain ``K = (K_x, K_i)`` of shape (m, n + p) (module docstring)."""
+    import control  # heavy (see lqr_design.design)
     qi = np.atleast_2d(np.asarray(qi, float))
     if not np.all(np.isfinite(qi)) or np.linalg.eigvalsh(qi).min() <= 0.0:
         raise DesignError(f"{qi_name}: integral weights must be finite and > 0")

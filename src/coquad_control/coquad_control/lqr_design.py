@@ -19,7 +19,6 @@ from __future__ import annotations
 from dataclasses import dataclass
 import math
 
-import control
 import numpy as np
 import scipy.linalg
 
@@ -116,6 +115,7 @@ def design(a: np.ndarray, b: np.ndarray, q: np.ndarray, r: np.ndarray, *, discre
     Raises ``DesignError`` naming ``q_name``/``r_name`` when the weights are invalid or the
     pair is not stabilisable/detectable.
     """
+    import control  # 1.3 s of imports (matplotlib, scipy.stats): only where gains are designed
     q, r = np.atleast_2d(np.asarray(q, float)), np.atleast_2d(np.asarray(r, float))
     _check_weights(q, r, q_name, r_name)
     if not (math.isfinite(dt_s) and dt_s > 0.0):
