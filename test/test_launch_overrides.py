@@ -45,7 +45,7 @@ def test_other_values_kept_as_given():
 @pytest.mark.parametrize(("item", "says"), [
     ("control_rate_hz=500", "expected NODE:NAME=VALUE"),
     ("contrler:controller=pd", "unknown node 'contrler' (did you mean 'controller'?)"),
-    ("sim:failsafe_typo=hold", "node 'sim' has a parameter 'failsafe_typo' (did you mean "
+    ("sim:failsafe_typo=hold", "node 'sim' has no parameter 'failsafe_typo' (did you mean "
                                "'failsafe'?)"),
     ("**:contrl_rate_hz=100", "no node has a parameter 'contrl_rate_hz' (did you mean "
                               "'control_rate_hz'?)"),

@@ -80,7 +80,8 @@ def parse_args(argv: list[str]) -> argparse.Namespace:
                    help="respawns of one node before its death ends the run")
     p.add_argument("--census-wait", type=float, default=1.0,
                    help="wall seconds of discovery before anything starts, to find another "
-                        "graph's nodes on the same domain and namespace")
+                        "graph's nodes on the same domain and namespace (counted from the "
+                        "launcher's start: the input checks run meanwhile)")
     p.add_argument("--compare", action="store_true",
                    help="fly the mission with TLQR and PD and overlay the results")
     p.add_argument("--quiet", action="store_true", help="no progress lines")

@@ -66,16 +66,20 @@ def _environment(args) -> tuple[dict, int | None]:
 
 def fly(args: argparse.Namespace) -> int:
     out = args.out.resolve()
+    env, domain = _environment(args)
+    # the launcher's node first: the census's discovery runs while the inputs are checked
+    monitor = Monitor(args, domain)
     try:
         plan = build_overrides(args)
+        rundir.prepare(out)
     except UsageError as exc:
+        monitor.close()
         print(f"[coquad_launch] {exc}", file=sys.stderr, flush=True)
         return EXIT_USAGE
-    try:
-        rundir.prepare(out)
     except rundir.RunDirError as exc:
+        monitor.close()
         return rundir.fail(exc)
-    env, domain = _environment(args)
+    monitor.expect(plan.n_agents)
     started = Monitor.started(args)
     names = [n for n in START_ORDER if n in started]
     say(f"{plan.scenario} / {plan.controller} / {plan.mode}, {plan.n_agents} agents, "
@@ -88,13 +92,13 @@ def fly(args: argparse.Namespace) -> int:
     old = {s: signal.signal(s, on_signal) for s in (signal.SIGINT, signal.SIGTERM)}
     children: list[Child] = []
     latency = CpuLatency(getattr(args, "cpu_latency", None))
-    monitor = Monitor(args, plan.n_agents, domain)
     code, reason = EXIT_OK, "mission flown"
     wall0, sim_t0 = time.monotonic(), 0.0
     flew = False
     try:
-        found = census.before_start(monitor.discover(args.census_wait), args.namespace,
-                                    Monitor.elsewhere(args), bool(args.only))
+        nodes = monitor.discover(args.census_wait - monitor.age_s())
+        found = census.before_start(nodes, args.namespace, Monitor.elsewhere(args),
+                                    bool(args.only))
         if found:
             print(f"[coquad_launch] {census.refusal(found, domain)}", file=sys.stderr,
                   flush=True)

@@ -12,15 +12,16 @@ from coquad_bringup.readiness import expected_endpoints
 class Monitor:
     """The launcher's own rclpy node: graph checks, start, progress, end of mission."""
 
-    def __init__(self, args: argparse.Namespace, n_agents: int, domain_id: int | None):
+    def __init__(self, args: argparse.Namespace, domain_id: int | None):
         import rclpy
         from rclpy.context import Context
         from rclpy.executors import SingleThreadedExecutor
 
         from coquad_interfaces.msg import PositionReference, SystemState
         from coquad_ros import qos, topics
-        from coquad_ros.graph import SERVICES, resolve, topic_specs
+        from coquad_ros.graph import SERVICES, resolve
 
+        self.created = time.monotonic()   # discovery runs from here, spun or not
         self.rclpy = rclpy
         self.ctx = Context()
         rclpy.init(context=self.ctx, domain_id=domain_id, args=[])
@@ -30,14 +31,11 @@ class Monitor:
         self.executor = SingleThreadedExecutor(context=self.ctx)
         self.executor.add_node(self.node)
         self.ns = args.namespace
-        started = self.started(args)
-        specs = topic_specs(n_agents, getattr(args, "sensing", "ideal"))
-        nowhere = frozenset(args.without) if args.only else frozenset()
-        self.expected = [(resolve(spec.name, self.ns),
-                          *expected_endpoints(spec, started, bool(args.only), nowhere))
-                         for spec in specs]
+        self._args = args
+        self.expected: list[tuple[str, int, int]] = []   # expect() sets it
         # services only of the nodes this launcher starts: a stand-in node need not offer them
-        self.services = [resolve(s.name, self.ns) for s in SERVICES if s.server in started]
+        self.services = [resolve(s.name, self.ns) for s in SERVICES
+                         if s.server in self.started(args)]
         self.last_state = None
         self.first_state_wall = None
         self.last_state_wall = 0.0
@@ -62,6 +60,20 @@ class Monitor:
         self._events = self.node.create_client(NodeEvent, topics.NODE_EVENT,
                                                qos_profile=qos.SERVICE)
         self._event_futures: list = []
+
+    def expect(self, n_agents: int) -> None:
+        """The endpoints ``missing`` waits for: the contract's for ``n_agents`` agents."""
+        from coquad_ros.graph import resolve, topic_specs
+        args = self._args
+        started = self.started(args)
+        nowhere = frozenset(args.without) if args.only else frozenset()
+        self.expected = [(resolve(spec.name, self.ns),
+                          *expected_endpoints(spec, started, bool(args.only), nowhere))
+                         for spec in topic_specs(n_agents, getattr(args, "sensing", "ideal"))]
+
+    def age_s(self) -> float:
+        """Seconds since the node was made (how long discovery has run)."""
+        return time.monotonic() - self.created
 
     @staticmethod
     def started(args) -> set[str]:

@@ -58,8 +58,8 @@ def check_name(node: str, name: str, where: str) -> None:
             pool |= set(specs)
     near = difflib.get_close_matches(name, sorted(pool), n=1, cutoff=0.6)
     hint = f" (did you mean {near[0]!r}?)" if near else ""
-    whose = "no node" if node == "**" else f"node {node!r}"
-    raise UsageError(f"{where}: {whose} has a parameter {name!r}{hint}")
+    whose = "no node has a" if node == "**" else f"node {node!r} has no"
+    raise UsageError(f"{where}: {whose} parameter {name!r}{hint}")
 
 
 def default_of(node: str, name: str) -> Any:
