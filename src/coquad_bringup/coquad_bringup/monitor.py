@@ -32,7 +32,7 @@ class Monitor:
         self.executor.add_node(self.node)
         self.ns = args.namespace
         self._args = args
-        self.expected: list[tuple[str, int, int]] = []   # expect() sets it
+        self.expected: list[tuple[str, int, int]] | None = None   # expect() sets it
         # services only of the nodes this launcher starts: a stand-in node need not offer them
         self.services = [resolve(s.name, self.ns) for s in SERVICES
                          if s.server in self.started(args)]
@@ -175,6 +175,8 @@ class Monitor:
 
     def missing(self) -> list[str]:
         """What the graph still lacks: '<topic>: n/m publishers' and services."""
+        if self.expected is None:
+            raise RuntimeError("Monitor.expect(n_agents) before missing()")
         out = []
         for name, pubs, subs in self.expected:
             have_p = self.node.count_publishers(name)
