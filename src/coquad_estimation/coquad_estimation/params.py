@@ -10,8 +10,8 @@ from __future__ import annotations
 from dataclasses import dataclass, fields
 from typing import Any
 
-from coquad_model.params import CONTROL_RATE, VEHICLE_PARAMETERS, ParameterSpec
-from coquad_model.validation import finite, require
+from coquad_model.params import CONTROL_RATE, VEHICLE_PARAMETERS, ParameterSpec, check_value
+from coquad_model.validation import require
 
 PROFILES = ("mocap", "outdoor")
 STEP_SOURCES = ("manifest", "imu")
@@ -156,17 +156,7 @@ class EstimatorConfig:
         inverse = {v: k for k, v in _NAMES.items()}
         specs = {s.name: s for s in ESTIMATOR_PARAMETERS}
         for f in fields(self):
-            v = getattr(self, f.name)
-            spec = specs[inverse.get(f.name, f.name)]
-            if isinstance(spec.default, float):
-                require(isinstance(v, (int, float)) and finite(v), spec.name, "must be finite")
-                if spec.min_value is not None:
-                    require(v >= spec.min_value, spec.name, f"must be >= {spec.min_value}")
-                if spec.max_value is not None:
-                    require(v <= spec.max_value, spec.name, f"must be <= {spec.max_value}")
-            elif isinstance(spec.default, list):
-                require(len(v) == 3 and all(finite(c) for c in v), spec.name,
-                        "must be three finite values")
+            check_value(specs[inverse.get(f.name, f.name)], getattr(self, f.name))
 
 
 def estimator_config(values: dict[str, Any]) -> EstimatorConfig:

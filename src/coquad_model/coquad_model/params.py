@@ -16,7 +16,7 @@ from typing import Any
 import yaml
 
 from coquad_model.aero import AeroSpec
-from coquad_model.validation import ConfigError
+from coquad_model.validation import ConfigError, finite, require
 from coquad_model.vehicle import (
     LINE_SPACING_M,
     AgentPlacement,
@@ -39,6 +39,21 @@ class ParameterSpec:
     min_value: float | None = None
     max_value: float | None = None
     read_only: bool = True
+
+
+def check_value(spec: ParameterSpec, value: Any) -> None:
+    """What a node's descriptor enforces, for a config built outside ROS: a number (float
+    default) finite and within the spec's bounds, a 3-vector (list default) of finite values.
+    Raises ``ConfigError`` naming the parameter."""
+    if isinstance(spec.default, float):
+        require(finite(value), spec.name, "must be finite")
+        if spec.min_value is not None:
+            require(value >= spec.min_value, spec.name, f"must be >= {spec.min_value}")
+        if spec.max_value is not None:
+            require(value <= spec.max_value, spec.name, f"must be <= {spec.max_value}")
+    elif isinstance(spec.default, list):
+        require(len(value) == 3 and all(finite(c) for c in value), spec.name,
+                "must be three finite values")
 
 
 #: [Hz] the default control rate (config/coquad.yaml sets it for every node)

@@ -9,7 +9,14 @@ from coquad_model import rotations as rot
 from coquad_model.mass_properties import compute_mass_properties
 from coquad_model.mixing import ROTOR_POSITIONS, rotor_matrix, system_mixing_matrix
 from coquad_model.model import VehicleModel
-from coquad_model.params import VEHICLE_PARAMETERS, load_node_parameters, vehicle_from_parameters
+from coquad_model.params import (
+    VEHICLE_PARAMETERS,
+    ParameterSpec,
+    check_value,
+    load_node_parameters,
+    vehicle_from_parameters,
+)
+from coquad_model.validation import ConfigError
 from coquad_model.vehicle import (
     AgentPlacement,
     PayloadSpec,
@@ -199,3 +206,19 @@ def test_line_layout_parameters_build_a_valid_vehicle():
     assert long_beam["vehicle.payload.length_m"] == 4.0
     assert line_layout_parameters(4, spacing_m=0.5)["vehicle.agent_x_m"] == [0.75, 0.25, -0.25,
                                                                               -0.75]
+
+
+def test_check_value_enforces_what_a_descriptor_would():
+    rate = ParameterSpec("x.rate_hz", 1.0, "[Hz]", 0.5, 10.0)
+    for ok in (0.5, 3, 10.0):
+        check_value(rate, ok)
+    for bad, why in ((0.4, ">= 0.5"), (10.5, "<= 10.0"), (float("nan"), "finite"),
+                     (True, "finite"), ("2", "finite")):
+        with pytest.raises(ConfigError, match=rf"^x\.rate_hz: must be .*{why}"):
+            check_value(rate, bad)
+    field = ParameterSpec("x.field_t", [0.0, 0.0, 1.0], "[T]")
+    check_value(field, (1.0, 2.0, 3.0))
+    for bad in ([1.0, 2.0], [1.0, float("inf"), 0.0]):
+        with pytest.raises(ConfigError, match=r"^x\.field_t: must be three finite values"):
+            check_value(field, bad)
+    check_value(ParameterSpec("x.name", "a", ""), "anything")   # no bounds for strings

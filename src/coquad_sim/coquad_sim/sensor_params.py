@@ -9,8 +9,8 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from typing import Any
 
-from coquad_model.params import ParameterSpec
-from coquad_model.validation import finite, require
+from coquad_model.params import ParameterSpec, check_value
+from coquad_model.validation import require
 
 SENSING_PROFILES = ("ideal", "mocap", "outdoor")
 P = "sensing."
@@ -94,17 +94,7 @@ class SensorConfig:
         require(v["profile"] in SENSING_PROFILES, P + "profile",
                 f"must be one of {SENSING_PROFILES}, got {v['profile']!r}")
         for s in SENSOR_PARAMETERS:
-            name = s.name[len(P):]
-            x = v[name]
-            if isinstance(s.default, float):
-                require(isinstance(x, (int, float)) and finite(x), s.name, "must be finite")
-                if s.min_value is not None:
-                    require(x >= s.min_value, s.name, f"must be >= {s.min_value}")
-                if s.max_value is not None:
-                    require(x <= s.max_value, s.name, f"must be <= {s.max_value}")
-            elif isinstance(s.default, list):
-                require(len(x) == 3 and all(finite(c) for c in x), s.name,
-                        "must be three finite values")
+            check_value(s, v[s.name[len(P):]])
 
     def __getitem__(self, name: str) -> Any:
         return self.values[name]
