@@ -7,6 +7,7 @@ Context on that domain.
 
 from __future__ import annotations
 
+import contextlib
 import fcntl
 import os
 from pathlib import Path
@@ -21,7 +22,9 @@ _LOCK_DIR = Path(os.environ.get("COQUAD_DOMAIN_LOCK_DIR", "/tmp/coquad-domains")
 _DOMAIN_RANGE = range(1, 101)
 
 
-def _claim_domain() -> tuple[int, int]:
+@contextlib.contextmanager
+def _claimed_domain():
+    """A ROS_DOMAIN_ID no other holder of a lock in ``_LOCK_DIR`` has, held until the exit."""
     _LOCK_DIR.mkdir(parents=True, exist_ok=True)
     start = os.getpid() % len(_DOMAIN_RANGE)
     for i in range(len(_DOMAIN_RANGE)):
@@ -29,36 +32,34 @@ def _claim_domain() -> tuple[int, int]:
         fd = os.open(_LOCK_DIR / f"{domain}.lock", os.O_CREAT | os.O_RDWR, 0o666)
         try:
             fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
-            return domain, fd
         except BlockingIOError:
             os.close(fd)
+            continue
+        try:
+            yield domain
+        finally:
+            fcntl.flock(fd, fcntl.LOCK_UN)
+            os.close(fd)
+        return
     raise RuntimeError(f"no free ROS_DOMAIN_ID in {_DOMAIN_RANGE} (locks in {_LOCK_DIR})")
 
 
 @pytest.fixture
 def ros_domain(monkeypatch) -> int:
     """A ROS_DOMAIN_ID of this test's own, localhost-only discovery, set in os.environ."""
-    domain, fd = _claim_domain()
-    monkeypatch.setenv("ROS_DOMAIN_ID", str(domain))
-    monkeypatch.setenv("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
-    monkeypatch.delenv("ROS_STATIC_PEERS", raising=False)
-    try:
+    with _claimed_domain() as domain:
+        monkeypatch.setenv("ROS_DOMAIN_ID", str(domain))
+        monkeypatch.setenv("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
+        monkeypatch.delenv("ROS_STATIC_PEERS", raising=False)
         yield domain
-    finally:
-        fcntl.flock(fd, fcntl.LOCK_UN)
-        os.close(fd)
 
 
 @pytest.fixture
 def ros_domain_pair(ros_domain) -> tuple[int, int]:
     """Two ROS_DOMAIN_IDs of this test's own (``ros_domain`` and one more), for graphs flown
     side by side; localhost-only discovery as ``ros_domain``."""
-    domain, fd = _claim_domain()
-    try:
-        yield ros_domain, domain
-    finally:
-        fcntl.flock(fd, fcntl.LOCK_UN)
-        os.close(fd)
+    with _claimed_domain() as other:
+        yield ros_domain, other
 
 
 @pytest.fixture
