@@ -37,7 +37,9 @@ def run_direct(n: int, duration_s: float, domain_id: int, out: Path, extra=(),
     args = cli.parse_args(["--duration", str(duration_s), "--agents", str(n), "--out", str(out),
                            "--set", "sim:autostart=true", *extra])
     params = out / "launch_params.yaml"
-    params.write_text(overrides.build_overrides(args).overrides_yaml)
+    plan = overrides.build_overrides(args)
+    params.write_text(plan.overrides_yaml)
+    args.placement = cli.placements(args, plan.mode)
     env = common.env_for(domain_id)
     (out / "record_counts.json").unlink(missing_ok=True)
     sampler = common.Sampler(0.2).start()

@@ -16,7 +16,8 @@ from coquad_bringup.exits import EXIT_USAGE
 # faster and made its first reference late (docs/performance.md, fourth pass)
 DEFAULT_PRIORITY = {"recorder": "nice:10"}
 DEFAULT_CPUS = {"recorder": "last"}
-CRITICAL_PATH = ("sim", "controller", "allocator")
+#: the step's chain: state -> (estimate ->) command -> agent commands -> next state
+CRITICAL_PATH = ("sim", "estimator", "controller", "allocator")
 DESCRIPTION = "Launch the coquad graph: every node its own process, a flight record, a report."
 
 
@@ -95,11 +96,13 @@ def parse_args(argv: list[str]) -> argparse.Namespace:
                    metavar="NODE=LIST|first|last|all",
                    help="CPUs one node's process may run on (a taskset -c list, 'first', "
                         "'last' or 'all'); repeatable. Default: " + _defaults_text(DEFAULT_CPUS)
-                        + ", the others all the launcher's: the recorder yields to and stays "
-                        "out of the way of the graph on a machine with few cores")
+                        + ", in lockstep sim, estimator, controller and allocator 'first', "
+                        "the others all the launcher's: the recorder yields to and stays out "
+                        "of the way of the graph on a machine with few cores, and a lockstep "
+                        "step's wake-ups stay on one CPU")
     p.add_argument("--fifo", type=int, metavar="P", default=None,
-                   help="real-time set-up: sim, controller and allocator on SCHED_FIFO "
-                        "priority P, all three on the first CPU (needs CAP_SYS_NICE); "
+                   help="real-time set-up: sim, estimator, controller and allocator on "
+                        "SCHED_FIFO priority P, all on the first CPU (needs CAP_SYS_NICE); "
                         "--priority and --cpus still override it per node")
     p.add_argument("--cpu-latency", type=int, metavar="US", default=None,
                    help="hold a CPU latency request of US microseconds (/dev/cpu_dma_latency, "
@@ -120,8 +123,7 @@ def parse_args(argv: list[str]) -> argparse.Namespace:
         except Exception as exc:  # noqa: BLE001 - rclpy's InvalidNamespaceException
             p.error(f"--namespace {args.namespace!r}: {str(exc).splitlines()[0]}")
     try:
-        args.placement = parse_placements(getattr(args, "priority", []),
-                                          getattr(args, "cpus", []), NODE_NAMES, args.fifo)
+        args.placement = placements(args, args.mode)   # again once the mode is known
     except ValueError as exc:
         p.error(str(exc))
     if args.cpu_latency is not None:
@@ -158,10 +160,18 @@ def _node_items(option: str, items: list[str], nodes) -> dict:
     return specs
 
 
+def placements(args: argparse.Namespace, mode: str | None) -> dict:
+    """The children's scheduling for a run in ``mode`` (None: not known yet, as if real time)."""
+    from coquad_ros.graph import NODE_NAMES
+    return parse_placements(getattr(args, "priority", []), getattr(args, "cpus", []),
+                            NODE_NAMES, args.fifo, lockstep=mode == "lockstep")
+
+
 def parse_placements(priority: list[str], cpus: list[str], nodes,
-                     fifo: int | None = None) -> dict:
+                     fifo: int | None = None, lockstep: bool = False) -> dict:
     """--priority, --cpus and --fifo over their defaults -> {node: scheduling.Placement},
-    every field set (a child inherits nothing, whatever the launcher's own scheduling)."""
+    every field set (a child inherits nothing, whatever the launcher's own scheduling).
+    ``lockstep``: the chain on the first CPU unless --fifo places it."""
     mine = scheduling.Placement(nice=os.getpriority(os.PRIO_PROCESS, 0),
                                 cpus=frozenset(os.sched_getaffinity(0)))
     prio, cpu = dict(DEFAULT_PRIORITY), dict(DEFAULT_CPUS)
@@ -170,6 +180,12 @@ def parse_placements(priority: list[str], cpus: list[str], nodes,
         # all of them, where the chain's wake-ups cross CPUs and meet the off-path nodes
         for node in CRITICAL_PATH:
             prio[node], cpu[node] = f"fifo:{fifo}", "first"
+    elif lockstep:
+        # a lockstep step runs one chain node at a time: on one CPU its wake-ups need no
+        # cross-CPU IPI (RTF +27 % median, 4 pairs; with the estimator +28 to +135 %, 3
+        # pairs: docs/performance-sixth-pass.md). Not in real time: measured no better there
+        for node in CRITICAL_PATH:
+            cpu[node] = "first"
     prio.update(_node_items("--priority", priority, nodes))
     cpu.update(_node_items("--cpus", cpus, nodes))
     placements = {}

@@ -14,7 +14,7 @@ import signal
 import sys
 import time
 
-from coquad_bringup import census, config, rundir
+from coquad_bringup import census, cli, config, rundir
 from coquad_bringup.cpu_latency import CpuLatency
 from coquad_bringup.exits import (
     EXIT_CONNECT,
@@ -80,6 +80,7 @@ def fly(args: argparse.Namespace) -> int:
         monitor.close()
         return rundir.fail(exc)
     monitor.expect(plan.n_agents)
+    args.placement = cli.placements(args, plan.mode)
     started = Monitor.started(args)
     names = [n for n in START_ORDER if n in started]
     say(f"{plan.scenario} / {plan.controller} / {plan.mode}, {plan.n_agents} agents, "
