@@ -182,13 +182,13 @@ def parse_placements(priority: list[str], cpus: list[str], nodes,
             prio[node], cpu[node] = f"fifo:{fifo}", "first"
     elif lockstep:
         # a lockstep step runs one chain node at a time: on one CPU its wake-ups need no
-        # cross-CPU IPI (RTF +27 % median, 4 pairs; with the estimator +28 to +135 %, 3
-        # pairs: docs/performance-sixth-pass.md). Not in real time: measured no better there
+        # cross-CPU IPI (RTF better in 11 of 11 alternating pairs, median +27 %:
+        # docs/performance-sixth-pass.md). Not in real time: measured no better there
         for node in CRITICAL_PATH:
             cpu[node] = "first"
     prio.update(_node_items("--priority", priority, nodes))
     cpu.update(_node_items("--cpus", cpus, nodes))
-    placements = {}
+    result = {}
     for node in nodes:
         p = mine
         try:
@@ -201,5 +201,5 @@ def parse_placements(priority: list[str], cpus: list[str], nodes,
         refused = scheduling.check_allowed(p)
         if refused:
             raise ValueError(f"{node}: {refused}")
-        placements[node] = p
-    return placements
+        result[node] = p
+    return result
