@@ -22,8 +22,8 @@ from nav_msgs.msg import Odometry
 import numpy as np
 import pytest
 
-from coquad_px4 import topics as px4_topics
 from coquad_px4.px4_standin import Px4StandInPlant
+from coquad_ros import topics
 from coquad_testing.graph_run import start_launcher
 from coquad_testing.launch_watch import WatchedLauncher, report_metrics
 from coquad_testing.standins import default_model, spin_in_thread
@@ -64,7 +64,7 @@ def test_two_agents_fly_the_setpoint_mission_through_px4_bridges(ros_context, ro
         odom_seen.set()
 
     from coquad_ros import qos
-    plant.create_subscription(Odometry, "/" + px4_topics.agent_odometry(1), on_odom,
+    plant.create_subscription(Odometry, "/" + topics.agent_odometry(1), on_odom,
                               qos.TELEMETRY)
     stop_spin = spin_in_thread(plant)
     arm_file = tmp_path / "arm.yaml"

@@ -70,7 +70,7 @@ class Px4BridgeNode(Node):
         self._pub_cmd = self.create_publisher(VehicleCommand, px4_topics.VEHICLE_COMMAND,
                                               px4_qos.TO_PX4)
         self._pub_odom = self.create_publisher(
-            Odometry, cfg.graph_topic(px4_topics.agent_odometry(j)), qos.TELEMETRY)
+            Odometry, cfg.graph_topic(topics.agent_odometry(j)), qos.TELEMETRY)
         self._pub_diag = self.create_publisher(
             DiagnosticArray, cfg.graph_topic(topics.DIAGNOSTICS), qos.TELEMETRY)
         self.create_subscription(AgentCommand, cfg.graph_topic(topics.agent_command(j)),
@@ -198,7 +198,7 @@ class Px4BridgeNode(Node):
         else:
             out.header.stamp = self.get_clock().now().to_msg()
         out.header.frame_id = topics.WORLD_FRAME_ENU
-        out.child_frame_id = px4_topics.agent_flu_frame(self.config.agent_index)
+        out.child_frame_id = topics.agent_flu_frame(self.config.agent_index)
         p, q = out.pose.pose.position, out.pose.pose.orientation
         p.x, p.y, p.z = o.position_enu_m.tolist()
         q.w, q.x, q.y, q.z = o.q_enu_flu.tolist()

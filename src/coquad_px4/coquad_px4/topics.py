@@ -19,13 +19,3 @@ def vehicle_namespace(n: int) -> str:
     if n < 1:
         raise ValueError(f"PX4 instance {n}: coquad uses instances from 1 (namespace px4_n)")
     return f"px4_{n}"
-
-
-def agent_odometry(j: int) -> str:
-    """The estimator's per-agent odometry input: ``agent_j/odometry`` (nav_msgs/Odometry)."""
-    return f"agent_{j}/odometry"
-
-
-def agent_flu_frame(j: int) -> str:
-    """REP-103 body frame (FLU) of agent ``j``, the child frame of ``agent_j/odometry``."""
-    return f"agent_{j}/base_link"

@@ -72,3 +72,14 @@ def agent_baro(j: int) -> str:
 def agent_mag(j: int) -> str:
     """``agent_j/mag``: sensor_msgs/MagneticField [T] in ``agent_j`` (FLU)."""
     return f"agent_{j}/mag"
+
+
+def agent_odometry(j: int) -> str:
+    """``agent_j/odometry``: nav_msgs/Odometry of agent j (its autopilot's estimate: the PX4
+    bridge publishes it), pose in ``map`` (ENU), twist in ``agent_flu_frame(j)``."""
+    return f"agent_{j}/odometry"
+
+
+def agent_flu_frame(j: int) -> str:
+    """REP-103 body frame (FLU) of agent ``j``, the child frame of ``agent_j/odometry``."""
+    return f"agent_{j}/base_link"
