@@ -8,6 +8,8 @@
   Euler and a rotation matrix, rotor-speed clipping, a flat ground), deliberately not
   coquad_sim's; only the pure ``coquad_model.VehicleModel`` (mass, inertia, eq. 21 rotor
   matrix, eq. 14 mixing) is shared.
+* ``StepPublisher``: a stand-in plant's ``/clock`` and ``coquad/state`` of step k (this one's
+  and ``coquad_px4``'s PX4 stand-in plant).
 * ``StandInController``: instead of ``controller``: state k + reference of step k-1 ->
   ``coquad/system_command`` (step k, stamp of state k), a plain PD per axis around the
   reference with its feed-forward. Zero command before the first reference.
