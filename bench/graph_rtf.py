@@ -66,8 +66,7 @@ def main() -> None:
              + common.forward("--cpus", a.cpus) + ["--sensing", a.sensing])
     ring_shape = "ring" if a.sensing == "ideal" else "ring4"
     from coquad_ros.graph import NODE_NAMES
-    # the launcher's lockstep placement: the ring's processes of each role get the same
-    placement = cli.parse_placements(a.priority, a.cpus, NODE_NAMES, lockstep=True)
+    placement = cli.parse_placements(a.priority, a.cpus, NODE_NAMES)
     floor_placement = placement if a.floor_scheduling == "same" else {}
     print(common.scheduling_line(placement) + f" (floor: {a.floor_scheduling})", flush=True)
     steps = common.steps_of(a.duration)

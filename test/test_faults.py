@@ -122,8 +122,7 @@ def test_launcher_killed_takes_its_children(probe, ros_domain, tmp_path):
                          launcher)
         assert len(alive(pids.values())) == 5, f"not every node is running: {pids}"
         mine, cpus = os.getpriority(os.PRIO_PROCESS, 0), set(os.sched_getaffinity(0))
-        chain = {min(cpus)}      # lockstep: the step's chain shares the first CPU
-        expected = {"sim": (mine, chain), "allocator": (mine, chain), "controller": (5, chain),
+        expected = {"sim": (mine, cpus), "allocator": (mine, cpus), "controller": (5, cpus),
                     "guidance": (mine, cpus), "recorder": (10, {max(cpus)})}
         for name, pid in pids.items():
             threads = [int(t) for t in os.listdir(f"/proc/{pid}/task")]

@@ -108,10 +108,12 @@ def test_lockstep_puts_the_chain_on_one_cpu_unless_told_otherwise():
 
 
 def test_the_launcher_places_by_the_mode_the_params_file_gives(tmp_path):
-    args = cli.parse_args(["--out", str(tmp_path)])
+    args = cli.parse_args(["--out", str(tmp_path), "--pin-chain"])
     assert args.mode is None                         # from --params: resolved later
     assert cli.placements(args, "lockstep")["controller"].cpus == {min(ALLOWED)}
     assert cli.placements(args, "realtime")["controller"].cpus == ALLOWED
+    unpinned = cli.parse_args(["--out", str(tmp_path)])
+    assert cli.placements(unpinned, "lockstep")["controller"].cpus == ALLOWED
 
 
 @pytest.mark.parametrize(("prio", "cpus", "says"), [

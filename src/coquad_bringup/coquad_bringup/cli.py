@@ -96,10 +96,13 @@ def parse_args(argv: list[str]) -> argparse.Namespace:
                    metavar="NODE=LIST|first|last|all",
                    help="CPUs one node's process may run on (a taskset -c list, 'first', "
                         "'last' or 'all'); repeatable. Default: " + _defaults_text(DEFAULT_CPUS)
-                        + ", in lockstep sim, estimator, controller and allocator 'first', "
-                        "the others all the launcher's: the recorder yields to and stays out "
-                        "of the way of the graph on a machine with few cores, and a lockstep "
-                        "step's wake-ups stay on one CPU")
+                        + ", the others all the launcher's: the recorder yields to and stays "
+                        "out of the way of the graph on a machine with few cores")
+    p.add_argument("--pin-chain", action="store_true",
+                   help="lockstep: sim, estimator, controller and allocator on the first CPU "
+                        "(a step's wake-ups stay on one CPU: faster for one graph on a few "
+                        "cores, slower when several graphs share the host); --cpus still "
+                        "overrides it per node")
     p.add_argument("--fifo", type=int, metavar="P", default=None,
                    help="real-time set-up: sim, estimator, controller and allocator on "
                         "SCHED_FIFO priority P, all on the first CPU (needs CAP_SYS_NICE); "
@@ -161,10 +164,12 @@ def _node_items(option: str, items: list[str], nodes) -> dict:
 
 
 def placements(args: argparse.Namespace, mode: str | None) -> dict:
-    """The children's scheduling for a run in ``mode`` (None: not known yet, as if real time)."""
+    """The children's scheduling for a run in ``mode`` (None: not known yet, as if real time);
+    ``--pin-chain`` counts in lockstep only."""
     from coquad_ros.graph import NODE_NAMES
     return parse_placements(getattr(args, "priority", []), getattr(args, "cpus", []),
-                            NODE_NAMES, args.fifo, lockstep=mode == "lockstep")
+                            NODE_NAMES, args.fifo,
+                            lockstep=mode == "lockstep" and getattr(args, "pin_chain", False))
 
 
 def parse_placements(priority: list[str], cpus: list[str], nodes,
@@ -182,8 +187,9 @@ def parse_placements(priority: list[str], cpus: list[str], nodes,
             prio[node], cpu[node] = f"fifo:{fifo}", "first"
     elif lockstep:
         # a lockstep step runs one chain node at a time: on one CPU its wake-ups need no
-        # cross-CPU IPI (RTF better in 11 of 11 alternating pairs, median +27 %:
-        # docs/performance-sixth-pass.md). Not in real time: measured no better there
+        # cross-CPU IPI (one graph: RTF better in 11 of 11 alternating pairs, median +27 %;
+        # three graphs at once: 0.50 against 0.68, every chain on the same CPU; so not the
+        # default: docs/performance-sixth-pass.md). Not in real time: measured no better
         for node in CRITICAL_PATH:
             cpu[node] = "first"
     prio.update(_node_items("--priority", priority, nodes))
