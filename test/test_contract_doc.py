@@ -25,7 +25,7 @@ def test_topics_match_code(n_agents):
         assert d["subscribers"] == tuple(sorted(t.subscribers)), name
 
 
-@pytest.mark.parametrize("sensing", ["mocap", "outdoor"])
+@pytest.mark.parametrize("sensing", ["mocap", "outdoor", "odometry"])
 @pytest.mark.parametrize("n_agents", [2, 3])
 def test_sensing_topics_match_code(n_agents, sensing):
     doc = DOC.sensing_topics(n_agents, sensing)

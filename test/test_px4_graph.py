@@ -1,16 +1,19 @@
 """Fly the set-point mission through real px4_bridge nodes and a PX4 stand-in, two agents.
 
-The launcher runs guidance, controller, allocator and recorder (``--without sim``); two
+The launcher runs guidance, estimator, controller, allocator and recorder (``--without sim
+--sensing odometry``: the state is the estimator's fusion of the vehicles' odometry, as with
+real PX4s, stepped by the odometry's stamps in lockstep); two
 ``px4_bridge`` processes (namespaces px4_1, px4_2, MAV_SYS_ID 2, 3, the package's
 config/px4_bridge.yaml, ``arm:=true``) turn ``agent_j/cmd`` into PX4 setpoints; the test's
 ``Px4StandInPlant`` plays both PX4s (heartbeat-gated offboard, arming on command, acks,
 status, odometry) and the rigid system, de-normalising the setpoints through PX4's
-allocation. Then one bridge's command stream is cut: its watchdog must stop the heartbeat
-and command a landing.
+allocation, and publishes its truth on ``coquad/ground_truth``. Then one bridge's command
+stream is cut: its watchdog must stop the heartbeat and command a landing.
 """
 
 from __future__ import annotations
 
+from functools import partial
 import math
 import os
 from pathlib import Path
@@ -22,8 +25,10 @@ from nav_msgs.msg import Odometry
 import numpy as np
 import pytest
 
+from coquad_interfaces.msg import SystemState
 from coquad_px4.px4_standin import Px4StandInPlant
-from coquad_ros import topics
+from coquad_ros import qos, topics
+from coquad_ros.conversions import state_to_list
 from coquad_testing.graph_run import start_launcher
 from coquad_testing.launch_watch import WatchedLauncher, report_metrics
 from coquad_testing.standins import default_model, spin_in_thread
@@ -55,17 +60,23 @@ def _bridge(n: int, arm_file: Path) -> subprocess.Popen:
 def test_two_agents_fly_the_setpoint_mission_through_px4_bridges(ros_context, ros_domain,
                                                                  tmp_path):
     model = default_model()
-    plant = Px4StandInPlant(model, DURATION_S, context=ros_context)
+    plant = Px4StandInPlant(model, DURATION_S, estimator=True, context=ros_context)
     odom_seen = threading.Event()
     odoms: list[Odometry] = []
+    states: dict[str, dict[int, np.ndarray]] = {topics.STATE: {}, topics.GROUND_TRUTH: {}}
 
     def on_odom(msg: Odometry) -> None:
         odoms.append(msg)
         odom_seen.set()
 
-    from coquad_ros import qos
+    def on_state(topic: str, msg: SystemState) -> None:
+        states[topic][msg.step] = np.array(state_to_list(msg))
+
     plant.create_subscription(Odometry, "/" + topics.agent_odometry(1), on_odom,
                               qos.TELEMETRY)
+    for topic in states:
+        plant.create_subscription(SystemState, "/" + topic, partial(on_state, topic),
+                                  qos.CONTROL)
     stop_spin = spin_in_thread(plant)
     arm_file = tmp_path / "arm.yaml"
     arm_file.write_text("/**/px4_bridge:\n  ros__parameters:\n    arm: true\n"
@@ -73,8 +84,8 @@ def test_two_agents_fly_the_setpoint_mission_through_px4_bridges(ros_context, ro
     bridges = [_bridge(1, arm_file), _bridge(2, arm_file)]
     launcher = WatchedLauncher(start_launcher(
         tmp_path / "run", ros_domain, "--without", "sim", "--duration", str(DURATION_S),
-        "--no-report", "--set",
-        f"guidance:setpoint_xy_ned_m=[{GOAL_XY_NED_M[0]},{GOAL_XY_NED_M[1]}]"),
+        "--no-report", "--sensing", "odometry", "--set", "estimator:step_source=odometry",
+        "--set", f"guidance:setpoint_xy_ned_m=[{GOAL_XY_NED_M[0]},{GOAL_XY_NED_M[1]}]"),
         "launcher --without sim (PX4 bridges)")
     try:
         assert plant.all_armed.wait(60.0), (
@@ -101,6 +112,14 @@ def test_two_agents_fly_the_setpoint_mission_through_px4_bridges(ros_context, ro
         last = odoms[-1]
         assert last.header.frame_id == "map" and last.child_frame_id == "agent_1/base_link"
         assert last.pose.pose.position.z == pytest.approx(ALTITUDE_M + 0.06, abs=0.15)
+        # the estimate is the stand-in's truth carried from both vehicles' odometry (exact
+        # odometry: only PX4's float32 fields and the arithmetic of lever arms, yaws, frames
+        # and the average stand between them)
+        est, true = states[topics.STATE], states[topics.GROUND_TRUTH]
+        assert sorted(est) == list(range(plant.final_step + 1)), "a state step missing"
+        worst = max(float(np.abs(est[k] - true[k]).max()) for k in est)
+        print(f"estimate vs the stand-in's truth: worst {worst:.2e} over {len(est)} steps")
+        assert worst < 1e-5
         m = report_metrics(tmp_path / "run")
         assert m["run"]["recorded_sim_time_s"] == pytest.approx(DURATION_S, abs=0.01)
 

@@ -1,8 +1,10 @@
-"""``--sensing ideal|mocap|outdoor``: what the controller flies on (issue 15).
+"""``--sensing ideal|mocap|outdoor|odometry``: what the controller flies on.
 
 ``ideal`` (the default, the paper's missions): the sim publishes ``coquad/state``, no
-estimator. ``mocap`` / ``outdoor``: the sim publishes every agent's sensors and the truth on
-``coquad/ground_truth``; the ``estimator`` node publishes ``coquad/state``. The profile is
+estimator. ``mocap`` / ``outdoor`` / ``odometry``: the sim publishes every agent's sensors
+(odometry: each agent's own autopilot estimate, ``agent_j/odometry``, what the PX4 bridge
+publishes for a real vehicle) and the truth on ``coquad/ground_truth``; the ``estimator`` node
+publishes ``coquad/state``. The profile is
 passed to both nodes as parameters (``sim:sensing.profile``, ``estimator:profile``), so the
 run's launch_params.yaml and run.json say what was flown.
 """
@@ -20,7 +22,9 @@ def add_option(p: argparse.ArgumentParser) -> None:
     p.add_argument("--sensing", choices=SENSING_PROFILES, default="ideal",
                    help="ideal: fly on the sim's true state; mocap: motion capture + IMU per "
                         "agent, fused by the estimator; outdoor: GNSS + barometer + "
-                        "magnetometer + IMU per agent, fused by the estimator")
+                        "magnetometer + IMU per agent, fused by the estimator; odometry: "
+                        "each agent's autopilot estimate (agent_j/odometry, as from the PX4 "
+                        "bridges), fused by the estimator")
 
 
 def apply(args: argparse.Namespace, error) -> None:

@@ -43,7 +43,7 @@ from coquad_model import layout as ly
 from coquad_model.model import VehicleModel
 from coquad_model.rotations import euler_floats_from_quat, euler_rates_floats, quat_from_euler
 
-KIND_ORDER = {"mocap": 0, "gnss": 1, "baro": 2, "mag": 3}
+KIND_ORDER = {"mocap": 0, "gnss": 1, "baro": 2, "mag": 3, "odometry": 4}
 POSITION_KINDS = ("mocap", "gnss")
 
 

@@ -9,7 +9,12 @@ Thin: messages -> NED/FRD arrays -> ``Estimator`` (estimator.py) -> ``SystemStat
   per topic, reliable, so the order is the sim's); measurements are processed in a fixed
   order (stamp, kind, agent), so the state does not depend on arrival order across topics;
 - ``imu`` (hardware): step on each set of IMU messages of one stamp (one per agent), with
-  whatever other measurements have arrived; the step counts from 0.
+  whatever other measurements have arrived; the step counts from 0;
+- ``odometry`` (odometry profile, a lockstep plant that stamps every vehicle alike, such as
+  the PX4 stand-in): step on each set of odometry messages of one stamp, one per agent;
+- ``timer`` (odometry profile, real vehicles, ``use_sim_time`` false): step at
+  ``control_rate_hz`` on the system clock with the odometry that has arrived, each agent's
+  newest carried to the tick's time; nothing is published before a first sample.
 
 Publishes ``coquad/state`` (stamp and step of the step fused) and the estimator's status on
 ``/diagnostics`` (level WARN with the lost agents named, ERROR when degraded).
@@ -61,6 +66,14 @@ class EstimatorNode(EstimatorFusion, Node):
         if c.step_source == "manifest":
             self.create_subscription(SensorStep, topics.SENSOR_STEP, self._on_manifest,
                                      qos.CONTROL)
+        self._stepping = {"imu": topics.agent_imu,
+                          "odometry": topics.agent_odometry}.get(c.step_source)
+        if c.step_source == "timer":
+            if self.get_parameter("use_sim_time").value:
+                raise ValueError("step_source: timer steps on the system clock: set "
+                                 "use_sim_time false (and put the vehicles' stamps on it: "
+                                 "PX4's UXRCE_DDS_SYNCT 1)")
+            self.create_timer(1.0 / values["control_rate_hz"], self._on_timer)
         self._step_clock = StepClock(self)
         self._next_step = None
         self._hw_step = 0
@@ -78,8 +91,8 @@ class EstimatorNode(EstimatorFusion, Node):
         self._queues[name].append(msg)
         if self.config.step_source == "manifest":
             self._try_steps()
-        elif self._topic_kind[name][0] == "imu":
-            self._try_imu_step()
+        elif self._topic_kind[name][0] == self.config.step_source:
+            self._try_stamp_step()
 
     def _on_manifest(self, msg: SensorStep) -> None:
         self._manifests[msg.step] = msg
@@ -99,24 +112,37 @@ class EstimatorNode(EstimatorFusion, Node):
             self._step(m.step, stamp_ns(m.header.stamp), m.header.stamp, taken)
             self._next_step += 1
 
-    def _try_imu_step(self) -> None:
-        imu = [self._queues[topics.agent_imu(j)] for j in range(1, self.n + 1)]
-        while all(imu):
-            stamps = [stamp_ns(q[0].header.stamp) for q in imu]
+    def _try_stamp_step(self) -> None:
+        """Step on each set of the stepping kind's messages (IMU or odometry) of one stamp,
+        one per agent, with every other measurement that has arrived."""
+        kind, make = self.config.step_source, self._stepping
+        heads = [self._queues[make(j)] for j in range(1, self.n + 1)]
+        while all(heads):
+            stamps = [stamp_ns(q[0].header.stamp) for q in heads]
             t = max(stamps)
-            for q, s in zip(imu, stamps):        # drop IMU samples no other agent has
+            for q, s in zip(heads, stamps):      # drop samples no other agent has
                 if s < t:
                     q.popleft()
-            if not all(imu) or any(stamp_ns(q[0].header.stamp) != t for q in imu):
+            if not all(heads) or any(stamp_ns(q[0].header.stamp) != t for q in heads):
                 continue
             taken = {name: list(q) for name, q in self._queues.items()
-                     if self._topic_kind[name][0] != "imu"}
+                     if self._topic_kind[name][0] != kind}
             for name in taken:
                 self._queues[name].clear()
+            stamp = heads[0][0].header.stamp
             for j in range(1, self.n + 1):
-                taken[topics.agent_imu(j)] = [self._queues[topics.agent_imu(j)].popleft()]
-            self._step(self._hw_step, t, imu[0][0].header.stamp if imu[0] else None, taken)
+                taken[make(j)] = [self._queues[make(j)].popleft()]
+            self._step(self._hw_step, t, stamp, taken)
             self._hw_step += 1
+
+    def _on_timer(self) -> None:
+        taken = {name: list(q) for name, q in self._queues.items() if q}
+        if not taken and all(e is None for e in self.core.latest):
+            return                                # no vehicle heard from yet
+        for q in self._queues.values():
+            q.clear()
+        self._step(self._hw_step, self.get_clock().now().nanoseconds, None, taken)
+        self._hw_step += 1
 
 
 def main(args=None) -> int:

@@ -14,10 +14,12 @@ import time
 
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from geometry_msgs.msg import PoseStamped, TwistStamped
+from nav_msgs.msg import Odometry
 import numpy as np
 from sensor_msgs.msg import FluidPressure, Imu, MagneticField, NavSatFix
 
 from coquad_estimation.estimator import Estimator, Measurement
+from coquad_estimation.odometry_fusion import OdometryFusion
 from coquad_interfaces.msg import SystemState
 from coquad_model.model import VehicleModel
 from coquad_model.rotations import quat_from_matrix, rotation_from_quat
@@ -31,7 +33,6 @@ EARTH_RADIUS_M = 6_371_000.0
 
 def stamp_ns(stamp) -> int:
     return stamp.sec * 1_000_000_000 + stamp.nanosec
-
 
 
 def _frd(v) -> tuple[float, float, float]:
@@ -58,7 +59,10 @@ def _quat_enu_flu_to_ned_frd(o) -> np.ndarray:
 def sensor_topics(profile: str, n_agents: int) -> dict[str, tuple[str, int, type]]:
     """The sensor topics the estimator reads: name -> (kind, agent index from 0, message type).
     ``profile`` mocap: poses and IMUs; outdoor: GNSS fix and velocity, barometer,
-    magnetometer and IMUs."""
+    magnetometer and IMUs; odometry: every agent's odometry."""
+    if profile == "odometry":
+        return {topics.agent_odometry(j): ("odometry", j - 1, Odometry)
+                for j in range(1, n_agents + 1)}
     kinds = ({"mocap": (topics.agent_mocap, PoseStamped)} if profile == "mocap" else
              {"gnss": (topics.agent_gnss_fix, NavSatFix),
               "gnss_velocity": (topics.agent_gnss_velocity, TwistStamped),
@@ -69,13 +73,42 @@ def sensor_topics(profile: str, n_agents: int) -> dict[str, tuple[str, int, type
             for j in range(1, n_agents + 1)}
 
 
+def _variance(value: float, std: float) -> float:
+    """A message's variance, or ``std^2`` where it is unknown (<= 0 or not finite: REP-103
+    and nav_msgs say -1 / 0 for unknown)."""
+    return value if math.isfinite(value) and value > 0.0 else std * std
+
+
+def odometry_data(m: Odometry, c) -> dict:
+    """``agent_j/odometry`` (REP-103: pose in ENU, twist in the child frame, the agent's FLU
+    body) -> the odometry profile's measurement data (NED / FRD, variances per axis)."""
+    p, o = m.pose.pose.position, m.pose.pose.orientation
+    q = _quat_enu_flu_to_ned_frd(o)
+    v_frd = np.array(_frd(m.twist.twist.linear))
+    pc, tc = m.pose.covariance, m.twist.covariance
+    return {"position_ned_m": np.array([p.y, p.x, -p.z]),
+            "quaternion": q,
+            "velocity_ned_m_s": rotation_from_quat(q) @ v_frd,
+            "rate_frd_rad_s": np.array(_frd(m.twist.twist.angular)),
+            # ENU axes -> NED: x and y swap (variances are per axis, signs do not matter)
+            "var_position": np.array([_variance(pc[i], c.odometry_position_std_m)
+                                      for i in (7, 0, 14)]),
+            "var_attitude": max(_variance(pc[i], c.odometry_attitude_std_rad)
+                                for i in (21, 28, 35)),
+            # body-frame variances, taken as isotropic (the largest) in the world frame
+            "var_velocity": np.full(3, max(_variance(tc[i], c.odometry_velocity_std_m_s)
+                                           for i in (0, 7, 14))),
+            "var_rate": max(_variance(tc[i], c.odometry_rate_std_rad_s) for i in (21, 28, 35))}
+
+
 class EstimatorFusion:
     """The step and the diagnostics of the ``estimator`` node (see the module)."""
 
     def _setup_steps(self, model: VehicleModel, config) -> None:
         self.config = c = config
         self.model = model
-        self.core = Estimator(model, c)
+        self.core = (OdometryFusion(model, c) if c.profile == "odometry"
+                     else Estimator(model, c))
         self.n = model.n_agents
         self.sensor_topics = sensor_topics(c.profile, self.n)
         self._topic_kind = {name: (kind, j) for name, (kind, j, _t) in
@@ -121,18 +154,23 @@ class EstimatorFusion:
                     meas.append(Measurement("baro", j, s, {"altitude_m": h}))
                 elif kind == "mag":
                     meas.append(Measurement("mag", j, s, {"field_frd_t": _frd(m.magnetic_field)}))
+                elif kind == "odometry":
+                    meas.append(Measurement("odometry", j, s, odometry_data(m, c)))
         for (j, s), v in sorted(velocities.items()):      # a velocity without its fix
             meas.append(Measurement("gnss", j, s, {"position_ned_m": None,
                                                    "velocity_ned_m_s": v}))
-        if any(i is None for i in imus):
+        if c.profile == "odometry":
+            x = self.core.step(t_ns, meas)
+        elif any(i is None for i in imus):
             self.get_logger().warning(f"step {k}: an agent's IMU is missing; step skipped",
                                       throttle_duration_sec=1.0)
             return
-        for mm in meas:
-            for key in ("position_ned_m", "velocity_ned_m_s", "quaternion", "field_frd_t"):
-                if mm.data.get(key) is not None:
-                    mm.data[key] = np.array(mm.data[key], dtype=float)
-        x = self.core.step(t_ns, imus, meas)
+        else:
+            for mm in meas:
+                for key in ("position_ned_m", "velocity_ned_m_s", "quaternion", "field_frd_t"):
+                    if mm.data.get(key) is not None:
+                        mm.data[key] = np.array(mm.data[key], dtype=float)
+            x = self.core.step(t_ns, imus, meas)
         msg = self._state
         sec, nsec = divmod(t_ns, 1_000_000_000)
         msg.header.stamp.sec, msg.header.stamp.nanosec = sec, nsec

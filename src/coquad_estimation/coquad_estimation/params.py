@@ -8,21 +8,27 @@ hardware, set them from the sensors' data sheets. Every error message starts wit
 from __future__ import annotations
 
 from dataclasses import dataclass, fields
+import math
 from typing import Any
 
 from coquad_model.params import CONTROL_RATE, VEHICLE_PARAMETERS, ParameterSpec, check_value
 from coquad_model.validation import require
 
-PROFILES = ("mocap", "outdoor")
-STEP_SOURCES = ("manifest", "imu")
+PROFILES = ("mocap", "outdoor", "odometry")
+STEP_SOURCES = ("manifest", "imu", "odometry", "timer")
 
 ESTIMATOR_PARAMETERS: tuple[ParameterSpec, ...] = (
     ParameterSpec("profile", "mocap",
-                  "mocap: motion capture + IMU; outdoor: GNSS + barometer + magnetometer + IMU"),
+                  "mocap: motion capture + IMU; outdoor: GNSS + barometer + magnetometer + "
+                  "IMU; odometry: every agent's own estimate (agent_j/odometry, e.g. the PX4 "
+                  "bridge's)"),
     ParameterSpec("step_source", "manifest",
                   "manifest: fuse step k once every message of the sim's coquad/sensor_step "
                   "is in (lockstep, deterministic); imu: once every agent's IMU of one stamp "
-                  "is in (hardware)"),
+                  "is in (hardware); odometry: once every agent's odometry of one stamp is in "
+                  "(a lockstep plant that stamps every vehicle alike: the PX4 stand-in); "
+                  "timer: at control_rate_hz on the node's clock, the newest odometry carried "
+                  "to now (odometry profile, real vehicles)"),
     ParameterSpec("history_s", 0.3,
                   "[s] how far back a delayed measurement is fused where it belongs (>= the "
                   "largest latency)", 0.0, 5.0),
@@ -31,7 +37,8 @@ ESTIMATOR_PARAMETERS: tuple[ParameterSpec, ...] = (
                   0.0, 100.0),
     ParameterSpec("gate_reset_count", 30,
                   "[-] a sensor rejected this many times in a row is accepted once without "
-                  "the gate (re-acquisition; 0: never)", 0, 100000),
+                  "the gate (re-acquisition; 0: never; the odometry profile re-acquires "
+                  "after agent_timeout_s instead)", 0, 100000),
     ParameterSpec("agent_timeout_s", 0.1,
                   "[s] an agent without an accepted position fix this long is reported lost",
                   1e-3, 100.0),
@@ -80,6 +87,21 @@ ESTIMATOR_PARAMETERS: tuple[ParameterSpec, ...] = (
                   "[Pa] pressure at the origin's altitude 0 (ISA)", 1e4, 2e5),
     ParameterSpec("mag.noise_std_t", 3.0e-7, "[T] magnetometer noise per axis", 1e-12, None),
     ParameterSpec("mag.field_ned_t", [1.9e-5, 0.0, 4.5e-5], "[T] Earth field, world NED"),
+    ParameterSpec("odometry.position_std_m", 0.02,
+                  "[m] position std of an agent's odometry whose covariance is unknown "
+                  "(<= 0 in the message)", 1e-9, None),
+    ParameterSpec("odometry.attitude_std_rad", 0.005,
+                  "[rad] attitude std per axis, when the message's is unknown", 1e-9, None),
+    ParameterSpec("odometry.velocity_std_m_s", 0.02,
+                  "[m/s] velocity std per axis, when the message's is unknown", 1e-9, None),
+    ParameterSpec("odometry.rate_std_rad_s", 0.002,
+                  "[rad/s] body-rate std per axis, when the message's is unknown", 1e-9, None),
+    ParameterSpec("odometry.gate_m", 0.3,
+                  "[m] an agent's CG position this far from the prediction is rejected (0: no "
+                  "gate)", 0.0, None),
+    ParameterSpec("odometry.gate_rad", 0.1,
+                  "[rad] an agent's attitude this far from the prediction is rejected (0: no "
+                  "gate)", 0.0, math.pi),
 )
 
 #: everything the estimator node declares: the control rate, the vehicle, its own
@@ -106,6 +128,12 @@ _NAMES = {
     "baro.sea_level_pressure_pa": "baro_sea_level_pressure_pa",
     "mag.noise_std_t": "mag_std_t",
     "mag.field_ned_t": "mag_field_ned_t",
+    "odometry.position_std_m": "odometry_position_std_m",
+    "odometry.attitude_std_rad": "odometry_attitude_std_rad",
+    "odometry.velocity_std_m_s": "odometry_velocity_std_m_s",
+    "odometry.rate_std_rad_s": "odometry_rate_std_rad_s",
+    "odometry.gate_m": "odometry_gate_m",
+    "odometry.gate_rad": "odometry_gate_rad",
 }
 
 
@@ -147,12 +175,23 @@ class EstimatorConfig:
     baro_sea_level_pressure_pa: float = 101325.0
     mag_std_t: float = 3.0e-7
     mag_field_ned_t: tuple = (1.9e-5, 0.0, 4.5e-5)
+    odometry_position_std_m: float = 0.02
+    odometry_attitude_std_rad: float = 0.005
+    odometry_velocity_std_m_s: float = 0.02
+    odometry_rate_std_rad_s: float = 0.002
+    odometry_gate_m: float = 0.3
+    odometry_gate_rad: float = 0.1
 
     def __post_init__(self) -> None:
         require(self.profile in PROFILES, "profile",
                 f"must be one of {PROFILES}, got {self.profile!r}")
         require(self.step_source in STEP_SOURCES, "step_source",
                 f"must be one of {STEP_SOURCES}, got {self.step_source!r}")
+        odometry = self.profile == "odometry"
+        require(self.step_source not in (("imu",) if odometry else ("odometry", "timer")),
+                "step_source", f"{self.step_source!r} does not step the {self.profile} "
+                "profile (" + ("manifest, odometry or timer" if odometry else
+                               "manifest or imu") + ")")
         inverse = {v: k for k, v in _NAMES.items()}
         specs = {s.name: s for s in ESTIMATOR_PARAMETERS}
         for f in fields(self):

@@ -70,7 +70,7 @@ class Px4BridgeNode(Node):
         self._pub_cmd = self.create_publisher(VehicleCommand, px4_topics.VEHICLE_COMMAND,
                                               px4_qos.TO_PX4)
         self._pub_odom = self.create_publisher(
-            Odometry, cfg.graph_topic(topics.agent_odometry(j)), qos.TELEMETRY)
+            Odometry, cfg.graph_topic(topics.agent_odometry(j)), qos.CONTROL)
         self._pub_diag = self.create_publisher(
             DiagnosticArray, cfg.graph_topic(topics.DIAGNOSTICS), qos.TELEMETRY)
         self.create_subscription(AgentCommand, cfg.graph_topic(topics.agent_command(j)),

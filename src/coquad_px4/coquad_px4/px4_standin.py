@@ -6,7 +6,9 @@ For tests without PX4 (there is none here). It replaces the ``sim`` (``--without
   PX4's documentation) behind PX4's topics and QoS: reads ``fmu/in/offboard_control_mode``,
   ``vehicle_thrust_setpoint``, ``vehicle_torque_setpoint``, ``vehicle_command``; writes
   ``fmu/out/vehicle_command_ack``, ``vehicle_status``, ``vehicle_odometry`` (NED / FRD);
-* the vehicle side of the coquad contract: ``/clock``, ``coquad/state``, ``coquad/start``;
+* the vehicle side of the coquad contract: ``/clock``, ``coquad/state`` (or, with
+  ``estimator`` true, ``coquad/ground_truth``: the estimator then flies on the bridges'
+  odometry), ``coquad/start``;
 * physics: each vehicle's setpoints through PX4's allocation (``Px4Allocation``: ``u = M_n c``
   clipped to [0, 1], rotor thrust ``CT u``) to squared rotor speeds, then the same rigid
   body as coquad_testing's ``StandInPlant`` (``RigidBody``: eq. 21, eq. 14, ground).
@@ -72,7 +74,8 @@ class Px4StandInPlant(Node):
     """Lockstep plant behind N stand-in PX4s (see the module docstring)."""
 
     def __init__(self, model: VehicleModel, duration_s: float, control_rate_hz: float = 250.0,
-                 lockstep_timeout_s: float = 2.0, hold_until_armed: bool = True, **kwargs):
+                 lockstep_timeout_s: float = 2.0, hold_until_armed: bool = True,
+                 estimator: bool = False, **kwargs):
         super().__init__("px4_standin_plant", **kwargs)
         self.model = model
         self.body = RigidBody(model)
@@ -106,7 +109,8 @@ class Px4StandInPlant(Node):
                                      partial(self._on_torque, v), px4_qos.PX4_READER)
             self.create_subscription(VehicleCommand, f"{ns}/{px4_topics.VEHICLE_COMMAND}",
                                      partial(self._on_command, v), px4_qos.PX4_READER)
-        self._out = StepPublisher(self, control_rate_hz)
+        self._out = StepPublisher(self, control_rate_hz,
+                                  topics.GROUND_TRUTH if estimator else topics.STATE)
         self.create_service(Trigger, topics.START, self._on_start)
         self.create_timer(0.05, self._tick, clock=self._steady)
 

@@ -46,9 +46,9 @@ NODES = (
 NODE_NAMES = tuple(n.name for n in NODES)
 #: sensing profiles (``--sensing``): ideal, the sim publishes the state; otherwise the sim
 #: publishes sensors and the truth, the estimator the state (issue 15)
-SENSING_PROFILES = ("ideal", "mocap", "outdoor")
+SENSING_PROFILES = ("ideal", "mocap", "outdoor", "odometry")
 #: the estimator runs only when sensing is not ideal
-OPTIONAL_NODES = {"estimator": ("mocap", "outdoor")}
+OPTIONAL_NODES = {"estimator": ("mocap", "outdoor", "odometry")}
 
 
 def nodes_for(sensing: str = "ideal") -> tuple[str, ...]:
@@ -57,12 +57,15 @@ def nodes_for(sensing: str = "ideal") -> tuple[str, ...]:
 
 
 def _sensing_specs(n_agents: int, sensing: str) -> tuple[TopicSpec, ...]:
-    kinds = (((topics.agent_mocap, "geometry_msgs/msg/PoseStamped"),) if sensing == "mocap"
-             else ((topics.agent_gnss_fix, "sensor_msgs/msg/NavSatFix"),
-                   (topics.agent_gnss_velocity, "geometry_msgs/msg/TwistStamped"),
-                   (topics.agent_baro, "sensor_msgs/msg/FluidPressure"),
-                   (topics.agent_mag, "sensor_msgs/msg/MagneticField")))
-    kinds += ((topics.agent_imu, "sensor_msgs/msg/Imu"),)
+    if sensing == "odometry":
+        kinds = ((topics.agent_odometry, "nav_msgs/msg/Odometry"),)
+    else:
+        kinds = (((topics.agent_mocap, "geometry_msgs/msg/PoseStamped"),) if sensing == "mocap"
+                 else ((topics.agent_gnss_fix, "sensor_msgs/msg/NavSatFix"),
+                       (topics.agent_gnss_velocity, "geometry_msgs/msg/TwistStamped"),
+                       (topics.agent_baro, "sensor_msgs/msg/FluidPressure"),
+                       (topics.agent_mag, "sensor_msgs/msg/MagneticField")))
+        kinds += ((topics.agent_imu, "sensor_msgs/msg/Imu"),)
     fixed = (
         TopicSpec(topics.GROUND_TRUTH, "coquad_interfaces/msg/SystemState", "CONTROL",
                   ("sim",), ("recorder",)),

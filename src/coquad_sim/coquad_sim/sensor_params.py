@@ -12,13 +12,27 @@ from typing import Any
 from coquad_model.params import ParameterSpec, check_value
 from coquad_model.validation import require
 
-SENSING_PROFILES = ("ideal", "mocap", "outdoor")
+SENSING_PROFILES = ("ideal", "mocap", "outdoor", "odometry")
 P = "sensing."
+
+
+def _outage(kind: str, what: str) -> tuple[ParameterSpec, ...]:
+    """The outage of one agent's (or every agent's) ``kind`` source, for the tests."""
+    return (
+        ParameterSpec(P + f"{kind}.outage_agent", 0,
+                      f"[-] agent whose {what} is lost during the outage (1-based; 0: none; "
+                      "-1: every agent)", -1, 1000),
+        ParameterSpec(P + f"{kind}.outage_start_s", 0.0, "[s] start of the outage", 0.0, None),
+        ParameterSpec(P + f"{kind}.outage_duration_s", 0.0, "[s] duration of the outage",
+                      0.0, None))
+
 
 SENSOR_PARAMETERS: tuple[ParameterSpec, ...] = (
     ParameterSpec(P + "profile", "ideal",
                   "ideal: the sim publishes coquad/state (no sensors); mocap: motion capture + "
-                  "IMU per agent; outdoor: GNSS + barometer + magnetometer + IMU per agent. "
+                  "IMU per agent; outdoor: GNSS + barometer + magnetometer + IMU per agent; "
+                  "odometry: each agent's own autopilot estimate (agent_j/odometry, as the "
+                  "PX4 bridge publishes it). "
                   "Not ideal: the sim publishes the true state on coquad/ground_truth and the "
                   "estimator publishes coquad/state"),
     ParameterSpec(P + "seed", 1, "[-] seed of the sensor noise generators", 0, 2**31 - 1),
@@ -30,12 +44,7 @@ SENSOR_PARAMETERS: tuple[ParameterSpec, ...] = (
                   "[rad] attitude noise per axis (rotation vector, agent frame)", 0.0, None),
     ParameterSpec(P + "mocap.dropout_probability", 0.01,
                   "[-] probability that one sample of one agent is lost", 0.0, 1.0),
-    ParameterSpec(P + "mocap.outage_agent", 0,
-                  "[-] agent whose mocap body is lost during the outage (1-based; 0: none; "
-                  "-1: every agent)", -1, 1000),
-    ParameterSpec(P + "mocap.outage_start_s", 0.0, "[s] start of the outage", 0.0, None),
-    ParameterSpec(P + "mocap.outage_duration_s", 0.0, "[s] duration of the outage",
-                  0.0, None),
+    *_outage("mocap", "mocap body"),
     ParameterSpec(P + "mocap.outlier_agent", 0,
                   "[-] agent whose first sample at or after outlier_time_s is offset (0: none)",
                   0, 1000),
@@ -79,7 +88,26 @@ SENSOR_PARAMETERS: tuple[ParameterSpec, ...] = (
     ParameterSpec(P + "mag.noise_std_t", 3.0e-7, "[T] field noise per axis", 0.0, None),
     ParameterSpec(P + "mag.field_ned_t", [1.9e-5, 0.0, 4.5e-5],
                   "[T] Earth magnetic field, world NED (here: north, none east, down)"),
+    ParameterSpec(P + "odometry.rate_hz", 100.0,
+                  "[Hz] rate of each agent's odometry (PX4's vehicle_odometry: 100 Hz)",
+                  1.0, 1000.0),
+    ParameterSpec(P + "odometry.latency_s", 0.005,
+                  "[s] odometry latency (the autopilot's estimator and the link)", 0.0, 1.0),
+    ParameterSpec(P + "odometry.position_std_m", 0.02,
+                  "[m] std of the position error per axis", 0.0, None),
+    ParameterSpec(P + "odometry.attitude_std_rad", 0.005,
+                  "[rad] std of the attitude error per axis (rotation vector, agent frame)",
+                  0.0, None),
+    ParameterSpec(P + "odometry.velocity_std_m_s", 0.02,
+                  "[m/s] std of the velocity error per axis", 0.0, None),
+    ParameterSpec(P + "odometry.rate_std_rad_s", 0.002,
+                  "[rad/s] std of the body-rate error per axis", 0.0, None),
+    ParameterSpec(P + "odometry.correlation_time_s", 0.5,
+                  "[s] correlation time of the errors (first-order Gauss-Markov: a filter's "
+                  "error is not white; 0: white)", 0.0, 1000.0),
+    *_outage("odometry", "odometry"),
 )
+
 
 @dataclass(frozen=True)
 class SensorConfig:

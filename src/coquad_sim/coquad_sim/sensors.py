@@ -1,4 +1,5 @@
-"""Simulated sensors of every agent: motion capture, IMU, GNSS, barometer, magnetometer. Pure.
+"""Simulated sensors of every agent: motion capture, IMU, GNSS, barometer, magnetometer, and
+the agent's own autopilot estimate (odometry). Pure.
 
 What hardware measures instead of the plant's true state (issue 15). Each agent carries its
 own sensors at its mounting point on the structure (``VehicleModel.mass.agent_positions_m``,
@@ -6,7 +7,8 @@ the lever arm ``r_j`` from the system CG, body FRD, and the relative yaw ``psi_j
 frame is ``R_wa = R_wb Rz(psi_j)``, its origin at ``p_j = p + R_wb r_j``.
 
 Profiles (``sensing.profile``): ``ideal`` (no sensors: the sim publishes the state as before),
-``mocap`` (motion capture + IMU), ``outdoor`` (GNSS + barometer + magnetometer + IMU).
+``mocap`` (motion capture + IMU), ``outdoor`` (GNSS + barometer + magnetometer + IMU),
+``odometry`` (each agent's autopilot estimate, what a PX4 publishes as ``vehicle_odometry``).
 
 Every sensor samples at its own rate on a fixed grid ``t_i = i / rate`` (integer ns), is
 stamped with ``t_i`` and released at the first control step ``t_k >= t_i + latency``. Between
@@ -35,6 +37,13 @@ Models (all noises white Gaussian, each sensor and agent its own generator spawn
   the altitude of the agent above the origin, plus white pressure noise.
 - magnetometer: a constant Earth field ``m`` (world NED) seen in the agent frame,
   ``m_a = R_wa^T m + n``.
+- odometry (the agent's own estimator, e.g. PX4's EKF2): the agent's pose ``p_j``, ``R_wa``,
+  its point velocity ``v_j = v + R_wb (w x r_j)`` (world NED) and body rate ``R_ba^T w``, each
+  with an error that is a first-order Gauss-Markov process (a filter's error is correlated
+  in time; Gelb, "Applied Optimal Estimation", 1974, Table 3.4-1): sampled every ``dt``,
+  ``e_{i+1} = phi e_i + sigma sqrt(1 - phi^2) n_i``, ``phi = exp(-dt / tau)``, started at
+  its stationary distribution ``N(0, sigma^2)`` (``tau`` 0: white); the attitude error is a
+  rotation vector in the agent frame, ``R_m = R_wa Exp(e_theta)``.
 """
 
 from __future__ import annotations
@@ -111,7 +120,9 @@ class Sample:
 
     mocap: ``position_ned_m``, ``quaternion`` (agent FRD -> NED); imu: ``gyro_frd_rad_s``,
     ``accel_frd_m_s2`` (agent frame); gnss: ``position_ned_m`` (antenna), ``velocity_ned_m_s``;
-    baro: ``pressure_pa``; mag: ``field_frd_t`` (agent frame)."""
+    baro: ``pressure_pa``; mag: ``field_frd_t`` (agent frame); odometry: ``position_ned_m``,
+    ``quaternion`` (agent FRD -> NED), ``velocity_ned_m_s`` (agent's point, world),
+    ``rate_frd_rad_s`` (agent frame)."""
 
     kind: str
     agent: int              # 0-based
@@ -119,8 +130,12 @@ class Sample:
     data: dict
 
 
-KINDS = ("mocap", "imu", "gnss", "baro", "mag")
-KINDS_OF = {"ideal": (), "mocap": ("mocap", "imu"), "outdoor": ("gnss", "baro", "mag", "imu")}
+KINDS = ("mocap", "imu", "gnss", "baro", "mag", "odometry")
+KINDS_OF = {"ideal": (), "mocap": ("mocap", "imu"), "outdoor": ("gnss", "baro", "mag", "imu"),
+            "odometry": ("odometry",)}
+#: the generators of these kinds come after the IMU biases' (so that adding a kind changed
+#: no other kind's noise)
+_LATE_KINDS = ("odometry",)
 
 
 def _slerp(q0: np.ndarray, q1: np.ndarray, s: float) -> np.ndarray:
@@ -213,21 +228,27 @@ class SensorSuite:
         c = config
         self.schedules = {k: _Schedule(c[f"{k}.rate_hz"], c[f"{k}.latency_s"])
                           for k in self.kinds if k != "imu"}
-        seeds = np.random.SeedSequence(c["seed"]).spawn(len(KINDS) * self.n + 1)
+        early = [k for k in KINDS if k not in _LATE_KINDS]
+        order = [*early, None, *_LATE_KINDS]          # None: the biases' generator
+        seeds = np.random.SeedSequence(c["seed"]).spawn(len(order) * self.n)
         self.rng = {(kind, j): np.random.default_rng(seeds[i * self.n + j])
-                    for i, kind in enumerate(KINDS) for j in range(self.n)}
+                    for i, kind in enumerate(order) if kind for j in range(self.n)}
+        bias_seed = seeds[len(early) * self.n]
         dt = 1.0 / control_rate_hz
         self.dt_s = dt
         self._imu_sigma = (c["imu.gyro_noise_density_rad_s_rthz"] * math.sqrt(control_rate_hz),
                            c["imu.accel_noise_density_m_s2_rthz"] * math.sqrt(control_rate_hz))
         self._walk_sigma = (c["imu.gyro_bias_walk_rad_s2_rthz"] * math.sqrt(dt),
                             c["imu.accel_bias_walk_m_s3_rthz"] * math.sqrt(dt))
-        bias_rng = np.random.default_rng(seeds[-1])
+        bias_rng = np.random.default_rng(bias_seed)
         self.gyro_bias = bias_rng.normal(size=(self.n, 3)) * c["imu.gyro_bias_std_rad_s"]
         self.accel_bias = bias_rng.normal(size=(self.n, 3)) * c["imu.accel_bias_std_m_s2"]
         self._prev: Truth | None = None
         self._pending: list[tuple[int, int, int, Sample]] = []
         self._outlier_done = False
+        #: odometry errors (n, 12): position, attitude, velocity, rate; drawn at a first sample
+        self._odometry_error = np.zeros((self.n, 12))
+        self._odometry_error_started = [False] * self.n
         self.dropped = [0] * self.n
         self.outlier_injected = 0
 
@@ -263,12 +284,12 @@ class SensorSuite:
         self.accel_bias[j] += wa * n[9:12]
         return Sample("imu", j, x.t_ns, {"gyro_frd_rad_s": gyro, "accel_frd_m_s2": acc})
 
-    def _lost(self, j: int, t_ns: int) -> bool:
+    def _lost(self, j: int, t_ns: int, kind: str = "mocap") -> bool:
         c = self.config
-        who = c["mocap.outage_agent"]
-        t0 = c["mocap.outage_start_s"] * 1e9
-        return (who == -1 or who == j + 1) and c["mocap.outage_duration_s"] > 0 and \
-            t0 <= t_ns < t0 + c["mocap.outage_duration_s"] * 1e9
+        who = c[f"{kind}.outage_agent"]
+        t0 = c[f"{kind}.outage_start_s"] * 1e9
+        return (who == -1 or who == j + 1) and c[f"{kind}.outage_duration_s"] > 0 and \
+            t0 <= t_ns < t0 + c[f"{kind}.outage_duration_s"] * 1e9
 
     def _mocap(self, x: Truth, j: int) -> Sample | None:
         c = self.config
@@ -312,6 +333,36 @@ class SensorSuite:
         m = m + c["mag.noise_std_t"] * self.rng["mag", j].normal(size=3)
         return Sample("mag", j, x.t_ns, {"field_frd_t": m})
 
+    def _odometry_sigma(self) -> np.ndarray:
+        c = self.config
+        return np.repeat([c["odometry.position_std_m"], c["odometry.attitude_std_rad"],
+                          c["odometry.velocity_std_m_s"], c["odometry.rate_std_rad_s"]], 3)
+
+    def _odometry(self, x: Truth, j: int) -> Sample | None:
+        """Agent j's own estimate: the truth plus its Gauss-Markov error (module docstring);
+        the error evolves at every sample instant, also during an outage."""
+        c = self.config
+        sigma = self._odometry_sigma()
+        n = self.rng["odometry", j].normal(size=12)
+        if self._odometry_error_started[j]:
+            tau = c["odometry.correlation_time_s"]
+            phi = math.exp(-1.0 / (c["odometry.rate_hz"] * tau)) if tau > 0 else 0.0
+            self._odometry_error[j] = (phi * self._odometry_error[j]
+                                       + sigma * math.sqrt(1.0 - phi * phi) * n)
+        else:
+            self._odometry_error[j] = sigma * n           # the stationary distribution
+            self._odometry_error_started[j] = True
+        if self._lost(j, x.t_ns, "odometry"):
+            self.dropped[j] += 1
+            return None
+        e = self._odometry_error[j]
+        p, r = self.agent_pose(x, j)
+        return Sample("odometry", j, x.t_ns, {
+            "position_ned_m": p + e[0:3],
+            "quaternion": quat_from_matrix(r @ _so3_exp(e[3:6])),
+            "velocity_ned_m_s": self.agent_velocity(x, j) + e[6:9],
+            "rate_frd_rad_s": self.r_ba[j].T @ x.body_rate_frd_rad_s + e[9:12]})
+
     # ------------------------------------------------------------------ stepping
     def step(self, x: Truth) -> list[Sample]:
         """Sample every sensor due in ``(t_{k-1}, t_k]``; return those released at ``t_k``
@@ -320,7 +371,7 @@ class SensorSuite:
         prev = self._prev
         t_prev = prev.t_ns if prev is not None else -1
         makers = {"mocap": self._mocap, "gnss": self._gnss, "baro": self._baro,
-                  "mag": self._mag}
+                  "mag": self._mag, "odometry": self._odometry}
         for kind, sched in self.schedules.items():
             for t in sched.due(t_prev, x.t_ns):
                 xt = interpolate(prev, x, t) if prev is not None else x

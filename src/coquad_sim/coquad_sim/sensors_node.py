@@ -11,20 +11,24 @@ orientations FLU -> ENU, body vectors FLU in the agent's frame ``agent_j``.
 from __future__ import annotations
 
 from geometry_msgs.msg import PoseStamped, TwistStamped
+from nav_msgs.msg import Odometry
+import numpy as np
 from sensor_msgs.msg import FluidPressure, Imu, MagneticField, NavSatFix, NavSatStatus
 
 from coquad_interfaces.msg import SensorStep
-from coquad_model.rotations import quat_ned_frd_to_enu_flu
+from coquad_model.rotations import quat_ned_frd_to_enu_flu, rotation_from_quat
 from coquad_ros import qos, topics
 from coquad_sim.sensors import SensorSuite, ned_to_geodetic, sensor_config, truth_of
 
 #: message type and topic of each sensor kind (GNSS: two topics, fix and velocity)
 _TOPICS = {"mocap": (topics.agent_mocap,), "imu": (topics.agent_imu,),
            "gnss": (topics.agent_gnss_fix, topics.agent_gnss_velocity),
-           "baro": (topics.agent_baro,), "mag": (topics.agent_mag,)}
+           "baro": (topics.agent_baro,), "mag": (topics.agent_mag,),
+           "odometry": (topics.agent_odometry,)}
 _TYPES = {topics.agent_mocap: PoseStamped, topics.agent_imu: Imu,
           topics.agent_gnss_fix: NavSatFix, topics.agent_gnss_velocity: TwistStamped,
-          topics.agent_baro: FluidPressure, topics.agent_mag: MagneticField}
+          topics.agent_baro: FluidPressure, topics.agent_mag: MagneticField,
+          topics.agent_odometry: Odometry}
 
 
 def _flu(v) -> tuple[float, float, float]:
@@ -71,7 +75,10 @@ class SimSensors:
                 msg = _TYPES[make]()
                 msg.header.stamp.sec, msg.header.stamp.nanosec = ssec, snsec
                 msg.header.frame_id = (topics.WORLD_FRAME_ENU
-                                       if s.kind in ("mocap", "gnss") else topics.agent_frame(j))
+                                       if s.kind in ("mocap", "gnss", "odometry")
+                                       else topics.agent_frame(j))
+                if s.kind == "odometry":
+                    msg.child_frame_id = topics.agent_flu_frame(j)
                 self._fill(msg, make, s, c)
                 self._sensor_pubs[name].publish(msg)
                 counts[name] += 1
@@ -113,3 +120,22 @@ class SimSensors:
         elif make is topics.agent_mag:
             f = msg.magnetic_field
             f.x, f.y, f.z = _flu(d["field_frd_t"])
+        elif make is topics.agent_odometry:
+            _fill_odometry(msg, d, c)
+
+
+def _fill_odometry(msg: Odometry, d: dict, c) -> None:
+    """As the PX4 bridge publishes it (REP-103, nav_msgs/Odometry): pose in ``map`` (ENU),
+    twist in the child frame (the agent's FLU body), covariances the model's variances."""
+    p = msg.pose.pose.position
+    p.x, p.y, p.z = _enu(d["position_ned_m"])
+    o = msg.pose.pose.orientation
+    o.w, o.x, o.y, o.z = (float(v) for v in quat_ned_frd_to_enu_flu(d["quaternion"]))
+    v_frd = rotation_from_quat(np.asarray(d["quaternion"])).T @ d["velocity_ned_m_s"]
+    lin, ang = msg.twist.twist.linear, msg.twist.twist.angular
+    lin.x, lin.y, lin.z = _flu(v_frd)
+    ang.x, ang.y, ang.z = _flu(d["rate_frd_rad_s"])
+    pose_var = [c["odometry.position_std_m"] ** 2] * 3 + [c["odometry.attitude_std_rad"] ** 2] * 3
+    twist_var = [c["odometry.velocity_std_m_s"] ** 2] * 3 + [c["odometry.rate_std_rad_s"] ** 2] * 3
+    msg.pose.covariance = np.diag(pose_var).ravel().tolist()
+    msg.twist.covariance = np.diag(twist_var).ravel().tolist()

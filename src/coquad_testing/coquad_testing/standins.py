@@ -147,12 +147,13 @@ class RigidBody:
 
 class StepPublisher:
     """A plant's side of the step protocol's output: ``/clock`` and ``coquad/state`` of step k
-    with stamp t_k = k / rate, from the (15,) state ``x`` (docs/interfaces.md)."""
+    with stamp t_k = k / rate, from the (15,) state ``x`` (docs/interfaces.md);
+    ``state_topic`` ``coquad/ground_truth`` when an estimator publishes the state."""
 
-    def __init__(self, node: Node, rate_hz: float) -> None:
+    def __init__(self, node: Node, rate_hz: float, state_topic: str = topics.STATE) -> None:
         self.rate_hz = rate_hz
         self._clock_pub = node.create_publisher(Clock, topics.CLOCK, qos.CLOCK)
-        self._state_pub = node.create_publisher(SystemState, topics.STATE, qos.CONTROL)
+        self._state_pub = node.create_publisher(SystemState, state_topic, qos.CONTROL)
 
     def publish(self, k: int, x) -> None:
         sec, nsec = divmod(round(k * 1e9 / self.rate_hz), 1_000_000_000)

@@ -1,0 +1,247 @@
+"""The ``odometry`` profile's core: every agent's own estimate -> the one rigid-system state.
+Pure (no ROS).
+
+With PX4 (or any autopilot) on each agent, every vehicle already runs a full estimator (EKF2)
+and publishes its odometry (``agent_j/odometry``, the PX4 bridge's). Re-filtering those
+outputs in a second Kalman filter would treat a filter's correlated output as white
+measurements; instead each sample is carried to the system's CG geometrically and the
+agents' CG estimates are fused as independent estimates of one quantity.
+
+- **To the CG** (the rigid attachment, ``coquad_model.mass``: lever arm ``r_j`` body FRD,
+  relative yaw ``psi_j``, agent frame ``R_wa = R_wb Rz(psi_j)``): ``R_wb = R_wa Rz(psi_j)^T``,
+  ``w_b = Rz(psi_j) w_a``, ``p = p_j - R_wb r_j``, ``v = v_j - R_wb (w_b x r_j)``. The
+  lever arm turns attitude error into position error: ``var_p += var_theta |r_j|^2`` and
+  ``var_v += var_w |r_j|^2`` (first order, isotropic).
+- **To the step time** ``t``: from the sample's stamp ``s`` at constant velocity and body
+  rate, ``p(t) = p + v (t - s)``, ``R(t) = R_wb Exp(w_b (t - s))``; ``var_p += var_v (t - s)^2``.
+- **Fusion** of the agents in use: position, velocity and rate by inverse-variance weighting
+  per axis (the minimum-variance combination of independent unbiased estimates; Bar-Shalom,
+  Li, Kirubarajan, "Estimation with Applications to Tracking and Navigation", 2001, §1.4);
+  attitude by the weighted sum of sign-aligned quaternions, normalised (Markley, Cheng,
+  Crassidis, Oshman, "Averaging Quaternions", J. Guid. Control Dyn. 30(4), 2007: the
+  maximum-likelihood average to second order in the spread). Agents whose errors are
+  correlated (a common GNSS error) do not average out: the variance is then optimistic.
+- **Gate.** A sample whose CG position differs from the prediction (the last published
+  state carried at constant velocity to the sample's time) by more than ``gate_m``, or its
+  attitude by more than ``gate_rad``, is rejected and counted: the rigid system cannot jump.
+  The gate holds only while the prediction is fresh: some agent's sample within
+  ``agent_timeout_s`` of this one was accepted. When every agent has been rejected that long
+  the prediction, not the agents, is wrong (e.g. every autopilot reset its origin): the next
+  sample is accepted without the gate (re-acquisition, counted in ``gate_resets``), before
+  the state would degrade at ``position_timeout_s``.
+- **Availability**: as the IMU estimator (``estimator.py``): an agent whose last accepted
+  sample is older than ``agent_timeout_s`` is *lost* and left out (the others carry the
+  estimate); none within it: the newest samples up to ``position_timeout_s`` old are used;
+  older: **degraded** (position and velocity NaN).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+import math
+from typing import Any
+
+import numpy as np
+
+from coquad_estimation.eskf import rot_exp
+from coquad_estimation.estimator import Counters, Measurement
+from coquad_estimation.params import EstimatorConfig
+from coquad_model import layout as ly
+from coquad_model.model import VehicleModel
+from coquad_model.rotations import (
+    euler_floats_from_quat,
+    euler_rates_floats,
+    quat_from_euler,
+    quat_from_matrix,
+    rot_z,
+    rotation_from_quat,
+)
+
+KIND = "odometry"
+
+
+@dataclass(frozen=True)
+class CgEstimate:
+    """One agent's sample carried to the CG: at ``stamp_ns``, variances per axis."""
+
+    stamp_ns: int
+    position_ned_m: np.ndarray
+    velocity_ned_m_s: np.ndarray
+    r_wb: np.ndarray                 # body FRD -> world NED
+    rate_frd_rad_s: np.ndarray       # body
+    var_position: np.ndarray         # (3,) [m^2]
+    var_velocity: np.ndarray         # (3,) [m^2/s^2]
+    var_attitude: float              # [rad^2], per axis
+    var_rate: float                  # [rad^2/s^2], per axis
+
+    def at(self, t_ns: int) -> CgEstimate:
+        """Carried to ``t_ns`` at constant velocity and body rate."""
+        dt = (t_ns - self.stamp_ns) * 1e-9
+        if dt == 0.0:
+            return self
+        return CgEstimate(t_ns, self.position_ned_m + self.velocity_ned_m_s * dt,
+                          self.velocity_ned_m_s, self.r_wb @ rot_exp(self.rate_frd_rad_s * dt),
+                          self.rate_frd_rad_s, self.var_position + self.var_velocity * dt * dt,
+                          self.var_velocity, self.var_attitude + self.var_rate * dt * dt,
+                          self.var_rate)
+
+
+def attitude_angle(r_a: np.ndarray, r_b: np.ndarray) -> float:
+    """[rad] the angle of the rotation between two attitudes."""
+    c = 0.5 * (float(np.trace(r_a.T @ r_b)) - 1.0)
+    return math.acos(max(-1.0, min(1.0, c)))
+
+
+class OdometryFusion:
+    """Args: the vehicle model (lever arms, agent yaws) and the estimator config. The same
+    outputs as ``Estimator`` (``state``, ``lost_agents``, ``degraded``, ``status``)."""
+
+    def __init__(self, model: VehicleModel, config: EstimatorConfig) -> None:
+        self.model, self.config = model, config
+        self.n = model.n_agents
+        self.lever_m = np.array(model.mass.agent_positions_m, dtype=float)
+        self.r_ba = [rot_z(a.yaw_rad) for a in model.vehicle.agents]
+        self.counters = Counters()
+        self.latest: list[CgEstimate | None] = [None] * self.n   # accepted, per agent
+        self.t_ns: int | None = None
+        self.fused: CgEstimate | None = None       # the newest fused estimate
+        self.current = False                       # fused at the latest step (not degraded)
+        self._used: list[int] = []
+        c = config
+        self._prior = CgEstimate(0, np.array(c.initial_position_ned_m, dtype=float),
+                                 np.zeros(3), rotation_from_quat(quat_from_euler(
+                                     np.array([0.0, 0.0, c.initial_yaw_rad]))), np.zeros(3),
+                                 np.full(3, c.initial_position_std_m ** 2),
+                                 np.full(3, c.initial_velocity_std_m_s ** 2),
+                                 c.initial_yaw_std_rad ** 2, 0.0)
+
+    # ------------------------------------------------------------------ inputs
+    def to_cg(self, m: Measurement) -> CgEstimate:
+        """Agent ``m.agent``'s odometry (``position_ned_m``, ``quaternion`` agent FRD -> NED,
+        ``velocity_ned_m_s`` of its point, ``rate_frd_rad_s`` agent frame, and variances
+        ``var_position`` (3,), ``var_attitude``, ``var_velocity`` (3,), ``var_rate``) -> the
+        CG's (module docstring)."""
+        j, d = m.agent, m.data
+        r_wb = rotation_from_quat(np.asarray(d["quaternion"], dtype=float)) @ self.r_ba[j].T
+        w_b = self.r_ba[j] @ np.asarray(d["rate_frd_rad_s"], dtype=float)
+        r = self.lever_m[j]
+        arm2 = float(r @ r)
+        p = np.asarray(d["position_ned_m"], dtype=float) - r_wb @ r
+        v = np.asarray(d["velocity_ned_m_s"], dtype=float) - r_wb @ np.cross(w_b, r)
+        return CgEstimate(m.stamp_ns, p, v, r_wb, w_b,
+                          np.asarray(d["var_position"], dtype=float) + d["var_attitude"] * arm2,
+                          np.asarray(d["var_velocity"], dtype=float) + d["var_rate"] * arm2,
+                          float(d["var_attitude"]), float(d["var_rate"]))
+
+    # ------------------------------------------------------------------ step
+    def step(self, t_ns: int, measurements: list[Measurement]) -> np.ndarray:
+        """Fuse the odometry that arrived with step ``t_ns``; return the (15,) state at it."""
+        for m in sorted(measurements, key=Measurement.key):
+            if m.kind != KIND:
+                raise ValueError(f"the odometry profile fuses odometry, not {m.kind!r}")
+            self._offer(m)
+        self.t_ns = t_ns
+        fused = self._fuse(t_ns)
+        self.current = fused is not None
+        if fused is not None:
+            self.fused = fused
+        return self.state()
+
+    def _offer(self, m: Measurement) -> None:
+        j, c = m.agent, self.config
+        last = self.latest[j]
+        if last is not None and m.stamp_ns <= last.stamp_ns:
+            self.counters.too_old += 1
+            return
+        cg = self.to_cg(m)
+        ok = True
+        gated = self.current and (c.odometry_gate_m > 0 or c.odometry_gate_rad > 0)
+        if gated and not self._fresh(m.stamp_ns):
+            gated = False                      # every agent rejected too long: re-acquire
+            self.counters.gate_resets += 1
+        if gated:
+            pred = self.fused.at(m.stamp_ns)
+            dp = float(np.linalg.norm(cg.position_ned_m - pred.position_ned_m))
+            da = attitude_angle(cg.r_wb, pred.r_wb)
+            ok = not ((c.odometry_gate_m > 0 and dp > c.odometry_gate_m)
+                      or (c.odometry_gate_rad > 0 and da > c.odometry_gate_rad))
+        self.counters.add(self.counters.accepted if ok else self.counters.rejected, KIND, j)
+        if ok:
+            self.latest[j] = cg
+
+    def _fresh(self, stamp_ns: int) -> bool:
+        """Some agent's sample accepted within ``agent_timeout_s`` before ``stamp_ns``."""
+        lim = round(self.config.agent_timeout_s * 1e9)
+        return any(e is not None and stamp_ns - e.stamp_ns <= lim for e in self.latest)
+
+    def _fuse(self, t_ns: int) -> CgEstimate | None:
+        c = self.config
+        fresh = round(c.agent_timeout_s * 1e9)
+        stale = round(c.position_timeout_s * 1e9)
+        have = [(j, e) for j, e in enumerate(self.latest) if e is not None]
+        use = [(j, e) for j, e in have if t_ns - e.stamp_ns <= fresh]
+        if not use:
+            use = [(j, e) for j, e in have if t_ns - e.stamp_ns <= stale]
+        self._used = [j for j, _ in use]
+        if not use:
+            return None
+        est = [e.at(t_ns) for _, e in use]
+        w_p = np.array([1.0 / e.var_position for e in est])        # (k, 3)
+        w_v = np.array([1.0 / e.var_velocity for e in est])
+        w_a = np.array([1.0 / e.var_attitude for e in est])
+        w_w = np.array([1.0 / max(e.var_rate, 1e-300) for e in est])
+        p = (w_p * [e.position_ned_m for e in est]).sum(axis=0) / w_p.sum(axis=0)
+        v = (w_v * [e.velocity_ned_m_s for e in est]).sum(axis=0) / w_v.sum(axis=0)
+        w = (w_w[:, None] * [e.rate_frd_rad_s for e in est]).sum(axis=0) / w_w.sum()
+        q0 = quat_from_matrix(est[0].r_wb)
+        q = np.zeros(4)
+        for wa, e in zip(w_a, est):
+            qe = quat_from_matrix(e.r_wb)
+            q += wa * (qe if qe @ q0 >= 0.0 else -qe)
+        q /= np.linalg.norm(q)
+        return CgEstimate(t_ns, p, v, rotation_from_quat(q), w, 1.0 / w_p.sum(axis=0),
+                          1.0 / w_v.sum(axis=0), 1.0 / w_a.sum(), 1.0 / w_w.sum())
+
+    # ------------------------------------------------------------------ outputs
+    def lost_agents(self) -> list[int]:
+        """Agents (0-based) without an accepted sample for ``agent_timeout_s``."""
+        if self.t_ns is None:
+            return []
+        lim = round(self.config.agent_timeout_s * 1e9)
+        return [j for j, e in enumerate(self.latest)
+                if e is None or self.t_ns - e.stamp_ns > lim]
+
+    @property
+    def degraded(self) -> bool:
+        """No agent's sample accepted within ``position_timeout_s`` (before the first one:
+        from ``position_timeout_s`` on, as the IMU estimator)."""
+        if self.t_ns is None:
+            return True
+        if all(e is None for e in self.latest):
+            return self.t_ns > round(self.config.position_timeout_s * 1e9)
+        return not self.current
+
+    def state(self) -> np.ndarray:
+        """(15,) state at the latest step (the prior before any sample, the last fused
+        attitude when degraded); NaN position and velocity when degraded."""
+        e = self.fused if self.fused is not None else self._prior
+        q = quat_from_matrix(e.r_wb)
+        euler = euler_floats_from_quat(q.tolist())
+        w = e.rate_frd_rad_s.tolist()
+        x = np.array([*e.position_ned_m, *e.velocity_ned_m_s, *euler,
+                      *euler_rates_floats(euler, w), *w])
+        if self.degraded:
+            x[ly.POSITION] = math.nan
+            x[ly.VELOCITY] = math.nan
+        return x
+
+    def status(self) -> dict[str, Any]:
+        """Counters and availability, for the diagnostics (the keys of ``Estimator``'s)."""
+        c = self.counters
+        e = self.fused if self.fused is not None else self._prior
+        return {"degraded": self.degraded, "lost_agents": [j + 1 for j in self.lost_agents()],
+                "accepted": dict(c.accepted), "rejected": dict(c.rejected),
+                "too_old": c.too_old, "gate_resets": c.gate_resets, "replayed_steps": 0,
+                "position_std_m": float(math.sqrt(e.var_position.sum())),
+                "attitude_std_rad": float(math.sqrt(3.0 * e.var_attitude)),
+                "agents_used": [j + 1 for j in self._used]}

@@ -1,0 +1,234 @@
+"""The odometry profile: every agent's own estimate carried to the CG and fused (offline closed
+loop with the sim's plant and its simulated autopilot odometry; the message conversion the
+node does, both ways). No ROS graph."""
+
+from __future__ import annotations
+
+from dataclasses import replace
+import math
+
+from nav_msgs.msg import Odometry
+import numpy as np
+import pytest
+
+from coquad_estimation.estimator import Measurement
+from coquad_estimation.fusion_node import odometry_data
+from coquad_estimation.odometry_fusion import OdometryFusion, attitude_angle
+from coquad_estimation.params import ESTIMATOR_PARAMETERS, EstimatorConfig, estimator_config
+from coquad_model.model import VehicleModel
+from coquad_model.rotations import quat_from_euler, rotation_from_quat
+from coquad_model.vehicle import VehicleDescription
+from coquad_sim.config import PlantConfig
+from coquad_sim.plant import Plant
+from coquad_sim.sensors import SENSOR_PARAMETERS, SensorSuite, Truth, sensor_config
+from coquad_sim.sensors_node import _fill_odometry
+from coquad_sim.watchdog import hover_commands
+
+RATE_HZ = 250.0
+CONFIG = EstimatorConfig(profile="odometry", step_source="odometry")
+
+
+def measurement(s, config=CONFIG) -> Measurement:
+    """A simulated sample as the node hands it over (the filter's model variances)."""
+    c = config
+    return Measurement("odometry", s.agent, s.stamp_ns, {
+        **s.data, "var_position": np.full(3, c.odometry_position_std_m ** 2),
+        "var_attitude": c.odometry_attitude_std_rad ** 2,
+        "var_velocity": np.full(3, c.odometry_velocity_std_m_s ** 2),
+        "var_rate": c.odometry_rate_std_rad_s ** 2})
+
+
+def truth(t_ns, p, v, euler, w, acc=(0.0, 0.0, 0.0)) -> Truth:
+    return Truth(t_ns, np.array(p, float), np.array(v, float),
+                 quat_from_euler(np.array(euler, float)), np.array(w, float), np.array(acc),
+                 np.zeros(3))
+
+
+def noiseless_suite(model, **extra) -> SensorSuite:
+    zero = {f"sensing.odometry.{k}": 0.0 for k in
+            ("position_std_m", "attitude_std_rad", "velocity_std_m_s", "rate_std_rad_s",
+             "latency_s")}
+    return SensorSuite(model, sensor_config({"sensing.profile": "odometry", **zero, **extra}),
+                       RATE_HZ)
+
+
+def test_each_agent_carried_to_the_cg_is_the_rigid_state():
+    """Lever arms and relative yaws undone exactly: ``R_wb = R_wa Rz(psi_j)^T``, ``p = p_j -
+    R_wb r_j``, ``v = v_j - R_wb (w x r_j)`` (odometry_fusion), on a vehicle whose agents
+    are yawed and not on the CG's plane, at a tilted, turning state."""
+    desc = VehicleDescription()
+    desc = replace(desc, agents=tuple(replace(a, yaw_rad=y)
+                                      for a, y in zip(desc.agents, (0.3, -1.2))))
+    model = VehicleModel.from_description(desc)
+    suite = noiseless_suite(model)
+    x = truth(0, (1.0, -2.0, -3.0), (0.5, 0.2, -0.1), (0.2, -0.1, 0.7), (0.3, -0.4, 0.5))
+    fusion = OdometryFusion(model, CONFIG)
+    samples = suite.step(x)
+    assert len(samples) == 2
+    for s in samples:
+        cg = fusion.to_cg(measurement(s))
+        assert np.allclose(cg.position_ned_m, x.position_ned_m, atol=1e-12)
+        assert np.allclose(cg.velocity_ned_m_s, x.velocity_ned_m_s, atol=1e-12)
+        assert np.allclose(cg.r_wb, rotation_from_quat(x.quaternion), atol=1e-12)
+        assert np.allclose(cg.rate_frd_rad_s, x.body_rate_frd_rad_s, atol=1e-12)
+    state = fusion.step(0, [measurement(s) for s in samples])
+    assert np.allclose(state[0:3], x.position_ned_m, atol=1e-12)
+    assert np.allclose(state[6:9], (0.2, -0.1, 0.7), atol=1e-12)
+
+
+def test_a_late_sample_is_carried_to_the_step_time():
+    """A sample stamped 20 ms before the step is carried at constant velocity and body
+    rate: exact for that motion."""
+    model = VehicleModel.from_description(VehicleDescription())
+    fusion = OdometryFusion(model, CONFIG)
+    w = np.array([0.0, 0.0, 0.5])
+    x0 = truth(0, (0.0, 0.0, -3.0), (1.0, 0.5, 0.0), (0.0, 0.0, 0.1), w)
+    state = fusion.step(20_000_000, [measurement(s) for s in noiseless_suite(model).step(x0)])
+    assert np.allclose(state[0:3], (0.02, 0.01, -3.0), atol=1e-12)
+    assert state[8] == pytest.approx(0.1 + 0.5 * 0.02, abs=1e-12)
+
+
+def test_the_message_round_trip_is_the_sample():
+    """The sim's nav_msgs/Odometry (REP-103: ENU pose, FLU twist in the child frame) read
+    back by the node's conversion gives the sample, and the message's variances."""
+    model = VehicleModel.from_description(VehicleDescription())
+    c = sensor_config({"sensing.profile": "odometry"})
+    x = truth(0, (1.0, -2.0, -3.0), (0.5, 0.2, -0.1), (0.2, -0.1, 0.7), (0.3, -0.4, 0.5))
+    for s in SensorSuite(model, c, RATE_HZ).step(x):
+        msg = Odometry()
+        _fill_odometry(msg, s.data, c)
+        d = odometry_data(msg, CONFIG)
+        for key in ("position_ned_m", "velocity_ned_m_s", "rate_frd_rad_s"):
+            assert np.allclose(d[key], s.data[key], atol=1e-12), key
+        assert attitude_angle(rotation_from_quat(d["quaternion"]),
+                              rotation_from_quat(s.data["quaternion"])) < 1e-7
+        assert np.allclose(d["var_position"], c["odometry.position_std_m"] ** 2)
+        assert d["var_rate"] == pytest.approx(c["odometry.rate_std_rad_s"] ** 2)
+    msg = Odometry()
+    msg.pose.covariance[0] = -1.0                  # unknown: the filter's model instead
+    assert odometry_data(msg, CONFIG)["var_position"][1] == CONFIG.odometry_position_std_m ** 2
+
+
+def fly(steps=1500, sensing=None, config=None, hook=None):
+    """Near hover with a slow excitation, on the truth; the fusion fed each step's samples."""
+    model = VehicleModel.from_description(VehicleDescription())
+    plant = Plant(model, PlantConfig(initial_position_ned_m=(0.0, 0.0, -2.0)))
+    suite = SensorSuite(model, sensor_config({"sensing.profile": "odometry",
+                                              **(sensing or {})}), RATE_HZ)
+    cfg = config or EstimatorConfig(profile="odometry", initial_position_ned_m=(0, 0, -2))
+    fusion = OdometryFusion(model, cfg)
+    hover = hover_commands(model)
+    out_t, out_e = [], []
+    for k in range(steps):
+        t_ns = round(k * 1e9 / RATE_HZ)
+        x, d = plant.rigid_state, plant.derivative()
+        samples = suite.step(Truth(t_ns, x[0:3], x[3:6], x[6:10], x[10:13], d[3:6], d[10:13]))
+        meas = [measurement(s, cfg) for s in samples]
+        if hook is not None:
+            meas = hook(k, meas)
+        out_e.append(fusion.step(t_ns, meas))
+        xt = plant.true_state()
+        out_t.append(xt)
+        s = math.sin(2 * math.pi * 0.4 * k / RATE_HZ)
+        u = hover.copy()
+        u[:, 0] *= 1.0 + 0.5 * (xt[2] + 2.0) + 0.3 * xt[5]
+        u[:, 1] = -0.3 * (xt[6] - 0.05 * s) - 0.05 * xt[12]
+        u[:, 2] = -1.5 * (xt[7] - 0.05 * s) - 0.4 * xt[13]
+        u[:, 3] = -0.2 * xt[8] - 0.1 * xt[14]
+        plant.advance(u)
+    return np.array(out_t), np.array(out_e), fusion
+
+
+def test_two_agents_fused_beat_one_and_track_the_truth():
+    """Default autopilot errors (2 cm, 0.29 deg, Gauss-Markov 0.5 s): the fused CG position
+    error is the agents' averaged (about 2 cm / sqrt 2), attitude well under a degree."""
+    t, e, fusion = fly()
+    pos = np.sqrt(np.mean((e[250:, 0:3] - t[250:, 0:3]) ** 2, axis=0))
+    att = np.degrees(np.sqrt(np.mean((e[250:, 6:9] - t[250:, 6:9]) ** 2, axis=0)))
+    print(f"odometry offline: position RMS {1e3 * pos} mm, attitude RMS {att} deg, "
+          f"accepted {fusion.counters.accepted}, rejected {fusion.counters.rejected}")
+    assert np.linalg.norm(pos) < 0.035 and np.linalg.norm(att) < 0.5
+    assert not fusion.counters.rejected and fusion.counters.too_old == 0
+
+
+def test_one_agent_lost_is_reported_and_the_other_carries_the_estimate():
+    sensing = {"sensing.odometry.outage_agent": 2, "sensing.odometry.outage_start_s": 2.0,
+               "sensing.odometry.outage_duration_s": 1.0}
+    t, e, fusion = fly(steps=1000, sensing=sensing)
+    err = np.abs(e[250:, 0:3] - t[250:, 0:3]).max()
+    assert err < 0.1 and np.isfinite(e).all() and not fusion.degraded
+    # the same flight stopped inside the outage: agent 2 is reported lost
+    _, e2, during = fly(steps=650, sensing=sensing)
+    assert during.lost_agents() == [1] and not during.degraded
+    assert np.isfinite(e2[-1]).all()
+
+
+def test_every_agent_lost_degrades_within_the_position_timeout():
+    t, e, fusion = fly(steps=600, sensing={
+        "sensing.odometry.outage_agent": -1, "sensing.odometry.outage_start_s": 1.0,
+        "sensing.odometry.outage_duration_s": 10.0})
+    nan_from = next(k for k in range(len(e)) if math.isnan(e[k, 0]))
+    delay = nan_from / RATE_HZ - 1.0
+    print(f"every agent's odometry lost at 1.0 s: degraded after {delay:.3f} s")
+    assert 0.0 < delay <= CONFIG.position_timeout_s + 0.02
+    assert fusion.degraded and np.isfinite(e[-1, 6:15]).all()
+
+
+def test_an_outlier_is_rejected_a_persistent_jump_is_reacquired():
+    """One sample of agent 1 1 m off: rejected, counted, the estimate unmoved. Every agent
+    1 m off from 2 s on (a re-origin of both autopilots): rejected for ``agent_timeout_s``,
+    then accepted (counted) and followed, the state never degraded."""
+    done = []
+
+    def outlier(k, meas):
+        for m in meas:
+            if k >= 500 and m.agent == 0 and not done:
+                m.data["position_ned_m"] = m.data["position_ned_m"] + [1.0, 0.0, 0.0]
+                done.append(k)
+        return meas
+    t, e, fusion = fly(steps=600, hook=outlier)
+    _, clean, _ = fly(steps=600)
+    assert fusion.counters.rejected == {("odometry", 0): 1}
+    assert np.abs(e[:, 0:3] - clean[:, 0:3]).max() < 0.01
+
+    def jump(k, meas):
+        for m in meas:
+            if k >= 500:
+                m.data["position_ned_m"] = m.data["position_ned_m"] + [1.0, 0.0, 0.0]
+        return meas
+    t, e, fusion = fly(steps=900, hook=jump)
+    assert fusion.counters.gate_resets == 1
+    assert abs(e[-1, 0] - t[-1, 0] - 1.0) < 0.1           # follows the agents' new origin
+    assert np.isfinite(e).all()
+
+
+def test_the_step_source_must_step_the_profile():
+    for profile, source in (("odometry", "imu"), ("mocap", "timer"), ("outdoor", "odometry")):
+        with pytest.raises(ValueError, match="^step_source"):
+            estimator_config({"profile": profile, "step_source": source})
+    estimator_config({"profile": "odometry", "step_source": "timer"})
+
+
+def test_the_filter_model_defaults_are_the_simulated_odometry():
+    sim = {s.name[len("sensing."):]: s.default for s in SENSOR_PARAMETERS}
+    est = {s.name: s.default for s in ESTIMATOR_PARAMETERS}
+    for name in ("position_std_m", "attitude_std_rad", "velocity_std_m_s", "rate_std_rad_s"):
+        assert sim[f"odometry.{name}"] == est[f"odometry.{name}"], name
+
+
+def test_the_simulated_autopilot_error_is_gauss_markov():
+    """Gelb 1974, Table 3.4-1: stationary std sigma, autocorrelation exp(-lag / tau)."""
+    model = VehicleModel.from_description(VehicleDescription())
+    suite = SensorSuite(model, sensor_config({"sensing.profile": "odometry",
+                                              "sensing.odometry.latency_s": 0.0}), 100.0)
+    errs = []
+    for k in range(20000):
+        x = truth(k * 10_000_000, (0.0, 0.0, -3.0), (0, 0, 0), (0, 0, 0), (0, 0, 0))
+        s = [s for s in suite.step(x) if s.agent == 0][0]
+        errs.append(s.data["position_ned_m"][0] - suite.agent_pose(x, 0)[0][0])
+    e = np.array(errs)
+    lag = 50                                          # 0.5 s = tau
+    rho = float(np.corrcoef(e[:-lag], e[lag:])[0, 1])
+    print(f"odometry error: std {e.std():.4f} m, autocorrelation at tau {rho:.3f}")
+    assert e.std() == pytest.approx(0.02, rel=0.15)
+    assert rho == pytest.approx(math.exp(-1.0), abs=0.08)
