@@ -149,3 +149,40 @@ def test_every_position_source_lost_degrades_within_half_a_second(ros_domain, tm
     assert failsafe_at <= degraded_at + 0.01
     assert engaged is not None and engaged > failsafe_at, "the controller never engaged"
     assert r.code == 7 and any(f.get("source") == "controller" for f in r.verdict["findings"])
+
+
+ODOMETRY_LOST_S = (6.0, 2.0)    # agent 2's odometry lost from 6 s for 2 s
+
+
+def test_setpoint_on_the_agents_odometry_through_a_lost_agent(ros_domain, tmp_path):
+    """--sensing odometry (each agent's autopilot estimate, 100 Hz, 5 ms late, 2 cm
+    correlated error): the set-point flown on their fusion, agent 2's odometry lost for 2 s
+    (reported lost, agent 1 carries the estimate). Targets: estimate vs truth position RMS
+    <= 0.04 m (one agent's error is 0.035 m RMS over three axes, two fused 0.025 m; 14 s of
+    an error correlated over 0.5 s leave the RMS within about 15 %), true final error <= 0.1
+    m, rotors saturated < 2 % of the time (the delay is carried through the dynamics; at
+    constant rate the roll loop limit-cycles, saturated 65 %)."""
+    sim = "sim:sensing.odometry."
+    r = launch(tmp_path / "odometry", ros_domain, *SHORT, "--sensing", "odometry",
+               "--set", f"{sim}outage_agent=2",
+               "--set", f"{sim}outage_start_s={ODOMETRY_LOST_S[0]}",
+               "--set", f"{sim}outage_duration_s={ODOMETRY_LOST_S[1]}")
+    assert r.code in (0, 6), r.output
+    ev = estimate_vs_truth(r.out, skip_s=0.5)
+    h, a = truth_final_error(r.out, GOAL)
+    saturated = r.metrics["saturation"]["any_pct"]
+    statuses = read_statuses(r.out / "run.mcap", "estimator")
+    lost = [s[0] for s in statuses if s[3].get("lost_agents") == "2"]
+    print(f"odometry set-point: estimate vs truth position RMS "
+          f"{1e3 * ev['position_m']['rms_norm']:.1f} mm (max "
+          f"{1e3 * ev['position_m']['max_norm']:.1f}), attitude RMS "
+          f"{ev['attitude_deg']['rms_norm']:.3f} deg; true final error {h:.4f} m horizontal, "
+          f"{a:.4f} m altitude; saturated {saturated:.2f} % of the time; agent 2 reported "
+          f"lost {lost[0] if lost else float('nan'):.2f} to "
+          f"{lost[-1] if lost else float('nan'):.2f} s")
+    assert ev["degraded_steps"] == 0
+    assert ev["position_m"]["rms_norm"] <= 0.04
+    assert h <= 0.1 and a <= 0.1
+    assert saturated < 2.0
+    assert lost and ODOMETRY_LOST_S[0] <= lost[0] <= ODOMETRY_LOST_S[0] + 0.3
+    assert lost[-1] <= sum(ODOMETRY_LOST_S) + 0.3

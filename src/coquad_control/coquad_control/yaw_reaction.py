@@ -5,7 +5,7 @@ An agent's yaw moment is its rotors' drag torque ``m = d sum_i c_i Omega_i^2`` (
 which follows its set-point ``m_c`` through the motors' first-order lag
 ``m_dot = (m_c - m) / tau`` (``vehicle.quad.motor_time_constant_s``), plus the reaction of
 accelerating the rotors, ``-J_r sum_i s_i Omega_dot_i`` (the rotor momentum of eq. 10-11; the
-plant integrates it, ``coquad_sim.dynamics``). A yaw set-point changes the squared speeds by
+plant integrates it, ``coquad_model.dynamics``). A yaw set-point changes the squared speeds by
 ``c_i dm / (4 d)``, the speeds by ``c_i dm / (8 d Omega_0)`` about hover (``c_i = -s_i``: the
 drag opposes the spin; both from the one spin table, errata 6), so the reaction is
 ``T_r m_dot``, ``T_r = J_r / (2 d Omega_0)``, with the same sign as the drag (the plant test

@@ -16,6 +16,13 @@ Thin: messages -> NED/FRD arrays -> ``Estimator`` (estimator.py) -> ``SystemStat
   ``control_rate_hz`` on the system clock with the odometry that has arrived, each agent's
   newest carried to the tick's time; nothing is published before a first sample.
 
+The odometry profile also reads every ``agent_j/cmd`` (the commands the plant applies) to
+carry each agent's sample to the step's time through the rigid body's dynamics
+(``OdometryFusion.carry``). In lockstep (``manifest``, ``odometry``) a step waits for the
+commands that answered the previous state, from every agent, so that the same commands are
+used in every run; a newer step's sensor messages end the wait (the plant went on without
+them: its own failsafe). With ``timer`` the commands are used as they arrive.
+
 Publishes ``coquad/state`` (stamp and step of the step fused) and the estimator's status on
 ``/diagnostics`` (level WARN with the lost agents named, ERROR when degraded).
 """
@@ -30,7 +37,7 @@ from rclpy.node import Node
 
 from coquad_estimation.fusion_node import EstimatorFusion, stamp_ns
 from coquad_estimation.params import ESTIMATOR_NODE_PARAMETERS, estimator_config
-from coquad_interfaces.msg import SensorStep, SystemState
+from coquad_interfaces.msg import AgentCommand, SensorStep, SystemState
 from coquad_model.model import VehicleModel
 from coquad_model.params import vehicle_from_parameters
 from coquad_ros import qos, topics
@@ -74,6 +81,13 @@ class EstimatorNode(EstimatorFusion, Node):
                                  "use_sim_time false (and put the vehicles' stamps on it: "
                                  "PX4's UXRCE_DDS_SYNCT 1)")
             self.create_timer(1.0 / values["control_rate_hz"], self._on_timer)
+        self._commands: dict[int, dict[int, AgentCommand]] = {}    # stamp -> agent -> msg
+        self._commanded_ns: int | None = None       # stamp of the newest complete set
+        self._last_fused_ns: int | None = None
+        if c.profile == "odometry":
+            for j in range(n):
+                self.create_subscription(AgentCommand, topics.agent_command(j + 1),
+                                         partial(self._on_command, j), qos.CONTROL)
         self._step_clock = StepClock(self)
         self._next_step = None
         self._hw_step = 0
@@ -85,6 +99,34 @@ class EstimatorNode(EstimatorFusion, Node):
         if stamp is not None:
             self._step_clock.tick(stamp)
         super()._step(k, t_ns, stamp, taken)
+        self._last_fused_ns = t_ns
+
+    # ------------------------------------------------------------------ commands
+    def _on_command(self, j: int, msg: AgentCommand) -> None:
+        t = stamp_ns(msg.header.stamp)
+        if self._commanded_ns is not None and t <= self._commanded_ns:
+            return                                # a replay (transient local) or late
+        got = self._commands.setdefault(t, {})
+        got[j] = msg
+        if len(got) < self.n:
+            return
+        for old in [s for s in self._commands if s <= t]:
+            done = self._commands.pop(old)
+            if old == t:
+                self.core.add_commands(t, [[m.thrust_n, m.moment_x_nm, m.moment_y_nm,
+                                            m.moment_z_nm] for _, m in sorted(done.items())])
+        self._commanded_ns = t
+        if self.config.step_source == "manifest":
+            self._try_steps()
+        elif self.config.step_source == "odometry":
+            self._try_stamp_step()
+
+    def _commands_due(self, newer: bool) -> bool:
+        """Lockstep, odometry profile: the commands that answered the last fused state are
+        in (or ``newer``: a later step's messages show the plant went on without them)."""
+        if self.config.profile != "odometry" or self._last_fused_ns is None or newer:
+            return True
+        return self._commanded_ns is not None and self._commanded_ns >= self._last_fused_ns
 
     # ------------------------------------------------------------------ inputs
     def _on_sensor(self, name: str, msg) -> None:
@@ -106,6 +148,8 @@ class EstimatorNode(EstimatorFusion, Node):
             counts = dict(zip(m.topics, m.counts))
             if any(len(self._queues.get(t, ())) < c for t, c in counts.items() if c):
                 return
+            if not self._commands_due(self._next_step + 1 in self._manifests):
+                return
             del self._manifests[self._next_step]
             taken = {t: [self._queues[t].popleft() for _ in range(c)]
                      for t, c in counts.items() if c and t in self._queues}
@@ -125,6 +169,8 @@ class EstimatorNode(EstimatorFusion, Node):
                     q.popleft()
             if not all(heads) or any(stamp_ns(q[0].header.stamp) != t for q in heads):
                 continue
+            if not self._commands_due(any(len(q) > 1 for q in heads)):
+                return
             taken = {name: list(q) for name, q in self._queues.items()
                      if self._topic_kind[name][0] != kind}
             for name in taken:

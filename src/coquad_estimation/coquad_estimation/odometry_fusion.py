@@ -12,8 +12,17 @@ agents' CG estimates are fused as independent estimates of one quantity.
   ``w_b = Rz(psi_j) w_a``, ``p = p_j - R_wb r_j``, ``v = v_j - R_wb (w_b x r_j)``. The
   lever arm turns attitude error into position error: ``var_p += var_theta |r_j|^2`` and
   ``var_v += var_w |r_j|^2`` (first order, isotropic).
-- **To the step time** ``t``: from the sample's stamp ``s`` at constant velocity and body
-  rate, ``p(t) = p + v (t - s)``, ``R(t) = R_wb Exp(w_b (t - s))``; ``var_p += var_v (t - s)^2``.
+- **To the step time** ``t`` from the sample's stamp ``s`` (its latency plus the time to the
+  next step: 8 ms for PX4's 100 Hz odometry 5 ms late at 250 Hz): the attitude and body rate
+  through the rigid body's dynamics (``coquad_model.dynamics``, the plant's own kernel, eq.
+  12-16) under the wrench of the agent commands applied in between (``add_commands``;
+  rotors following their commands at once: ``vehicle.quad.motor_time_constant_s`` is not
+  modelled here), a Smith predictor (O. J. M. Smith, "Closer control of loops with dead
+  time", Chem. Eng. Prog. 53(5), 1957). At constant rate instead, the central TLQR's roll
+  loop limit-cycles on that delay (--sensing odometry, 20 s set-point: rotors saturated 65 %
+  of the time against 0.2 %). Without commands (none known yet): constant body rate,
+  ``R(t) = R_wb Exp(w_b (t - s))``. The position at constant velocity, ``p(t) = p + v (t -
+  s)``, ``var_p += var_v (t - s)^2``.
 - **Fusion** of the agents in use: position, velocity and rate by inverse-variance weighting
   per axis (the minimum-variance combination of independent unbiased estimates; Bar-Shalom,
   Li, Kirubarajan, "Estimation with Applications to Tracking and Navigation", 2001, §1.4);
@@ -46,6 +55,7 @@ import numpy as np
 from coquad_estimation.eskf import rot_exp
 from coquad_estimation.estimator import Counters, Measurement
 from coquad_estimation.params import EstimatorConfig
+from coquad_model import dynamics
 from coquad_model import layout as ly
 from coquad_model.model import VehicleModel
 from coquad_model.rotations import (
@@ -56,6 +66,7 @@ from coquad_model.rotations import (
     rot_z,
     rotation_from_quat,
 )
+from coquad_model.rotors import RotorModel
 
 KIND = "odometry"
 
@@ -102,6 +113,9 @@ class OdometryFusion:
         self.lever_m = np.array(model.mass.agent_positions_m, dtype=float)
         self.r_ba = [rot_z(a.yaw_rad) for a in model.vehicle.agents]
         self.counters = Counters()
+        self.rotors = RotorModel(model)
+        self._rk4 = dynamics.make_rk4(dynamics.RigidBody.from_model(model))
+        self._wrenches: list[tuple[int, tuple]] = []    # (from t_ns, kernel wrench)
         self.latest: list[CgEstimate | None] = [None] * self.n   # accepted, per agent
         self.t_ns: int | None = None
         self.fused: CgEstimate | None = None       # the newest fused estimate
@@ -132,6 +146,42 @@ class OdometryFusion:
                           np.asarray(d["var_position"], dtype=float) + d["var_attitude"] * arm2,
                           np.asarray(d["var_velocity"], dtype=float) + d["var_rate"] * arm2,
                           float(d["var_attitude"]), float(d["var_rate"]))
+
+    def add_commands(self, t_ns: int, agent_commands) -> None:
+        """The (N, 4) agent commands the plant applies from ``t_ns`` on (to the next)."""
+        omega2 = self.rotors.squared_speeds(np.asarray(agent_commands, dtype=float))
+        u = self.rotors.system_wrench(omega2)
+        w = (float(u[0]), (float(u[1]), float(u[2]), float(u[3])),
+             self.rotors.angular_momentum_z(np.sqrt(omega2)), 0.0)
+        self._wrenches.append((t_ns, w))
+        keep = t_ns - round(self.config.history_s * 1e9)
+        while len(self._wrenches) > 1 and self._wrenches[1][0] <= keep:
+            self._wrenches.pop(0)
+
+    def carry(self, e: CgEstimate, t_ns: int) -> CgEstimate:
+        """``e`` carried to ``t_ns``: the rotation through the rigid body's dynamics under
+        the commands applied in between (when known), the translation at constant
+        velocity."""
+        base = e.at(t_ns)
+        ws = self._wrenches
+        if t_ns <= e.stamp_ns or not ws or ws[0][0] > e.stamp_ns:
+            return base
+        q = quat_from_matrix(e.r_wb)
+        x = [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, *q, *e.rate_frd_rad_s]
+        s = e.stamp_ns
+        i = max(k for k in range(len(ws)) if ws[k][0] <= s)
+        while s < t_ns:
+            end = min(t_ns, ws[i + 1][0]) if i + 1 < len(ws) else t_ns
+            if end > s:
+                w = ws[i][1]
+                x = self._rk4(x, (end - s) * 1e-9, w, w, w, (0.0, 0.0, 0.0))
+                s = end
+            i += 1
+        qn = np.array(x[6:10])
+        return CgEstimate(t_ns, base.position_ned_m, base.velocity_ned_m_s,
+                          rotation_from_quat(qn / np.linalg.norm(qn)), np.array(x[10:13]),
+                          base.var_position, base.var_velocity, base.var_attitude,
+                          base.var_rate)
 
     # ------------------------------------------------------------------ step
     def step(self, t_ns: int, measurements: list[Measurement]) -> np.ndarray:
@@ -185,7 +235,7 @@ class OdometryFusion:
         self._used = [j for j, _ in use]
         if not use:
             return None
-        est = [e.at(t_ns) for _, e in use]
+        est = [self.carry(e, t_ns) for _, e in use]
         w_p = np.array([1.0 / e.var_position for e in est])        # (k, 3)
         w_v = np.array([1.0 / e.var_velocity for e in est])
         w_a = np.array([1.0 / e.var_attitude for e in est])

@@ -109,8 +109,9 @@ def test_the_message_round_trip_is_the_sample():
     assert odometry_data(msg, CONFIG)["var_position"][1] == CONFIG.odometry_position_std_m ** 2
 
 
-def fly(steps=1500, sensing=None, config=None, hook=None):
-    """Near hover with a slow excitation, on the truth; the fusion fed each step's samples."""
+def fly(steps=1500, sensing=None, config=None, hook=None, commands=True, excite=0.05):
+    """Near hover with a slow excitation, on the truth; the fusion fed each step's samples
+    and (``commands``) the commands applied from each step on, as the node feeds them."""
     model = VehicleModel.from_description(VehicleDescription())
     plant = Plant(model, PlantConfig(initial_position_ned_m=(0.0, 0.0, -2.0)))
     suite = SensorSuite(model, sensor_config({"sensing.profile": "odometry",
@@ -132,11 +133,33 @@ def fly(steps=1500, sensing=None, config=None, hook=None):
         s = math.sin(2 * math.pi * 0.4 * k / RATE_HZ)
         u = hover.copy()
         u[:, 0] *= 1.0 + 0.5 * (xt[2] + 2.0) + 0.3 * xt[5]
-        u[:, 1] = -0.3 * (xt[6] - 0.05 * s) - 0.05 * xt[12]
-        u[:, 2] = -1.5 * (xt[7] - 0.05 * s) - 0.4 * xt[13]
+        u[:, 1] = -0.3 * (xt[6] - excite * s) - 0.05 * xt[12]
+        u[:, 2] = -1.5 * (xt[7] - excite * s) - 0.4 * xt[13]
         u[:, 3] = -0.2 * xt[8] - 0.1 * xt[14]
+        if commands:
+            fusion.add_commands(t_ns, u)
         plant.advance(u)
     return np.array(out_t), np.array(out_e), fusion
+
+
+def test_late_samples_are_carried_through_the_dynamics_under_the_commands():
+    """Exact odometry 8 ms late (100 Hz): carried under the commands applied since (the
+    plant's own kernel, coquad_model.dynamics: a Smith predictor, O. J. M. Smith, "Closer
+    control of loops with dead time", Chem. Eng. Prog. 53(5), 1957) the attitude and rates
+    are the truth's; at constant rate (no commands) they lag the fast roll motion."""
+    exact = {f"sensing.odometry.{k}": 0.0 for k in
+             ("position_std_m", "attitude_std_rad", "velocity_std_m_s", "rate_std_rad_s")}
+    exact["sensing.odometry.latency_s"] = 0.008
+    errors = {}
+    for commands in (True, False):
+        t, e, _ = fly(steps=500, sensing=exact, commands=commands, excite=0.3)
+        errors[commands] = (np.abs(e[250:, 6:9] - t[250:, 6:9]).max(),
+                            np.abs(e[250:, 12:15] - t[250:, 12:15]).max())
+    print(f"8 ms late, max attitude / rate error: with the commands {errors[True]}, "
+          f"at constant rate {errors[False]}")
+    # what remains is the sim's interpolation of the truth between two steps (slerp)
+    assert errors[True][0] < 2e-5 and errors[True][1] < 1e-4
+    assert errors[False][0] > 20 * errors[True][0] and errors[False][1] > 100 * errors[True][1]
 
 
 def test_two_agents_fused_beat_one_and_track_the_truth():

@@ -111,9 +111,11 @@ def topic_specs(n_agents: int, sensing: str = "ideal") -> tuple[TopicSpec, ...]:
         TopicSpec(topics.WIND, "geometry_msgs/msg/Vector3Stamped", "TELEMETRY", ("sim",),
                   ("recorder",)),
     )
+    # the odometry profile's estimator carries each sample to the step through the commands
+    command_readers = ("sim", "recorder") + (("estimator",) if sensing == "odometry" else ())
     agents = tuple(
         TopicSpec(topics.agent_command(j), "coquad_interfaces/msg/AgentCommand", "CONTROL",
-                  ("allocator",), ("sim", "recorder"))
+                  ("allocator",), command_readers)
         for j in range(1, n_agents + 1))
     return fixed + agents + (() if ideal else _sensing_specs(n_agents, sensing))
 

@@ -22,6 +22,7 @@ import math
 
 import numpy as np
 
+from coquad_model import dynamics
 from coquad_model.model import VehicleModel
 from coquad_model.rotations import (
     euler_floats_from_quat,
@@ -29,11 +30,10 @@ from coquad_model.rotations import (
     euler_rates_floats,
     quat_from_euler,
 )
-from coquad_sim import dynamics
+from coquad_model.rotors import RotorModel
 from coquad_sim.aero import AeroModel
 from coquad_sim.config import PlantConfig
 from coquad_sim.disturbance import Disturbance, StateNoise
-from coquad_sim.rotors import RotorModel
 from coquad_sim.wind import Wind
 
 #: lift-off needs a net upward force above this fraction of the weight, so that a thrust equal

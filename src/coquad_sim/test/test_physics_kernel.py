@@ -1,4 +1,4 @@
-"""The physics kernel (coquad_sim.dynamics) against its readable oracle, and conservation laws.
+"""The physics kernel (coquad_model.dynamics) against its readable oracle, and conservation laws.
 
 ``derivative`` below is the term-by-term form of the equations of dynamics.py (errata 5-6):
 the plant integrates only the kernel's fused form, and these tests prove the two equal.
@@ -9,8 +9,8 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+from coquad_model import dynamics
 from coquad_model.rotations import quat_from_euler, rotation_from_quat
-from coquad_sim import dynamics
 from coquad_sim.config import PlantConfig
 from coquad_sim.plant import Plant
 

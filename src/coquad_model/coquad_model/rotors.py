@@ -12,7 +12,6 @@ rotor angular momentum used for the gyroscopic torque (``dynamics.py``).
 from __future__ import annotations
 
 import numpy as np
-from scipy.linalg import block_diag
 
 from coquad_model.model import VehicleModel
 
@@ -38,7 +37,7 @@ class RotorModel:
         self._mixing = model.mixing
         #: (4, 4N) stacked squared speeds (agent-major) -> system wrench (U_F, U_Mx, U_My, U_Mz):
         #: eq. 14 applied to eq. 21 of every agent, one matrix product per evaluation.
-        self.wrench_matrix = model.mixing @ block_diag(*([self._g] * self.n_agents))
+        self.wrench_matrix = model.mixing @ np.kron(np.eye(self.n_agents), self._g)
         #: (4N,) rotor speed -> angular momentum about body z [kg m^2/s per rad/s].
         #: Every agent frame shares the body z axis (agents differ by a yaw only), so the
         #: momentum of all rotors adds along z: h = J_r sum_j sum_i s_i Omega_ji (eq. 11).
