@@ -1,5 +1,5 @@
 """The in-process runner flies bit-identically to the lockstep graph: every recorded state and
-agent command of a short flight, both controllers, with the estimator on both sensing profiles,
+agent command of a short flight, both controllers, with the estimator on every sensing profile,
 compared exactly (read from each run.mcap). Two graph cases of a campaign flown side by side on
 their own domains give the metrics of the same cases flown alone (in-process, hence as the
 graph flies them alone).
@@ -50,7 +50,7 @@ def same(a, b, what: str) -> None:
 
 
 @pytest.mark.parametrize("controller, sensing", [("tlqr", "ideal"), ("pd", "mocap"),
-                                                 ("tlqr", "outdoor")])
+                                                 ("tlqr", "outdoor"), ("tlqr", "odometry")])
 def test_runner_is_bit_identical_to_the_graph(controller, sensing, ros_domain, tmp_path):
     args = ["--controller", controller, "--duration", DURATION_S, "--sensing", sensing, *EXTRA]
     runner = read_run(fly(args, tmp_path / "runner")["directory"])

@@ -141,3 +141,15 @@ def _root_bypasses(d) -> bool:
         return True
     except OSError:
         return False
+
+
+def test_a_replaced_sim_needs_an_estimator_that_steps_without_its_manifest():
+    with pytest.raises(UsageError, match="step_source to odometry .* or timer"):
+        plan("--without", "sim", "--sensing", "odometry")
+    with pytest.raises(UsageError, match="step_source to imu"):
+        plan("--without", "sim", "--sensing", "mocap")
+    for source in ("odometry", "timer"):
+        plan("--without", "sim", "--sensing", "odometry", "--set",
+             f"estimator:step_source={source}")
+    plan("--sensing", "odometry")                          # the sim steps it
+    plan("--without", "sim", "--without", "estimator", "--sensing", "mocap")

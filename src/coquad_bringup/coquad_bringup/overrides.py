@@ -197,6 +197,22 @@ def build_overrides(args: argparse.Namespace) -> Plan:
         merged = {**values[node], **sections["/**"], **sections.get(node, {})}
         schema.check_values(node, merged)
         effective[node] = merged
+    _check_estimator_steps(args, effective["estimator"])
     n_agents = schema.n_agents(effective["sim"])
     return Plan(scenario, controller, mode, float(duration), n_agents, sections, effective)
+
+
+def _check_estimator_steps(args: argparse.Namespace, estimator: dict[str, Any]) -> None:
+    """A plant that replaces the sim publishes no ``coquad/sensor_step``: an estimator
+    stepped by it would wait for ever."""
+    sensing = getattr(args, "sensing", "ideal")
+    if sensing == "ideal" or "sim" not in args.without or "estimator" in args.without \
+            or (args.only and "estimator" not in args.only):
+        return
+    if estimator.get("step_source", "manifest") == "manifest":
+        sources = "odometry (lockstep, every vehicle stamped alike) or timer (real time)" \
+            if sensing == "odometry" else "imu"
+        raise UsageError(f"--without sim --sensing {sensing}: the estimator would step on the "
+                         "sim's coquad/sensor_step, which a replacing plant does not publish; "
+                         f"set estimator:step_source to {sources}")
 

@@ -192,6 +192,8 @@ class Flight:
                 rows = res.u.tolist()
                 if sink is not None:
                     sink.agents(k, ns, rows, res.saturated.tolist())
+                if estimator is not None:
+                    estimator._commands(ns, rows)
             else:
                 self.invalid_commands += 1
             if last:

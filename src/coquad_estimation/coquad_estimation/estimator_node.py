@@ -81,7 +81,7 @@ class EstimatorNode(EstimatorFusion, Node):
                                  "use_sim_time false (and put the vehicles' stamps on it: "
                                  "PX4's UXRCE_DDS_SYNCT 1)")
             self.create_timer(1.0 / values["control_rate_hz"], self._on_timer)
-        self._commands: dict[int, dict[int, AgentCommand]] = {}    # stamp -> agent -> msg
+        self._command_sets: dict[int, dict[int, AgentCommand]] = {}  # stamp -> agent -> msg
         self._commanded_ns: int | None = None       # stamp of the newest complete set
         self._last_fused_ns: int | None = None
         if c.profile == "odometry":
@@ -106,15 +106,15 @@ class EstimatorNode(EstimatorFusion, Node):
         t = stamp_ns(msg.header.stamp)
         if self._commanded_ns is not None and t <= self._commanded_ns:
             return                                # a replay (transient local) or late
-        got = self._commands.setdefault(t, {})
+        got = self._command_sets.setdefault(t, {})
         got[j] = msg
         if len(got) < self.n:
             return
-        for old in [s for s in self._commands if s <= t]:
-            done = self._commands.pop(old)
+        for old in [s for s in self._command_sets if s <= t]:
+            done = self._command_sets.pop(old)
             if old == t:
-                self.core.add_commands(t, [[m.thrust_n, m.moment_x_nm, m.moment_y_nm,
-                                            m.moment_z_nm] for _, m in sorted(done.items())])
+                self._commands(t, [[m.thrust_n, m.moment_x_nm, m.moment_y_nm, m.moment_z_nm]
+                                   for _, m in sorted(done.items())])
         self._commanded_ns = t
         if self.config.step_source == "manifest":
             self._try_steps()

@@ -183,6 +183,12 @@ class EstimatorFusion:
         self._steps += 1
         self._maybe_diagnostics(t_ns)
 
+    def _commands(self, t_ns: int, rows) -> None:
+        """Every agent's command ``(T, Mx, My, Mz)`` of the state stamped ``t_ns`` (what the
+        plant applies from then on): the odometry profile's predictor uses them."""
+        if self.config.profile == "odometry":
+            self.core.add_commands(t_ns, rows)
+
     def _geodetic_to_ned(self, m: NavSatFix) -> tuple[float, float, float]:
         c = self.config
         n = math.radians(m.latitude - c.gnss_origin_lat_deg) * EARTH_RADIUS_M

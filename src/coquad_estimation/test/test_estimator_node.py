@@ -1,0 +1,120 @@
+"""The estimator node on a real (isolated) ROS graph, odometry profile stepped by its timer
+(real vehicles: the system clock): nothing before a first sample, then a state per tick
+carried to the tick's time, a lost agent reported; the timer refused on sim time."""
+
+from __future__ import annotations
+
+import threading
+
+from diagnostic_msgs.msg import DiagnosticArray
+from nav_msgs.msg import Odometry
+import numpy as np
+import pytest
+from rclpy.parameter import Parameter
+
+from coquad_estimation.estimator_node import EstimatorNode
+from coquad_interfaces.msg import SystemState
+from coquad_model.model import VehicleModel
+from coquad_model.rotations import quat_from_euler, quat_from_matrix
+from coquad_model.vehicle import VehicleDescription
+from coquad_ros import qos, topics
+from coquad_ros.conversions import state_to_list
+from coquad_sim.sensors import SensorSuite, Truth, sensor_config
+from coquad_sim.sensors_node import _fill_odometry
+from coquad_testing.standins import spin_in_thread
+
+TIMEOUT_S = 20.0
+POSITION_NED_M = (1.0, 2.0, -3.0)
+YAW_RAD = 0.3
+
+
+def _timer_params(use_sim_time: bool = False) -> list[Parameter]:
+    return [Parameter("profile", value="odometry"), Parameter("step_source", value="timer"),
+            Parameter("control_rate_hz", value=100.0),
+            Parameter("use_sim_time", value=use_sim_time)]
+
+
+class Vehicles:
+    """Both agents' odometry of a vehicle at rest at a known pose, stamped on the system
+    clock at 100 Hz; agent 2 falls silent when told; the states and diagnostics received."""
+
+    def __init__(self, ctx) -> None:
+        import rclpy
+        self.node = rclpy.create_node("test_vehicles", context=ctx)
+        model = VehicleModel.from_description(VehicleDescription())
+        config = sensor_config({"sensing.profile": "odometry"})
+        suite = SensorSuite(model, config, 100.0)
+        x = Truth(0, np.array(POSITION_NED_M), np.zeros(3),
+                  quat_from_euler(np.array([0.0, 0.0, YAW_RAD])), np.zeros(3), np.zeros(3),
+                  np.zeros(3))
+        self.messages = []
+        for j in range(2):
+            p, r_wa = suite.agent_pose(x, j)
+            msg = Odometry()
+            _fill_odometry(msg, {"position_ned_m": p, "quaternion": quat_from_matrix(r_wa),
+                                 "velocity_ned_m_s": np.zeros(3),
+                                 "rate_frd_rad_s": np.zeros(3)}, config)
+            msg.header.frame_id = topics.WORLD_FRAME_ENU
+            msg.child_frame_id = topics.agent_flu_frame(j + 1)
+            self.messages.append(msg)
+        self.pubs = [self.node.create_publisher(Odometry, topics.agent_odometry(j + 1),
+                                                qos.CONTROL) for j in range(2)]
+        self.first_sample_ns = None
+        self.agent_2_silent = threading.Event()
+        self.states: list[tuple[int, np.ndarray]] = []
+        self.enough = threading.Event()
+        self.lost_2 = threading.Event()
+        self.node.create_subscription(SystemState, topics.STATE, self._on_state, qos.CONTROL)
+        self.node.create_subscription(DiagnosticArray, topics.DIAGNOSTICS, self._on_diag,
+                                      qos.TELEMETRY)
+        self.node.create_timer(0.01, self._publish)
+
+    def _publish(self) -> None:
+        now = self.node.get_clock().now().to_msg()
+        for j, (pub, msg) in enumerate(zip(self.pubs, self.messages)):
+            if j == 1 and self.agent_2_silent.is_set():
+                continue
+            msg.header.stamp = now
+            pub.publish(msg)
+        if self.first_sample_ns is None:
+            self.first_sample_ns = now.sec * 1_000_000_000 + now.nanosec
+
+    def _on_state(self, msg: SystemState) -> None:
+        self.states.append((msg.header.stamp.sec * 1_000_000_000 + msg.header.stamp.nanosec,
+                            np.array(state_to_list(msg))))
+        if len(self.states) >= 30:
+            self.enough.set()
+
+    def _on_diag(self, msg: DiagnosticArray) -> None:
+        for st in msg.status:
+            values = {kv.key: kv.value for kv in st.values}
+            if st.name == "estimator" and values.get("lost_agents") == "2":
+                self.lost_2.set()
+
+
+def test_timer_steps_on_the_system_clock_from_the_first_sample(ros_context):
+    estimator = EstimatorNode(context=ros_context, parameter_overrides=_timer_params())
+    vehicles = Vehicles(ros_context)
+    stops = [spin_in_thread(estimator), spin_in_thread(vehicles.node)]
+    try:
+        assert vehicles.enough.wait(TIMEOUT_S), f"{len(vehicles.states)} states"
+        stamps = np.array([s for s, _ in vehicles.states])
+        assert stamps[0] >= vehicles.first_sample_ns, "a state before any odometry"
+        assert np.all(np.diff(stamps) > 0)
+        x = np.array([v for _, v in vehicles.states])
+        assert np.allclose(x[:, 0:3], POSITION_NED_M, atol=1e-9)
+        assert np.allclose(x[:, 8], YAW_RAD, atol=1e-9)
+        assert np.allclose(x[:, 3:6], 0.0, atol=1e-12)
+        vehicles.agent_2_silent.set()
+        assert vehicles.lost_2.wait(TIMEOUT_S), "agent 2's silence never reported"
+        assert np.isfinite(vehicles.states[-1][1]).all()
+    finally:
+        for stop in stops:
+            stop()
+        vehicles.node.destroy_node()
+        estimator.destroy_node()
+
+
+def test_the_timer_refuses_sim_time(ros_context):
+    with pytest.raises(ValueError, match="^step_source: timer"):
+        EstimatorNode(context=ros_context, parameter_overrides=_timer_params(True))
