@@ -204,6 +204,27 @@
     sensing.mag.noise_std_t: 3.0e-07
     # [T] Earth magnetic field, world NED (here: north, none east, down)
     sensing.mag.field_ned_t: [1.9e-05, 0.0, 4.5e-05]
+    # odometry profile: each agent's autopilot estimate (as PX4's vehicle_odometry)
+    # [Hz] rate of each agent's odometry (PX4's vehicle_odometry: 100 Hz)
+    sensing.odometry.rate_hz: 100.0
+    # [s] odometry latency (the autopilot's estimator and the link)
+    sensing.odometry.latency_s: 0.005
+    # [m] std of the position error per axis
+    sensing.odometry.position_std_m: 0.02
+    # [rad] std of the attitude error per axis (rotation vector, agent frame)
+    sensing.odometry.attitude_std_rad: 0.005
+    # [m/s] std of the velocity error per axis
+    sensing.odometry.velocity_std_m_s: 0.02
+    # [rad/s] std of the body-rate error per axis
+    sensing.odometry.rate_std_rad_s: 0.002
+    # [s] correlation time of the errors (first-order Gauss-Markov; 0: white)
+    sensing.odometry.correlation_time_s: 0.5
+    # [-] agent whose odometry is lost during the outage (1-based; 0: none; -1: every agent)
+    sensing.odometry.outage_agent: 0
+    # [s] start of the outage
+    sensing.odometry.outage_start_s: 0.0
+    # [s] duration of the outage
+    sensing.odometry.outage_duration_s: 0.0
 
 /**/guidance:
   ros__parameters:
@@ -379,9 +400,12 @@
     use_sim_time: true
     # coquad_estimation (src/coquad_estimation/README.md): the filter's model of the sensors;
     # --sensing sets profile. control_rate_hz and the vehicle come from '/**'.
-    # mocap: motion capture + IMU; outdoor: GNSS + barometer + magnetometer + IMU
+    # mocap: motion capture + IMU; outdoor: GNSS + barometer + magnetometer + IMU;
+    # odometry: every agent's own estimate (agent_j/odometry, e.g. the PX4 bridge's)
     profile: "mocap"
-    # manifest: fuse step k once every message of the sim's coquad/sensor_step is in (lockstep, deter
+    # manifest: the sim's coquad/sensor_step (lockstep); imu: every agent's IMU of one stamp
+    # (hardware); odometry: every agent's odometry of one stamp (the PX4 stand-in); timer: at
+    # control_rate_hz on the system clock (odometry profile, real vehicles, use_sim_time false)
     step_source: "manifest"
     # [s] how far back a delayed measurement is fused where it belongs (>= the largest latency)
     history_s: 0.3
@@ -445,3 +469,16 @@
     mag.noise_std_t: 3.0e-07
     # [T] Earth field, world NED
     mag.field_ned_t: [1.9e-05, 0.0, 4.5e-05]
+    # odometry profile: the figures used where a message's covariance is unknown (<= 0)
+    # [m] position std
+    odometry.position_std_m: 0.02
+    # [rad] attitude std per axis
+    odometry.attitude_std_rad: 0.005
+    # [m/s] velocity std per axis
+    odometry.velocity_std_m_s: 0.02
+    # [rad/s] body-rate std per axis
+    odometry.rate_std_rad_s: 0.002
+    # [m] an agent's CG position this far from the prediction is rejected (0: no gate)
+    odometry.gate_m: 0.3
+    # [rad] an agent's attitude this far from the prediction is rejected (0: no gate)
+    odometry.gate_rad: 0.1
