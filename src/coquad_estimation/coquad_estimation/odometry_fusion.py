@@ -120,7 +120,6 @@ class OdometryFusion:
         self.t_ns: int | None = None
         self.fused: CgEstimate | None = None       # the newest fused estimate
         self.current = False                       # fused at the latest step (not degraded)
-        self._used: list[int] = []
         c = config
         self._prior = CgEstimate(0, np.array(c.initial_position_ned_m, dtype=float),
                                  np.zeros(3), rotation_from_quat(quat_from_euler(
@@ -232,7 +231,6 @@ class OdometryFusion:
         use = [(j, e) for j, e in have if t_ns - e.stamp_ns <= fresh]
         if not use:
             use = [(j, e) for j, e in have if t_ns - e.stamp_ns <= stale]
-        self._used = [j for j, _ in use]
         if not use:
             return None
         est = [self.carry(e, t_ns) for _, e in use]
@@ -293,5 +291,4 @@ class OdometryFusion:
                 "accepted": dict(c.accepted), "rejected": dict(c.rejected),
                 "too_old": c.too_old, "gate_resets": c.gate_resets, "replayed_steps": 0,
                 "position_std_m": float(math.sqrt(e.var_position.sum())),
-                "attitude_std_rad": float(math.sqrt(3.0 * e.var_attitude)),
-                "agents_used": [j + 1 for j in self._used]}
+                "attitude_std_rad": float(math.sqrt(3.0 * e.var_attitude))}
