@@ -46,6 +46,7 @@ agents' CG estimates are fused as independent estimates of one quantity.
 
 from __future__ import annotations
 
+import bisect
 from dataclasses import dataclass
 import math
 from typing import Any
@@ -115,8 +116,12 @@ class OdometryFusion:
         self.counters = Counters()
         self.rotors = RotorModel(model)
         self._rk4 = dynamics.make_rk4(dynamics.RigidBody.from_model(model))
-        self._wrenches: list[tuple[int, tuple]] = []    # (from t_ns, kernel wrench)
+        self._wrench_t: list[int] = []          # from when each wrench applies [ns]
+        self._wrenches: list[tuple] = []        # the kernel's wrench (dynamics.py)
         self.latest: list[CgEstimate | None] = [None] * self.n   # accepted, per agent
+        #: per agent, ``latest`` carried to the last step through the commands (continued
+        #: from there at the next step: the same RK4 steps as from the stamp, once each)
+        self._carried: list[tuple[int, list[float], int] | None] = [None] * self.n
         self.t_ns: int | None = None
         self.fused: CgEstimate | None = None       # the newest fused estimate
         self.current = False                       # fused at the latest step (not degraded)
@@ -152,35 +157,41 @@ class OdometryFusion:
         u = self.rotors.system_wrench(omega2)
         w = (float(u[0]), (float(u[1]), float(u[2]), float(u[3])),
              self.rotors.angular_momentum_z(np.sqrt(omega2)), 0.0)
-        self._wrenches.append((t_ns, w))
+        self._wrench_t.append(t_ns)
+        self._wrenches.append(w)
         keep = t_ns - round(self.config.history_s * 1e9)
-        while len(self._wrenches) > 1 and self._wrenches[1][0] <= keep:
-            self._wrenches.pop(0)
+        old = bisect.bisect_right(self._wrench_t, keep) - 1
+        if old > 0:
+            del self._wrench_t[:old], self._wrenches[:old]
 
-    def carry(self, e: CgEstimate, t_ns: int) -> CgEstimate:
+    def carry(self, e: CgEstimate, t_ns: int, j: int | None = None) -> CgEstimate:
         """``e`` carried to ``t_ns``: the rotation through the rigid body's dynamics under
         the commands applied in between (when known), the translation at constant
-        velocity."""
-        base = e.at(t_ns)
-        ws = self._wrenches
-        if t_ns <= e.stamp_ns or not ws or ws[0][0] > e.stamp_ns:
-            return base
-        q = quat_from_matrix(e.r_wb)
-        x = [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, *q, *e.rate_frd_rad_s]
-        s = e.stamp_ns
-        i = max(k for k in range(len(ws)) if ws[k][0] <= s)
+        velocity. ``j``: the agent whose ``latest`` ``e`` is (continues its last carry)."""
+        ts, ws = self._wrench_t, self._wrenches
+        if t_ns <= e.stamp_ns or not ts or ts[0] > e.stamp_ns:
+            return e.at(t_ns)
+        done = self._carried[j] if j is not None else None
+        if done is not None and done[0] == e.stamp_ns and done[2] <= t_ns:
+            s, x = done[2], done[1]
+        else:
+            s, x = e.stamp_ns, [0.0] * 6 + [*quat_from_matrix(e.r_wb), *e.rate_frd_rad_s]
+        i = bisect.bisect_right(ts, s) - 1
         while s < t_ns:
-            end = min(t_ns, ws[i + 1][0]) if i + 1 < len(ws) else t_ns
+            end = min(t_ns, ts[i + 1]) if i + 1 < len(ts) else t_ns
             if end > s:
-                w = ws[i][1]
+                w = ws[i]
                 x = self._rk4(x, (end - s) * 1e-9, w, w, w, (0.0, 0.0, 0.0))
                 s = end
             i += 1
+        if j is not None:
+            self._carried[j] = (e.stamp_ns, x, t_ns)
         qn = np.array(x[6:10])
-        return CgEstimate(t_ns, base.position_ned_m, base.velocity_ned_m_s,
+        dt = (t_ns - e.stamp_ns) * 1e-9
+        return CgEstimate(t_ns, e.position_ned_m + e.velocity_ned_m_s * dt, e.velocity_ned_m_s,
                           rotation_from_quat(qn / np.linalg.norm(qn)), np.array(x[10:13]),
-                          base.var_position, base.var_velocity, base.var_attitude,
-                          base.var_rate)
+                          e.var_position + e.var_velocity * dt * dt, e.var_velocity,
+                          e.var_attitude + e.var_rate * dt * dt, e.var_rate)
 
     # ------------------------------------------------------------------ step
     def step(self, t_ns: int, measurements: list[Measurement]) -> np.ndarray:
@@ -233,7 +244,7 @@ class OdometryFusion:
             use = [(j, e) for j, e in have if t_ns - e.stamp_ns <= stale]
         if not use:
             return None
-        est = [self.carry(e, t_ns) for _, e in use]
+        est = [self.carry(e, t_ns, j) for j, e in use]
         w_p = np.array([1.0 / e.var_position for e in est])        # (k, 3)
         w_v = np.array([1.0 / e.var_velocity for e in est])
         w_a = np.array([1.0 / e.var_attitude for e in est])

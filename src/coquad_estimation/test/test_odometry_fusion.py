@@ -255,3 +255,13 @@ def test_the_simulated_autopilot_error_is_gauss_markov():
     print(f"odometry error: std {e.std():.4f} m, autocorrelation at tau {rho:.3f}")
     assert e.std() == pytest.approx(0.02, rel=0.15)
     assert rho == pytest.approx(math.exp(-1.0), abs=0.08)
+
+
+def test_continuing_each_carry_is_carrying_from_the_stamp(monkeypatch):
+    """The carry continued from the last step is the same RK4 steps as from the sample's
+    stamp: the same estimates, bit for bit."""
+    _, continued, _ = fly(steps=400, excite=0.3)
+    carry = OdometryFusion.carry
+    monkeypatch.setattr(OdometryFusion, "carry", lambda self, e, t, j=None: carry(self, e, t))
+    _, afresh, _ = fly(steps=400, excite=0.3)
+    assert np.array_equal(continued, afresh)
