@@ -407,6 +407,9 @@
     # (hardware); odometry: every agent's odometry of one stamp (the PX4 stand-in); timer: at
     # control_rate_hz on the system clock (odometry profile, real vehicles, use_sim_time false)
     step_source: "manifest"
+    # the plant waits for every agent's command before its next step (the odometry profile
+    # then waits for them too: the same in every run); false in real time. --mode sets it
+    lockstep: true
     # [s] how far back a delayed measurement is fused where it belongs (>= the largest latency)
     history_s: 0.3
     # [-] innovation gate: chi-square 0.999 quantile times this (0: no gate)

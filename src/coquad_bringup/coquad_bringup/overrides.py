@@ -25,6 +25,7 @@ from coquad_ros.graph import NODE_NAMES
 
 #: --set NODE:NAME that an option of the launcher owns -> that option
 OWNED_BY_OPTION = {("sim", "mode"): "--mode", ("sim", "duration_s"): "--duration",
+                   ("estimator", "lockstep"): "--mode",
                    ("controller", "controller"): "--controller",
                    ("guidance", "mission"): "--scenario"}
 
@@ -187,6 +188,7 @@ def build_overrides(args: argparse.Namespace) -> Plan:
         "sim": {"mode": mode, "duration_s": float(duration)},
         "controller": {"controller": controller},
         "guidance": {"mission": scenario},
+        "estimator": {"lockstep": mode == "lockstep"},
     }
     for node, name, value in sets:
         template = schema.default_of(node, name)

@@ -18,10 +18,12 @@ Thin: messages -> NED/FRD arrays -> ``Estimator`` (estimator.py) -> ``SystemStat
 
 The odometry profile also reads every ``agent_j/cmd`` (the commands the plant applies) to
 carry each agent's sample to the step's time through the rigid body's dynamics
-(``OdometryFusion.carry``). In lockstep (``manifest``, ``odometry``) a step waits for the
-commands that answered the previous state, from every agent, so that the same commands are
-used in every run; a newer step's sensor messages end the wait (the plant went on without
-them: its own failsafe). With ``timer`` the commands are used as they arrive.
+(``OdometryFusion.carry``). In lockstep (``lockstep`` true, stepped by ``manifest`` or
+``odometry``) a step waits for the commands that answered the previous state, from every
+agent, so that the same commands are used in every run; a newer step's sensor messages end
+the wait (the plant went on without them: its own failsafe). In real time (``lockstep``
+false, or ``timer``) the commands are used as they arrive: waiting would make a late
+command delay the next state too.
 
 Publishes ``coquad/state`` (stamp and step of the step fused) and the estimator's status on
 ``/diagnostics`` (level WARN with the lost agents named, ERROR when degraded).
@@ -124,7 +126,8 @@ class EstimatorNode(EstimatorFusion, Node):
     def _commands_due(self, newer: bool) -> bool:
         """Lockstep, odometry profile: the commands that answered the last fused state are
         in (or ``newer``: a later step's messages show the plant went on without them)."""
-        if self.config.profile != "odometry" or self._last_fused_ns is None or newer:
+        if self.config.profile != "odometry" or not self.config.lockstep \
+                or self._last_fused_ns is None or newer:
             return True
         return self._commanded_ns is not None and self._commanded_ns >= self._last_fused_ns
 

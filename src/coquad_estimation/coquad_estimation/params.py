@@ -29,6 +29,12 @@ ESTIMATOR_PARAMETERS: tuple[ParameterSpec, ...] = (
                   "(a lockstep plant that stamps every vehicle alike: the PX4 stand-in); "
                   "timer: at control_rate_hz on the node's clock, the newest odometry carried "
                   "to now (odometry profile, real vehicles)"),
+    ParameterSpec("lockstep", True,
+                  "the plant waits for every agent's command before its next step (the sim in "
+                  "lockstep, the PX4 stand-in): the odometry profile then fuses step k once "
+                  "the commands that answered state k - 1 are in, the same in every run; "
+                  "false (real time): with the commands that have arrived. The launcher sets "
+                  "it from --mode"),
     ParameterSpec("history_s", 0.3,
                   "[s] how far back a delayed measurement is fused where it belongs (>= the "
                   "largest latency)", 0.0, 5.0),
@@ -144,6 +150,7 @@ class EstimatorConfig:
 
     profile: str = "mocap"
     step_source: str = "manifest"
+    lockstep: bool = True
     history_s: float = 0.3
     gate_scale: float = 1.0
     gate_reset_count: int = 30
