@@ -156,7 +156,7 @@ def test_a_replaced_sim_needs_an_estimator_that_steps_without_its_manifest():
 
 
 def test_the_mode_tells_the_estimator_whether_the_plant_waits():
-    assert plan("--sensing", "odometry").effective["estimator"]["lockstep"] is True
-    assert plan("--mode", "realtime").effective["estimator"]["lockstep"] is False
+    assert plan("--sensing", "odometry").node_parameters["estimator"]["lockstep"] is True
+    assert plan("--mode", "realtime").node_parameters["estimator"]["lockstep"] is False
     with pytest.raises(UsageError, match="use --mode"):
         plan("--set", "estimator:lockstep=false")
