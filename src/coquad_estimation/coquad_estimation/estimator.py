@@ -78,6 +78,7 @@ class Counters:
     accepted: dict = field(default_factory=dict)     # (kind, agent) -> n
     rejected: dict = field(default_factory=dict)
     too_old: int = 0
+    invalid: int = 0            # a message that cannot be a measurement (NaN, no rotation)
     gate_resets: int = 0
     replayed_steps: int = 0
 
@@ -299,7 +300,7 @@ class Estimator:
         c = self.counters
         return {"degraded": self.degraded, "lost_agents": [j + 1 for j in self.lost_agents()],
                 "accepted": dict(c.accepted), "rejected": dict(c.rejected),
-                "too_old": c.too_old, "gate_resets": c.gate_resets,
+                "too_old": c.too_old, "invalid": c.invalid, "gate_resets": c.gate_resets,
                 "replayed_steps": c.replayed_steps,
                 "position_std_m": float(np.sqrt(np.trace(self.filter.P[0:3, 0:3]))),
                 "attitude_std_rad": float(np.sqrt(np.trace(self.filter.P[6:9, 6:9]))),

@@ -79,11 +79,18 @@ def _variance(value: float, std: float) -> float:
     return value if math.isfinite(value) and value > 0.0 else std * std
 
 
-def odometry_data(m: Odometry, c) -> dict:
+def odometry_data(m: Odometry, c) -> dict | None:
     """``agent_j/odometry`` (REP-103: pose in ENU, twist in the child frame, the agent's FLU
-    body) -> the odometry profile's measurement data (NED / FRD, variances per axis)."""
+    body) -> the odometry profile's measurement data (NED / FRD, variances per axis); None
+    for a sample that is not one (a value not finite, an orientation that is no rotation)."""
     p, o = m.pose.pose.position, m.pose.pose.orientation
-    q = _quat_enu_flu_to_ned_frd(o)
+    t = m.twist.twist
+    values = (p.x, p.y, p.z, o.w, o.x, o.y, o.z, t.linear.x, t.linear.y, t.linear.z,
+              t.angular.x, t.angular.y, t.angular.z)
+    norm = math.sqrt(o.w * o.w + o.x * o.x + o.y * o.y + o.z * o.z)
+    if not all(map(math.isfinite, values)) or not 0.5 < norm < 1.5:
+        return None
+    q = quat_from_matrix(_T @ rotation_from_quat(np.array([o.w, o.x, o.y, o.z]) / norm) @ _F)
     v_frd = np.array(_frd(m.twist.twist.linear))
     pc, tc = m.pose.covariance, m.twist.covariance
     return {"position_ned_m": np.array([p.y, p.x, -p.z]),
@@ -155,7 +162,14 @@ class EstimatorFusion:
                 elif kind == "mag":
                     meas.append(Measurement("mag", j, s, {"field_frd_t": _frd(m.magnetic_field)}))
                 elif kind == "odometry":
-                    meas.append(Measurement("odometry", j, s, odometry_data(m, c)))
+                    d = odometry_data(m, c)
+                    if d is None:
+                        self.core.counters.invalid += 1
+                        self.get_logger().warning(
+                            f"{name}: a sample with a non-finite value or no rotation; "
+                            "ignored", throttle_duration_sec=1.0)
+                    else:
+                        meas.append(Measurement("odometry", j, s, d))
         for (j, s), v in sorted(velocities.items()):      # a velocity without its fix
             meas.append(Measurement("gnss", j, s, {"position_ned_m": None,
                                                    "velocity_ned_m_s": v}))
@@ -236,7 +250,8 @@ class EstimatorFusion:
                   "accepted": str(accepted), "rejected": str(rejected),
                   "rejected_by_sensor": ";".join(f"{k}/agent_{j + 1}={v}" for (k, j), v in
                                                  sorted(s["rejected"].items())),
-                  "too_old": str(s["too_old"]), "gate_resets": str(s["gate_resets"]),
+                  "too_old": str(s["too_old"]), "invalid": str(s["invalid"]),
+                  "gate_resets": str(s["gate_resets"]),
                   "position_std_m": f"{s['position_std_m']:.6f}",
                   "attitude_std_rad": f"{s['attitude_std_rad']:.6f}",
                   "steps": str(self._steps),

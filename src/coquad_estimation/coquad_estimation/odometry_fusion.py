@@ -300,6 +300,7 @@ class OdometryFusion:
         e = self.fused if self.fused is not None else self._prior
         return {"degraded": self.degraded, "lost_agents": [j + 1 for j in self.lost_agents()],
                 "accepted": dict(c.accepted), "rejected": dict(c.rejected),
-                "too_old": c.too_old, "gate_resets": c.gate_resets, "replayed_steps": 0,
+                "too_old": c.too_old, "invalid": c.invalid, "gate_resets": c.gate_resets,
+                "replayed_steps": 0,
                 "position_std_m": float(math.sqrt(e.var_position.sum())),
                 "attitude_std_rad": float(math.sqrt(3.0 * e.var_attitude))}

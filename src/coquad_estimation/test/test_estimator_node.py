@@ -1,6 +1,7 @@
 """The estimator node on a real (isolated) ROS graph, odometry profile stepped by its timer
 (real vehicles: the system clock): nothing before a first sample, then a state per tick
-carried to the tick's time, a lost agent reported; the timer refused on sim time."""
+carried to the tick's time, a lost agent reported, a NaN sample ignored and counted; the
+timer refused on sim time."""
 
 from __future__ import annotations
 
@@ -61,6 +62,8 @@ class Vehicles:
                                                 qos.CONTROL) for j in range(2)]
         self.first_sample_ns = None
         self.agent_2_silent = threading.Event()
+        self.send_nan = threading.Event()
+        self.invalid_counted = threading.Event()
         self.states: list[tuple[int, np.ndarray]] = []
         self.enough = threading.Event()
         self.lost_2 = threading.Event()
@@ -75,6 +78,14 @@ class Vehicles:
             if j == 1 and self.agent_2_silent.is_set():
                 continue
             msg.header.stamp = now
+            if j == 0 and self.send_nan.is_set():
+                self.send_nan.clear()            # one bad sample
+                bad = Odometry()
+                bad.header = msg.header
+                bad.pose.pose.orientation.w = 1.0
+                bad.pose.pose.position.x = float("nan")
+                pub.publish(bad)
+                continue
             pub.publish(msg)
         if self.first_sample_ns is None:
             self.first_sample_ns = now.sec * 1_000_000_000 + now.nanosec
@@ -90,6 +101,8 @@ class Vehicles:
             values = {kv.key: kv.value for kv in st.values}
             if st.name == "estimator" and values.get("lost_agents") == "2":
                 self.lost_2.set()
+            if st.name == "estimator" and int(values.get("invalid", "0")) > 0:
+                self.invalid_counted.set()
 
 
 def test_timer_steps_on_the_system_clock_from_the_first_sample(ros_context):
@@ -108,6 +121,9 @@ def test_timer_steps_on_the_system_clock_from_the_first_sample(ros_context):
         vehicles.agent_2_silent.set()
         assert vehicles.lost_2.wait(TIMEOUT_S), "agent 2's silence never reported"
         assert np.isfinite(vehicles.states[-1][1]).all()
+        vehicles.send_nan.set()                  # agent 1 sends NaN: ignored and counted
+        assert vehicles.invalid_counted.wait(TIMEOUT_S), "the NaN sample was not counted"
+        assert all(np.isfinite(x).all() for _, x in vehicles.states)
     finally:
         for stop in stops:
             stop()

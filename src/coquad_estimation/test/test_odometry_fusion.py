@@ -105,8 +105,19 @@ def test_the_message_round_trip_is_the_sample():
         assert np.allclose(d["var_position"], c["odometry.position_std_m"] ** 2)
         assert d["var_rate"] == pytest.approx(c["odometry.rate_std_rad_s"] ** 2)
     msg = Odometry()
+    msg.pose.pose.orientation.w = 1.0
     msg.pose.covariance[0] = -1.0                  # unknown: the filter's model instead
     assert odometry_data(msg, CONFIG)["var_position"][1] == CONFIG.odometry_position_std_m ** 2
+    # ENU/FLU identity = NED/FRD yawed +90 deg (x east); a scaled quaternion is normalised
+    level_east = (math.cos(math.pi / 4), 0.0, 0.0, math.sin(math.pi / 4))
+    assert np.allclose(odometry_data(msg, CONFIG)["quaternion"], level_east, atol=1e-12)
+    msg.pose.pose.orientation.w = 1.3
+    assert np.allclose(odometry_data(msg, CONFIG)["quaternion"], level_east, atol=1e-12)
+    msg.pose.pose.orientation.w = 0.0              # no rotation, then a NaN: not samples
+    assert odometry_data(msg, CONFIG) is None
+    msg.pose.pose.orientation.w = 1.0
+    msg.twist.twist.linear.x = float("nan")
+    assert odometry_data(msg, CONFIG) is None
 
 
 def fly(steps=1500, sensing=None, config=None, hook=None, commands=True, excite=0.05):
