@@ -24,19 +24,26 @@ SHORT = ("--scenario", "setpoint", "--set", f"guidance:setpoint_xy_ned_m={json.d
          "--duration", "14", "--no-report")
 
 
+def on_the_estimate(r) -> tuple[dict, float, float, str]:
+    """A set-point flown on the estimate: estimate vs truth, the true final error (horizontal,
+    altitude) and a line that says both."""
+    assert r.code in (0, 6), r.output
+    ev = estimate_vs_truth(r.out, skip_s=0.5)
+    h, a = truth_final_error(r.out, GOAL)
+    pos = ev["position_m"]
+    return ev, h, a, (f"estimate vs truth position RMS {1e3 * pos['rms_norm']:.3f} mm (max "
+                      f"{1e3 * pos['max_norm']:.3f}), attitude RMS "
+                      f"{ev['attitude_deg']['rms_norm']:.4f} deg, velocity RMS "
+                      f"{ev['velocity_m_s']['rms_norm']:.4f} m/s; true final error {h:.4f} m "
+                      f"horizontal, {a:.4f} m altitude")
+
+
 def test_setpoint_on_mocap(ros_domain, tmp_path):
     """Targets: estimate vs truth RMS position <= 3 mm, attitude <= 0.3 deg; true final error
     <= 0.02 m horizontal and altitude."""
     r = launch(tmp_path / "mocap", ros_domain, *SHORT, "--sensing", "mocap")
-    assert r.code in (0, 6), r.output
-    ev = estimate_vs_truth(r.out, skip_s=0.5)
-    h, a = truth_final_error(r.out, GOAL)
-    pos = ev['position_m']
-    print(f"mocap set-point: estimate vs truth position RMS {1e3 * pos['rms_norm']:.3f}"
-          f" mm (max {1e3 * ev['position_m']['max_norm']:.3f}), attitude RMS "
-          f"{ev['attitude_deg']['rms_norm']:.4f} deg, velocity RMS "
-          f"{ev['velocity_m_s']['rms_norm']:.4f} m/s; true final error {h:.4f} m horizontal, "
-          f"{a:.4f} m altitude")
+    ev, h, a, said = on_the_estimate(r)
+    print(f"mocap set-point: {said}")
     assert ev["degraded_steps"] == 0
     assert ev["position_m"]["rms_norm"] <= 0.003
     assert ev["attitude_deg"]["rms_norm"] <= 0.3
@@ -167,18 +174,12 @@ def test_setpoint_on_the_agents_odometry_through_a_lost_agent(ros_domain, tmp_pa
                "--set", f"{sim}outage_agent=2",
                "--set", f"{sim}outage_start_s={ODOMETRY_LOST_S[0]}",
                "--set", f"{sim}outage_duration_s={ODOMETRY_LOST_S[1]}")
-    assert r.code in (0, 6), r.output
-    ev = estimate_vs_truth(r.out, skip_s=0.5)
-    h, a = truth_final_error(r.out, GOAL)
+    ev, h, a, said = on_the_estimate(r)
     saturated = r.metrics["saturation"]["any_pct"]
     statuses = read_statuses(r.out / "run.mcap", "estimator")
     lost = [s[0] for s in statuses if s[3].get("lost_agents") == "2"]
-    print(f"odometry set-point: estimate vs truth position RMS "
-          f"{1e3 * ev['position_m']['rms_norm']:.1f} mm (max "
-          f"{1e3 * ev['position_m']['max_norm']:.1f}), attitude RMS "
-          f"{ev['attitude_deg']['rms_norm']:.3f} deg; true final error {h:.4f} m horizontal, "
-          f"{a:.4f} m altitude; saturated {saturated:.2f} % of the time; agent 2 reported "
-          f"lost {lost[0] if lost else float('nan'):.2f} to "
+    print(f"odometry set-point: {said}; saturated {saturated:.2f} % of the time; agent 2 "
+          f"reported lost {lost[0] if lost else float('nan'):.2f} to "
           f"{lost[-1] if lost else float('nan'):.2f} s")
     assert ev["degraded_steps"] == 0
     assert ev["position_m"]["rms_norm"] <= 0.04
