@@ -6,7 +6,7 @@ For each N, alternates ring, floor and graph runs (same machine, same minute: th
 shared and noisy), ``--repeat`` times each, and prints medians, the ratios graph/ring (issue
 17's reference: the least a process-per-node lockstep loop pays) and graph/floor (of medians
 and the median of the paired ratios), the per-node CPU per step and the lossless check of the
-flight record (every per-step topic recorded once per step). ``--sensing mocap|outdoor`` flies
+flight record (every per-step topic recorded once per step). ``--sensing`` (not ideal) flies
 the graph with the estimator and compares it with the four-process ring. ``--direct`` adds, in
 each round, the same graph started without the launcher's monitor (bench/graph_direct.py).
 
@@ -26,6 +26,7 @@ import floor
 import graph_direct
 
 from coquad_bringup import cli
+from coquad_ros.graph import SENSING_PROFILES
 
 
 def run_graph(n: int, duration_s: float, domain_id: int, out: Path, extra=()) -> dict:
@@ -59,7 +60,7 @@ def main() -> None:
                     help="'default': the floor's processes keep the OS default scheduling")
     ap.add_argument("--direct", action="store_true",
                     help="also run the graph without the launcher's monitor")
-    ap.add_argument("--sensing", choices=("ideal", "mocap", "outdoor"), default="ideal",
+    ap.add_argument("--sensing", choices=SENSING_PROFILES, default="ideal",
                     help="the graph's --sensing; not ideal: the reference is the 4-process ring")
     a = ap.parse_args()
     extra = (common.forward("--set", a.set) + common.forward("--priority", a.priority)
