@@ -412,7 +412,8 @@
     lockstep: true
     # [s] how far back a delayed measurement is fused where it belongs (>= the largest latency)
     history_s: 0.3
-    # [-] innovation gate: chi-square 0.999 quantile times this (0: no gate)
+    # [-] innovation gate: chi-square 0.999 quantile times this (0: no gate); odometry: an
+    # agent's CG pose against the prediction, 6 degrees of freedom
     gate_scale: 1.0
     # [-] a sensor rejected this many times in a row is accepted once without the gate (re-acquisitio
     gate_reset_count: 30
@@ -481,7 +482,3 @@
     odometry.velocity_std_m_s: 0.02
     # [rad/s] body-rate std per axis
     odometry.rate_std_rad_s: 0.002
-    # [m] an agent's CG position this far from the prediction is rejected (0: no gate)
-    odometry.gate_m: 0.3
-    # [rad] an agent's attitude this far from the prediction is rejected (0: no gate)
-    odometry.gate_rad: 0.1

@@ -30,9 +30,13 @@ agents' CG estimates are fused as independent estimates of one quantity.
   Crassidis, Oshman, "Averaging Quaternions", J. Guid. Control Dyn. 30(4), 2007: the
   maximum-likelihood average to second order in the spread). Agents whose errors are
   correlated (a common GNSS error) do not average out: the variance is then optimistic.
-- **Gate.** A sample whose CG position differs from the prediction (the last published
-  state carried at constant velocity to the sample's time) by more than ``gate_m``, or its
-  attitude by more than ``gate_rad``, is rejected and counted: the rigid system cannot jump.
+- **Gate.** A sample's CG pose against the prediction (the last fused estimate carried at
+  constant velocity to the sample's time): the squared Mahalanobis distance of the position
+  and attitude (rotation vector) differences, each over the sum of the sample's and the
+  prediction's variances, above ``eskf.CHI2_999[6]`` times ``gate_scale`` (the ESKF's gate:
+  the 0.999 quantile of chi-square with 6 degrees of freedom) is rejected and counted. A
+  metric threshold would not do: two GNSS-grade autopilots disagree by metres, two vision-
+  or mocap-grade ones by centimetres.
   The gate holds only while the prediction is fresh: some agent's sample within
   ``agent_timeout_s`` of this one was accepted. When every agent has been rejected that long
   the prediction, not the agents, is wrong (e.g. every autopilot reset its origin): the next
@@ -53,7 +57,7 @@ from typing import Any
 
 import numpy as np
 
-from coquad_estimation.eskf import rot_exp
+from coquad_estimation.eskf import CHI2_999, quat_log, rot_exp
 from coquad_estimation.estimator import Counters, Measurement
 from coquad_estimation.params import EstimatorConfig
 from coquad_model import dynamics
@@ -102,6 +106,16 @@ def attitude_angle(r_a: np.ndarray, r_b: np.ndarray) -> float:
     """[rad] the angle of the rotation between two attitudes."""
     c = 0.5 * (float(np.trace(r_a.T @ r_b)) - 1.0)
     return math.acos(max(-1.0, min(1.0, c)))
+
+
+def mahalanobis2(e: CgEstimate, pred: CgEstimate) -> float:
+    """Squared Mahalanobis distance of ``e``'s pose from ``pred``'s (6 degrees of freedom:
+    position per axis, attitude as the rotation vector of ``R_pred^T R_e``), the two
+    estimates independent."""
+    dp = e.position_ned_m - pred.position_ned_m
+    dth = quat_log(quat_from_matrix(pred.r_wb.T @ e.r_wb))
+    return (float(np.sum(dp * dp / (e.var_position + pred.var_position)))
+            + float(dth @ dth) / (e.var_attitude + pred.var_attitude))
 
 
 class OdometryFusion:
@@ -215,16 +229,12 @@ class OdometryFusion:
             return
         cg = self.to_cg(m)
         ok = True
-        gated = self.current and (c.odometry_gate_m > 0 or c.odometry_gate_rad > 0)
+        gated = self.current and c.gate_scale > 0
         if gated and not self._fresh(m.stamp_ns):
             gated = False                      # every agent rejected too long: re-acquire
             self.counters.gate_resets += 1
         if gated:
-            pred = self.fused.at(m.stamp_ns)
-            dp = float(np.linalg.norm(cg.position_ned_m - pred.position_ned_m))
-            da = attitude_angle(cg.r_wb, pred.r_wb)
-            ok = not ((c.odometry_gate_m > 0 and dp > c.odometry_gate_m)
-                      or (c.odometry_gate_rad > 0 and da > c.odometry_gate_rad))
+            ok = mahalanobis2(cg, self.fused.at(m.stamp_ns)) <= CHI2_999[6] * c.gate_scale
         self.counters.add(self.counters.accepted if ok else self.counters.rejected, KIND, j)
         if ok:
             self.latest[j] = cg

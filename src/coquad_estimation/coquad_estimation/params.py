@@ -8,7 +8,6 @@ hardware, set them from the sensors' data sheets. Every error message starts wit
 from __future__ import annotations
 
 from dataclasses import dataclass, fields
-import math
 from typing import Any
 
 from coquad_model.params import CONTROL_RATE, VEHICLE_PARAMETERS, ParameterSpec, check_value
@@ -39,7 +38,8 @@ ESTIMATOR_PARAMETERS: tuple[ParameterSpec, ...] = (
                   "[s] how far back a delayed measurement is fused where it belongs (>= the "
                   "largest latency)", 0.0, 5.0),
     ParameterSpec("gate_scale", 1.0,
-                  "[-] innovation gate: chi-square 0.999 quantile times this (0: no gate)",
+                  "[-] innovation gate: chi-square 0.999 quantile times this (0: no gate); "
+                  "odometry: an agent's CG pose against the prediction, 6 degrees of freedom",
                   0.0, 100.0),
     ParameterSpec("gate_reset_count", 30,
                   "[-] a sensor rejected this many times in a row is accepted once without "
@@ -102,12 +102,6 @@ ESTIMATOR_PARAMETERS: tuple[ParameterSpec, ...] = (
                   "[m/s] velocity std per axis, when the message's is unknown", 1e-9, None),
     ParameterSpec("odometry.rate_std_rad_s", 0.002,
                   "[rad/s] body-rate std per axis, when the message's is unknown", 1e-9, None),
-    ParameterSpec("odometry.gate_m", 0.3,
-                  "[m] an agent's CG position this far from the prediction is rejected (0: no "
-                  "gate)", 0.0, None),
-    ParameterSpec("odometry.gate_rad", 0.1,
-                  "[rad] an agent's attitude this far from the prediction is rejected (0: no "
-                  "gate)", 0.0, math.pi),
 )
 
 #: everything the estimator node declares: the control rate, the vehicle, its own
@@ -138,8 +132,6 @@ _NAMES = {
     "odometry.attitude_std_rad": "odometry_attitude_std_rad",
     "odometry.velocity_std_m_s": "odometry_velocity_std_m_s",
     "odometry.rate_std_rad_s": "odometry_rate_std_rad_s",
-    "odometry.gate_m": "odometry_gate_m",
-    "odometry.gate_rad": "odometry_gate_rad",
 }
 
 
@@ -186,8 +178,6 @@ class EstimatorConfig:
     odometry_attitude_std_rad: float = 0.005
     odometry_velocity_std_m_s: float = 0.02
     odometry_rate_std_rad_s: float = 0.002
-    odometry_gate_m: float = 0.3
-    odometry_gate_rad: float = 0.1
 
     def __post_init__(self) -> None:
         require(self.profile in PROFILES, "profile",

@@ -276,3 +276,27 @@ def test_continuing_each_carry_is_carrying_from_the_stamp(monkeypatch):
     monkeypatch.setattr(OdometryFusion, "carry", lambda self, e, t, j=None: carry(self, e, t))
     _, afresh, _ = fly(steps=400, excite=0.3)
     assert np.array_equal(continued, afresh)
+
+
+def test_the_gate_weighs_the_disagreement_by_the_covariances():
+    """GNSS-grade autopilots (1 m, Gauss-Markov): they disagree by metres and are fused, not
+    rejected (a metric gate of decimetres would keep only one of them); mocap-grade ones
+    reject a 1 m outlier (test above)."""
+    sensing = {"sensing.odometry.position_std_m": 1.0}
+    config = EstimatorConfig(profile="odometry", initial_position_ned_m=(0, 0, -2),
+                             odometry_position_std_m=1.0)
+    spread = []
+
+    def watch(k, meas):
+        if len(meas) == 2:
+            spread.append(float(np.linalg.norm(meas[0].data["position_ned_m"]
+                                               - meas[1].data["position_ned_m"])))
+        return meas
+    t, e, fusion = fly(steps=1500, sensing=sensing, config=config, hook=watch)
+    accepted = sum(fusion.counters.accepted.values())
+    rejected = sum(fusion.counters.rejected.values())
+    print(f"GNSS-grade odometry: the agents' positions up to {max(spread):.2f} m apart (1.0 m "
+          f"on the beam), {rejected} of {accepted + rejected} samples rejected")
+    assert max(spread) > 2.0                       # 1 m apart on the beam, errors of ~1 m
+    assert rejected <= 0.01 * (accepted + rejected)
+    assert np.isfinite(e).all()
