@@ -174,7 +174,13 @@ class EstimatorFusion:
             meas.append(Measurement("gnss", j, s, {"position_ned_m": None,
                                                    "velocity_ned_m_s": v}))
         if c.profile == "odometry":
+            invalid = self.core.counters.invalid
             x = self.core.step(t_ns, meas)
+            if self.core.counters.invalid > invalid:
+                self.get_logger().warning(
+                    f"odometry stamped {self.core.ahead_s:.3f} s after the step's time: left "
+                    "out (is the vehicle's clock on this host's? PX4: UXRCE_DDS_SYNCT 1)",
+                    throttle_duration_sec=1.0)
         elif any(i is None for i in imus):
             self.get_logger().warning(f"step {k}: an agent's IMU is missing; step skipped",
                                       throttle_duration_sec=1.0)

@@ -42,6 +42,8 @@ agents' CG estimates are fused as independent estimates of one quantity.
   the prediction, not the agents, is wrong (e.g. every autopilot reset its origin): the next
   sample is accepted without the gate (re-acquisition, counted in ``gate_resets``), before
   the state would degrade at ``position_timeout_s``.
+- **Clocks**: a sample stamped more than ``agent_timeout_s`` after the step is counted
+  invalid and left out (a vehicle clock not on the estimator's; PX4: ``UXRCE_DDS_SYNCT``).
 - **Availability**: as the IMU estimator (``estimator.py``): an agent whose last accepted
   sample is older than ``agent_timeout_s`` is *lost* and left out (the others carry the
   estimate); none within it: the newest samples up to ``position_timeout_s`` old are used;
@@ -139,6 +141,7 @@ class OdometryFusion:
         self.t_ns: int | None = None
         self.fused: CgEstimate | None = None       # the newest fused estimate
         self.current = False                       # fused at the latest step (not degraded)
+        self.ahead_s = 0.0        # how far the last sample stamped in the future was ahead
         c = config
         self._prior = CgEstimate(0, np.array(c.initial_position_ned_m, dtype=float),
                                  np.zeros(3), rotation_from_quat(quat_from_euler(
@@ -210,9 +213,14 @@ class OdometryFusion:
     # ------------------------------------------------------------------ step
     def step(self, t_ns: int, measurements: list[Measurement]) -> np.ndarray:
         """Fuse the odometry that arrived with step ``t_ns``; return the (15,) state at it."""
+        ahead = round(self.config.agent_timeout_s * 1e9)
         for m in sorted(measurements, key=Measurement.key):
             if m.kind != KIND:
                 raise ValueError(f"the odometry profile fuses odometry, not {m.kind!r}")
+            if m.stamp_ns > t_ns + ahead:
+                self.counters.invalid += 1     # a clock not on the estimator's (timer mode)
+                self.ahead_s = (m.stamp_ns - t_ns) * 1e-9
+                continue
             self._offer(m)
         self.t_ns = t_ns
         fused = self._fuse(t_ns)

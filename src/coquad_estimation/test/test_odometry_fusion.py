@@ -300,3 +300,16 @@ def test_the_gate_weighs_the_disagreement_by_the_covariances():
     assert max(spread) > 2.0                       # 1 m apart on the beam, errors of ~1 m
     assert rejected <= 0.01 * (accepted + rejected)
     assert np.isfinite(e).all()
+
+
+def test_a_sample_from_a_clock_ahead_is_left_out_and_counted():
+    model = VehicleModel.from_description(VehicleDescription())
+    x = truth(0, (0.0, 0.0, -3.0), (0, 0, 0), (0, 0, 0), (0, 0, 0))
+    samples = noiseless_suite(model).step(x)
+    fusion = OdometryFusion(model, CONFIG)
+    late_clock = [replace(measurement(s), stamp_ns=2_000_000_000) for s in samples]
+    state = fusion.step(1_000_000_000, late_clock)        # stamped 1 s after the step
+    assert fusion.counters.invalid == 2 and fusion.ahead_s == pytest.approx(1.0)
+    assert all(e is None for e in fusion.latest) and np.isnan(state[0])
+    fusion.step(1_000_000_000, [replace(measurement(s), stamp_ns=999_000_000) for s in samples])
+    assert fusion.counters.invalid == 2 and all(e is not None for e in fusion.latest)
