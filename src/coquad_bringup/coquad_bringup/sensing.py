@@ -4,9 +4,9 @@
 estimator. ``mocap`` / ``outdoor`` / ``odometry``: the sim publishes every agent's sensors
 (odometry: each agent's own autopilot estimate, ``agent_j/odometry``, what the PX4 bridge
 publishes for a real vehicle) and the truth on ``coquad/ground_truth``; the ``estimator`` node
-publishes ``coquad/state``. The profile is
-passed to both nodes as parameters (``sim:sensing.profile``, ``estimator:profile``), so the
-run's launch_params.yaml and run.json say what was flown.
+publishes ``coquad/state``. The profile is passed to both nodes as parameters
+(``sim:sensing.profile``, ``estimator:profile``), so the run's launch_params.yaml and run.json
+say what was flown.
 """
 
 from __future__ import annotations

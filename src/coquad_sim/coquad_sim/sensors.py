@@ -15,8 +15,8 @@ stamped with ``t_i`` and released at the first control step ``t_k >= t_i + laten
 two control steps the truth is interpolated (position: cubic Hermite on position and velocity;
 attitude: slerp; velocity: linear), exact to O(dt^4) for the smooth motion of a 4 ms step.
 
-Models (all noises white Gaussian, each sensor and agent its own generator spawned from
-``SeedSequence(sensing.seed)``: the same seed gives the same run):
+Models (Gaussian noises, white but the odometry's, each sensor and agent its own generator
+spawned from ``SeedSequence(sensing.seed)``: the same seed gives the same run):
 
 - motion capture: ``p_m = p_j + n_p``, ``R_m = R_wa Exp(n_theta)`` (attitude noise as a
   rotation vector in the agent frame); Bernoulli dropouts; an outage of one agent or of all
