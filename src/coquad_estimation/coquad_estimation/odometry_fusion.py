@@ -15,10 +15,11 @@ agents' CG estimates are fused as independent estimates of one quantity.
 - **To the step time** ``t`` from the sample's stamp ``s`` (its latency plus the time to the
   next step: 8 ms for PX4's 100 Hz odometry 5 ms late at 250 Hz): the attitude and body rate
   through the rigid body's dynamics (``coquad_model.dynamics``, the plant's own kernel, eq.
-  12-16) under the wrench of the agent commands applied in between (``add_commands``;
-  rotors following their commands at once: ``vehicle.quad.motor_time_constant_s`` is not
-  modelled here), a Smith predictor (O. J. M. Smith, "Closer control of loops with dead
-  time", Chem. Eng. Prog. 53(5), 1957). At constant rate instead, the central TLQR's roll
+  12-16) under the wrench of the agent commands applied in between (``add_commands``; with
+  ``vehicle.quad.motor_time_constant_s`` the rotors' lag too: ``RotorTransient`` of
+  ``coquad_model.rotors`` from the speeds the previous command left them at, settled at the
+  first), a Smith predictor (O. J. M. Smith, "Closer control of loops with dead time", Chem.
+  Eng. Prog. 53(5), 1957). At constant rate instead, the central TLQR's roll
   loop limit-cycles on that delay (--sensing odometry, 20 s set-point: rotors saturated 65 %
   of the time against 0.2 %). Without commands (none known yet): constant body rate,
   ``R(t) = R_wb Exp(w_b (t - s))``. The position at constant velocity, ``p(t) = p + v (t -
@@ -73,7 +74,7 @@ from coquad_model.rotations import (
     rot_z,
     rotation_from_quat,
 )
-from coquad_model.rotors import RotorModel
+from coquad_model.rotors import RotorModel, RotorTransient
 
 KIND = "odometry"
 
@@ -132,8 +133,11 @@ class OdometryFusion:
         self.counters = Counters()
         self.rotors = RotorModel(model)
         self._rk4 = dynamics.make_rk4(dynamics.RigidBody.from_model(model))
-        self._wrench_t: list[int] = []          # from when each wrench applies [ns]
-        self._wrenches: list[tuple] = []        # the kernel's wrench (dynamics.py)
+        self._wrench_t: list[int] = []          # from when each command applies [ns]
+        #: what each command makes the rotors produce: the kernel's wrench (dynamics.py),
+        #: constant, or with motor lag the rotors' transient from their speeds then
+        self._wrenches: list[tuple | RotorTransient] = []
+        self.lag = self.rotors.time_constant_s > 0.0
         self.latest: list[CgEstimate | None] = [None] * self.n   # accepted, per agent
         #: per agent, ``latest`` carried to the last step through the commands (continued
         #: from there at the next step: the same RK4 steps as from the stamp, once each)
@@ -170,10 +174,18 @@ class OdometryFusion:
 
     def add_commands(self, t_ns: int, agent_commands) -> None:
         """The (N, 4) agent commands the plant applies from ``t_ns`` on (to the next)."""
-        omega2 = self.rotors.squared_speeds(np.asarray(agent_commands, dtype=float))
-        u = self.rotors.system_wrench(omega2)
-        w = (float(u[0]), (float(u[1]), float(u[2]), float(u[3])),
-             self.rotors.angular_momentum_z(np.sqrt(omega2)), 0.0)
+        u = np.asarray(agent_commands, dtype=float)
+        if self.lag:
+            if self._wrenches:                 # the speeds the last command left them at
+                omega0 = self._wrenches[-1].speeds((t_ns - self._wrench_t[-1]) * 1e-9)
+            else:                              # none known: settled at this one's
+                omega0 = np.sqrt(self.rotors.squared_speeds(u)).ravel()
+            w = self.rotors.transient(omega0, u)
+        else:
+            omega2 = self.rotors.squared_speeds(u)
+            f = self.rotors.system_wrench(omega2)
+            w = (float(f[0]), (float(f[1]), float(f[2]), float(f[3])),
+                 self.rotors.angular_momentum_z(np.sqrt(omega2)), 0.0)
         self._wrench_t.append(t_ns)
         self._wrenches.append(w)
         keep = t_ns - round(self.config.history_s * 1e9)
@@ -198,7 +210,12 @@ class OdometryFusion:
             end = min(t_ns, ts[i + 1]) if i + 1 < len(ts) else t_ns
             if end > s:
                 w = ws[i]
-                x = self._rk4(x, (end - s) * 1e-9, w, w, w, (0.0, 0.0, 0.0))
+                if self.lag:
+                    a, b = (s - ts[i]) * 1e-9, (end - ts[i]) * 1e-9
+                    x = self._rk4(x, b - a, w.wrench(a), w.wrench(0.5 * (a + b)), w.wrench(b),
+                                  (0.0, 0.0, 0.0))
+                else:
+                    x = self._rk4(x, (end - s) * 1e-9, w, w, w, (0.0, 0.0, 0.0))
                 s = end
             i += 1
         if j is not None:

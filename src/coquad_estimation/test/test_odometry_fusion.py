@@ -120,15 +120,17 @@ def test_the_message_round_trip_is_the_sample():
     assert odometry_data(msg, CONFIG) is None
 
 
-def fly(steps=1500, sensing=None, config=None, hook=None, commands=True, excite=0.05):
+def fly(steps=1500, sensing=None, config=None, hook=None, commands=True, excite=0.05,
+        vehicle=None, believed=None):
     """Near hover with a slow excitation, on the truth; the fusion fed each step's samples
-    and (``commands``) the commands applied from each step on, as the node feeds them."""
-    model = VehicleModel.from_description(VehicleDescription())
+    and (``commands``) the commands applied from each step on, as the node feeds them.
+    ``vehicle``: the plant's (default vehicle); ``believed``: the fusion's (the plant's)."""
+    model = VehicleModel.from_description(vehicle or VehicleDescription())
     plant = Plant(model, PlantConfig(initial_position_ned_m=(0.0, 0.0, -2.0)))
     suite = SensorSuite(model, sensor_config({"sensing.profile": "odometry",
                                               **(sensing or {})}), RATE_HZ)
     cfg = config or EstimatorConfig(profile="odometry", initial_position_ned_m=(0, 0, -2))
-    fusion = OdometryFusion(model, cfg)
+    fusion = OdometryFusion(VehicleModel.from_description(believed) if believed else model, cfg)
     hover = hover_commands(model)
     out_t, out_e = [], []
     for k in range(steps):
@@ -171,6 +173,24 @@ def test_late_samples_are_carried_through_the_dynamics_under_the_commands():
     # what remains is the sim's interpolation of the truth between two steps (slerp)
     assert errors[True][0] < 2e-5 and errors[True][1] < 1e-4
     assert errors[False][0] > 20 * errors[True][0] and errors[False][1] > 100 * errors[True][1]
+
+
+def test_the_carry_follows_the_rotors_lag():
+    """Motors with a 30 ms lag (``vehicle.quad.motor_time_constant_s``): the carry follows the
+    rotors' transient (``coquad_model.rotors.RotorTransient``, the plant's own) and stays at
+    the truth's; a fusion that believes the rotors follow at once is far off in rate."""
+    exact = {f"sensing.odometry.{k}": 0.0 for k in
+             ("position_std_m", "attitude_std_rad", "velocity_std_m_s", "rate_std_rad_s")}
+    exact["sensing.odometry.latency_s"] = 0.008
+    plain = VehicleDescription()
+    lagging = replace(plain, quad=replace(plain.quad, motor_time_constant_s=0.03))
+    errors = {}
+    for name, believed in (("lag", lagging), ("no lag", plain)):
+        t, e, _ = fly(steps=500, sensing=exact, excite=0.3, vehicle=lagging, believed=believed)
+        errors[name] = np.abs(e[250:, 12:15] - t[250:, 12:15]).max()
+    print(f"30 ms motor lag, max rate error: modelled {errors['lag']:.2e} rad/s, ignored "
+          f"{errors['no lag']:.2e} rad/s")
+    assert errors["lag"] < 1e-4 and errors["no lag"] > 20 * errors["lag"]
 
 
 def test_two_agents_fused_beat_one_and_track_the_truth():

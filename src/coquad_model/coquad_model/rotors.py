@@ -11,9 +11,44 @@ rotor angular momentum used for the gyroscopic torque (``dynamics.py``).
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+import math
+
 import numpy as np
 
 from coquad_model.model import VehicleModel
+
+
+@dataclass(frozen=True)
+class RotorTransient:
+    """The rotors ``s`` seconds after a command under a first-order motor lag ``tau``: each
+    speed ``Omega(s) = c + d exp(-s / tau)`` from its speed at the command (``c`` the clipped
+    set-point, ``d`` the initial offset). The wrench is linear in ``Omega^2 = c^2 + 2 c d e +
+    d^2 e^2`` (``e = exp(-s / tau)``), so three 4-vectors give it exactly at any ``s``; the
+    rotor momentum ``h = h_c + h_d e`` and its rate (the torque of spinning rotors up)."""
+
+    c: np.ndarray               # (4N,) [rad/s]
+    d: np.ndarray               # (4N,) [rad/s]
+    time_constant_s: float
+    w_c: tuple                  # (4,) (U_F, U_Mx, U_My, U_Mz) terms of 1, e, e^2
+    w_cd: tuple
+    w_dd: tuple
+    h_c: float                  # [kg m^2/s]
+    h_d: float
+
+    def wrench(self, s: float) -> tuple:
+        """``(U_F, (U_Mx, U_My, U_Mz), h_z, h_z_dot)`` at ``s`` [s] (``dynamics.py``'s form)."""
+        e = math.exp(-s / self.time_constant_s)
+        a, b, c = self.w_c, self.w_cd, self.w_dd
+        e2 = e * e
+        return (a[0] + e * b[0] + e2 * c[0],
+                (a[1] + e * b[1] + e2 * c[1], a[2] + e * b[2] + e2 * c[2],
+                 a[3] + e * b[3] + e2 * c[3]),
+                self.h_c + self.h_d * e, -self.h_d * e / self.time_constant_s)
+
+    def speeds(self, s: float) -> np.ndarray:
+        """(4N,) rotor speeds [rad/s] at ``s``."""
+        return self.c + self.d * math.exp(-s / self.time_constant_s)
 
 
 class RotorModel:
@@ -66,6 +101,16 @@ class RotorModel:
         ``U_F`` [N] acts along -z body; moments [N m] in body FRD.
         """
         return self._mixing @ self.produced_commands(omega2).ravel()
+
+    def transient(self, omega0: np.ndarray, agent_commands: np.ndarray) -> RotorTransient:
+        """The rotors from speeds ``omega0`` (4N,) after the (N, 4) ``agent_commands``, under
+        the motor lag ``vehicle.quad.motor_time_constant_s`` (> 0)."""
+        c = np.sqrt(self.squared_speeds(agent_commands)).ravel()
+        d = np.asarray(omega0, dtype=float).ravel() - c
+        k = self.wrench_matrix
+        return RotorTransient(c, d, self.time_constant_s, tuple((k @ (c * c)).tolist()),
+                              tuple((2.0 * k @ (c * d)).tolist()), tuple((k @ (d * d)).tolist()),
+                              float(self.momentum_row @ c), float(self.momentum_row @ d))
 
     def angular_momentum_z(self, omega: np.ndarray) -> float:
         """[kg m^2/s] total rotor angular momentum about body +z, ``J_r sum s_i Omega_i``.

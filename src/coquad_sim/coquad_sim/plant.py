@@ -89,7 +89,7 @@ class Plant:
         self._x = [*map(float, c.initial_position_ned_m), 0.0, 0.0, 0.0, *map(float, q),
                    0.0, 0.0, 0.0]
         self._omega = np.zeros(self._n_rotors)       # rotor speeds at the last period start
-        self._omega_c = self._omega_d = self._omega
+        self._transient = None                       # with motor lag: since the command
         self._held_s = 0.0
         self._substeps_done = 0
         self.landed = c.initial_position_ned_m[2] >= 0.0
@@ -121,9 +121,8 @@ class Plant:
         commands before (watchdog.py); the plant never lets one through.
 
         Motor lag: each rotor speed follows ``Omega(s) = c + d exp(-s / tau)`` from the
-        speed at this instant (``c`` the clipped set-point, ``d`` the initial offset); the
-        wrench is linear in ``Omega^2 = c^2 + 2 c d e + d^2 e^2`` (``e = exp(-s/tau)``), so
-        three 4-vectors per period give it exactly at every RK4 stage.
+        speed at this instant (``coquad_model.rotors.RotorTransient``: the wrench exactly at
+        every RK4 stage).
         """
         u = np.asarray(agent_commands, dtype=float)
         if u.shape != (self.n_agents, 4):
@@ -134,18 +133,8 @@ class Plant:
         if not np.isfinite(u).all():
             raise ValueError("agent_commands: non-finite value")
         self._omega = self.rotor_speeds_rad_s.ravel()
-        c = np.sqrt(self.rotors.squared_speeds(u)).ravel()
-        d = self._omega - c if self.lag else np.zeros_like(c)
-        k = self.rotors.wrench_matrix
-        self._omega_c, self._omega_d = c, d
-        self._w_c = tuple((k @ (c * c)).tolist())
-        self._w_cd = tuple((2.0 * k @ (c * d)).tolist())
-        self._w_dd = tuple((k @ (d * d)).tolist())
-        self._h_c = float(self.rotors.momentum_row @ c)
-        self._h_d = float(self.rotors.momentum_row @ d)
+        self._transient = self.rotors.transient(self._omega, u)
         self._held_s = 0.0
-        if not self.lag:
-            self._omega = c
         self._const = self._wrench_at(0.0)
 
     def _set_commands_no_lag(self, u: np.ndarray) -> None:
@@ -171,9 +160,7 @@ class Plant:
             m_z += k3 * w2
             h += km * w
         self._w_c = (f, m_x, m_y, m_z)
-        self._w_cd = self._w_dd = (0.0, 0.0, 0.0, 0.0)
         self._h_c = h
-        self._h_d = 0.0
         self._held_s = 0.0
         self._omega_list = c
         w = self._w_c
@@ -184,13 +171,7 @@ class Plant:
         if not self.lag:
             w = self._w_c
             return w[0], (w[1], w[2], w[3]), self._h_c, 0.0
-        e = math.exp(-s / self.rotors.time_constant_s)
-        a, b, c = self._w_c, self._w_cd, self._w_dd
-        e2 = e * e
-        return (a[0] + e * b[0] + e2 * c[0],
-                (a[1] + e * b[1] + e2 * c[1], a[2] + e * b[2] + e2 * c[2],
-                 a[3] + e * b[3] + e2 * c[3]),
-                self._h_c + self._h_d * e, -self._h_d * e / self.rotors.time_constant_s)
+        return self._transient.wrench(s)
 
     def advance(self, agent_commands: np.ndarray, n_substeps: int | None = None) -> None:
         """Hold ``agent_commands`` and integrate one control period (or ``n_substeps`` RK4
@@ -289,8 +270,9 @@ class Plant:
             if self._omega_list is not None:
                 return np.array(self._omega_list).reshape(self.n_agents, 4)
             return self._omega.reshape(self.n_agents, 4).copy()
-        e = math.exp(-self._held_s / self.rotors.time_constant_s)
-        return (self._omega_c + self._omega_d * e).reshape(self.n_agents, 4)
+        if self._transient is None:
+            return self._omega.reshape(self.n_agents, 4).copy()
+        return self._transient.speeds(self._held_s).reshape(self.n_agents, 4)
 
     @property
     def thrust_n(self) -> float:
