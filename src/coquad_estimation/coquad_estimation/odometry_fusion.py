@@ -105,12 +105,6 @@ class CgEstimate:
                           self.var_rate)
 
 
-def attitude_angle(r_a: np.ndarray, r_b: np.ndarray) -> float:
-    """[rad] the angle of the rotation between two attitudes."""
-    c = 0.5 * (float(np.trace(r_a.T @ r_b)) - 1.0)
-    return math.acos(max(-1.0, min(1.0, c)))
-
-
 def mahalanobis2(e: CgEstimate, pred: CgEstimate) -> float:
     """Squared Mahalanobis distance of ``e``'s pose from ``pred``'s (6 degrees of freedom:
     position per axis, attitude as the rotation vector of ``R_pred^T R_e``), the two

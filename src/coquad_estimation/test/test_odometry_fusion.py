@@ -13,7 +13,7 @@ import pytest
 
 from coquad_estimation.estimator import Measurement
 from coquad_estimation.fusion_node import odometry_data
-from coquad_estimation.odometry_fusion import OdometryFusion, attitude_angle
+from coquad_estimation.odometry_fusion import OdometryFusion
 from coquad_estimation.params import ESTIMATOR_PARAMETERS, EstimatorConfig, estimator_config
 from coquad_model.model import VehicleModel
 from coquad_model.rotations import quat_from_euler, rotation_from_quat
@@ -26,6 +26,11 @@ from coquad_sim.watchdog import hover_commands
 
 RATE_HZ = 250.0
 CONFIG = EstimatorConfig(profile="odometry", step_source="odometry")
+
+
+def attitude_angle(r_a: np.ndarray, r_b: np.ndarray) -> float:
+    """[rad] the angle of the rotation between two attitudes."""
+    return math.acos(max(-1.0, min(1.0, 0.5 * (float(np.trace(r_a.T @ r_b)) - 1.0))))
 
 
 def measurement(s, config=CONFIG) -> Measurement:
