@@ -148,9 +148,11 @@ def test_a_replaced_sim_needs_an_estimator_that_steps_without_its_manifest():
         plan("--without", "sim", "--sensing", "odometry")
     with pytest.raises(UsageError, match="step_source to imu"):
         plan("--without", "sim", "--sensing", "mocap")
-    for source in ("odometry", "timer"):
-        plan("--without", "sim", "--sensing", "odometry", "--set",
-             f"estimator:step_source={source}")
+    plan("--without", "sim", "--sensing", "odometry", "--set", "estimator:step_source=odometry")
+    with pytest.raises(UsageError, match="step_source timer steps on the system clock"):
+        plan("--without", "sim", "--sensing", "odometry", "--set", "estimator:step_source=timer")
+    plan("--without", "sim", "--sensing", "odometry", "--mode", "realtime", "--set",
+         "estimator:step_source=timer", "--set", "**:use_sim_time=false")
     plan("--sensing", "odometry")                          # the sim steps it
     plan("--without", "sim", "--without", "estimator", "--sensing", "mocap")
 

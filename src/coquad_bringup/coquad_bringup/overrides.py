@@ -205,13 +205,16 @@ def build_overrides(args: argparse.Namespace) -> Plan:
 
 
 def _check_estimator_steps(args: argparse.Namespace, estimator: dict[str, Any]) -> None:
-    """A plant that replaces the sim publishes no ``coquad/sensor_step``: an estimator
-    stepped by it would wait for ever."""
+    """What the estimator would refuse at start, or wait for ever on: its timer on sim time;
+    the sim's ``coquad/sensor_step`` from a plant that replaces the sim (it publishes none)."""
     sensing = getattr(args, "sensing", "ideal")
-    if sensing == "ideal" or "sim" not in args.without or "estimator" in args.without \
+    if sensing == "ideal" or "estimator" in args.without \
             or (args.only and "estimator" not in args.only):
         return
-    if estimator.get("step_source", "manifest") == "manifest":
+    if estimator.get("step_source") == "timer" and estimator.get("use_sim_time", True):
+        raise UsageError("estimator: step_source timer steps on the system clock: set "
+                         "--set '**:use_sim_time=false' (or estimator:use_sim_time=false)")
+    if "sim" in args.without and estimator.get("step_source", "manifest") == "manifest":
         sources = "odometry (lockstep, every vehicle stamped alike) or timer (real time)" \
             if sensing == "odometry" else "imu"
         raise UsageError(f"--without sim --sensing {sensing}: the estimator would step on the "

@@ -22,7 +22,7 @@ from coquad_estimation.estimator import Estimator, Measurement
 from coquad_estimation.odometry_fusion import OdometryFusion
 from coquad_interfaces.msg import SystemState
 from coquad_model.model import VehicleModel
-from coquad_model.rotations import quat_from_matrix, rotation_from_quat
+from coquad_model.rotations import quat_enu_flu_to_ned_frd, rotation_from_quat
 from coquad_ros import topics
 from coquad_ros.conversions import fill_state
 
@@ -45,15 +45,9 @@ def _ned(v) -> tuple[float, float, float]:
     return v.y, v.x, -v.z
 
 
-_T = np.array([[0.0, 1.0, 0.0], [1.0, 0.0, 0.0], [0.0, 0.0, -1.0]])   # NED <-> ENU
-_F = np.diag([1.0, -1.0, -1.0])                                        # FLU <-> FRD
-
-
-def _quat_enu_flu_to_ned_frd(o) -> np.ndarray:
-    """Orientation FLU -> ENU (REP-103) -> FRD -> NED: ``R = T R_enu_flu F`` (both swaps are
-    their own inverses; the inverse of ``coquad_model.rotations.quat_ned_frd_to_enu_flu``)."""
-    r = _T @ rotation_from_quat(np.array([o.w, o.x, o.y, o.z])) @ _F
-    return quat_from_matrix(r)
+def _ned_frd(o) -> np.ndarray:
+    """REP-103 orientation message (FLU -> ENU) -> quaternion FRD -> NED."""
+    return quat_enu_flu_to_ned_frd(np.array([o.w, o.x, o.y, o.z]))
 
 
 def sensor_topics(profile: str, n_agents: int) -> dict[str, tuple[str, int, type]]:
@@ -90,7 +84,7 @@ def odometry_data(m: Odometry, c) -> dict | None:
     norm = math.sqrt(o.w * o.w + o.x * o.x + o.y * o.y + o.z * o.z)
     if not all(map(math.isfinite, values)) or not 0.5 < norm < 1.5:
         return None
-    q = quat_from_matrix(_T @ rotation_from_quat(np.array([o.w, o.x, o.y, o.z]) / norm) @ _F)
+    q = quat_enu_flu_to_ned_frd(np.array([o.w, o.x, o.y, o.z]) / norm)
     v_frd = np.array(_frd(m.twist.twist.linear))
     pc, tc = m.pose.covariance, m.twist.covariance
     return {"position_ned_m": np.array([p.y, p.x, -p.z]),
@@ -150,7 +144,7 @@ class EstimatorFusion:
                     p = m.pose.position
                     meas.append(Measurement("mocap", j, s, {
                         "position_ned_m": (p.y, p.x, -p.z),
-                        "quaternion": _quat_enu_flu_to_ned_frd(m.pose.orientation)}))
+                        "quaternion": _ned_frd(m.pose.orientation)}))
                 elif kind == "gnss":
                     meas.append(Measurement("gnss", j, s, {
                         "position_ned_m": self._geodetic_to_ned(m),

@@ -95,14 +95,20 @@ class CgEstimate:
 
     def at(self, t_ns: int) -> CgEstimate:
         """Carried to ``t_ns`` at constant velocity and body rate."""
-        dt = (t_ns - self.stamp_ns) * 1e-9
-        if dt == 0.0:
+        if t_ns == self.stamp_ns:
             return self
+        dt = (t_ns - self.stamp_ns) * 1e-9
+        return self.moved(t_ns, self.r_wb @ rot_exp(self.rate_frd_rad_s * dt),
+                          self.rate_frd_rad_s)
+
+    def moved(self, t_ns: int, r_wb: np.ndarray, rate_frd_rad_s: np.ndarray) -> CgEstimate:
+        """At ``t_ns`` with the attitude and rate given, the position at constant velocity,
+        the variances grown with the time."""
+        dt = (t_ns - self.stamp_ns) * 1e-9
         return CgEstimate(t_ns, self.position_ned_m + self.velocity_ned_m_s * dt,
-                          self.velocity_ned_m_s, self.r_wb @ rot_exp(self.rate_frd_rad_s * dt),
-                          self.rate_frd_rad_s, self.var_position + self.var_velocity * dt * dt,
-                          self.var_velocity, self.var_attitude + self.var_rate * dt * dt,
-                          self.var_rate)
+                          self.velocity_ned_m_s, r_wb, rate_frd_rad_s,
+                          self.var_position + self.var_velocity * dt * dt, self.var_velocity,
+                          self.var_attitude + self.var_rate * dt * dt, self.var_rate)
 
 
 def mahalanobis2(e: CgEstimate, pred: CgEstimate) -> float:
@@ -215,11 +221,7 @@ class OdometryFusion:
         if j is not None:
             self._carried[j] = (e.stamp_ns, x, t_ns)
         qn = np.array(x[6:10])
-        dt = (t_ns - e.stamp_ns) * 1e-9
-        return CgEstimate(t_ns, e.position_ned_m + e.velocity_ned_m_s * dt, e.velocity_ned_m_s,
-                          rotation_from_quat(qn / np.linalg.norm(qn)), np.array(x[10:13]),
-                          e.var_position + e.var_velocity * dt * dt, e.var_velocity,
-                          e.var_attitude + e.var_rate * dt * dt, e.var_rate)
+        return e.moved(t_ns, rotation_from_quat(qn / np.linalg.norm(qn)), np.array(x[10:13]))
 
     # ------------------------------------------------------------------ step
     def step(self, t_ns: int, measurements: list[Measurement]) -> np.ndarray:

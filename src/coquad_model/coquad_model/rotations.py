@@ -127,6 +127,12 @@ def quat_ned_frd_to_enu_flu(q_ned_frd: np.ndarray) -> np.ndarray:
     return quat_from_matrix(t @ rotation_from_quat(q_ned_frd) @ f)
 
 
+def quat_enu_flu_to_ned_frd(q_enu_flu: np.ndarray) -> np.ndarray:
+    """The inverse of ``quat_ned_frd_to_enu_flu``: ``R_ned_frd = T @ R_enu_flu @ F``, the same
+    map (both swaps are their own inverses)."""
+    return quat_ned_frd_to_enu_flu(q_enu_flu)
+
+
 def quat_from_matrix(r: np.ndarray) -> np.ndarray:
     """Unit quaternion (w, x, y, z), w >= 0, of a rotation matrix (Shepperd's method)."""
     tr = r[0, 0] + r[1, 1] + r[2, 2]
