@@ -14,8 +14,9 @@ agents' CG estimates are fused as independent estimates of one quantity.
   ``var_v += var_w |r_j|^2`` (first order, isotropic).
 - **To the step time** ``t`` from the sample's stamp ``s`` (its latency plus the time to the
   next step: 8 ms for PX4's 100 Hz odometry 5 ms late at 250 Hz): the attitude and body rate
-  through the rigid body's dynamics (``coquad_model.dynamics``, the plant's own kernel, eq.
-  12-16) under the wrench of the agent commands applied in between (``add_commands``; with
+  through the rigid body's dynamics (``coquad_model.dynamics``, the plant's own kernel: eq.
+  12-16 with errata 5 and 6, body rates and the rotors' gyroscopic torque; the wrench clipped
+  to the rotors' limits, errata 11) under the wrench of the agent commands applied in between (``add_commands``; with
   ``vehicle.quad.motor_time_constant_s`` the rotors' lag too: ``RotorTransient`` of
   ``coquad_model.rotors`` from the speeds the previous command left them at, settled at the
   first), a Smith predictor (O. J. M. Smith, "Closer control of loops with dead time", Chem.
