@@ -16,15 +16,15 @@ agents' CG estimates are fused as independent estimates of one quantity.
   next step: 8 ms for PX4's 100 Hz odometry 5 ms late at 250 Hz): the attitude and body rate
   through the rigid body's dynamics (``coquad_model.dynamics``, the plant's own kernel: eq.
   12-16 with errata 5 and 6, body rates and the rotors' gyroscopic torque; the wrench clipped
-  to the rotors' limits, errata 11) under the wrench of the agent commands applied in
-  between (``add_commands``; with ``vehicle.quad.motor_time_constant_s`` the rotors' lag too: ``RotorTransient`` of
-  ``coquad_model.rotors`` from the speeds the previous command left them at, settled at the
-  first), a Smith predictor (O. J. M. Smith, "Closer control of loops with dead time", Chem.
-  Eng. Prog. 53(5), 1957). At constant rate instead, the central TLQR's roll
-  loop limit-cycles on that delay (--sensing odometry, 20 s set-point: rotors saturated 65 %
-  of the time against 0.2 %). Without commands (none known yet): constant body rate,
-  ``R(t) = R_wb Exp(w_b (t - s))``. The position at constant velocity, ``p(t) = p + v (t -
-  s)``, ``var_p += var_v (t - s)^2``.
+  to the rotors' limits, errata 11) under the wrench of the agent commands applied in between
+  (``add_commands``; with ``vehicle.quad.motor_time_constant_s`` the rotors' lag too:
+  ``RotorTransient`` of ``coquad_model.rotors`` from the speeds the previous command left them
+  at, settled at the first), a Smith predictor (O. J. M. Smith, "Closer control of loops with
+  dead time", Chem. Eng. Prog. 53(5), 1957). At constant rate instead, the central TLQR's roll
+  loop limit-cycles on that delay (--sensing odometry, 20 s set-point: rotors saturated 65 % of
+  the time against 0.2 %). Without commands (none known yet): constant body rate, ``R(t) = R_wb
+  Exp(w_b (t - s))``. The position at constant velocity, ``p(t) = p + v (t - s)``, ``var_p +=
+  var_v (t - s)^2``.
 - **Fusion** of the agents in use: position, velocity and rate by inverse-variance weighting
   per axis (the minimum-variance combination of independent unbiased estimates; Bar-Shalom,
   Li, Kirubarajan, "Estimation with Applications to Tracking and Navigation", 2001, §1.4);
