@@ -1,7 +1,8 @@
 """The estimator node on a real (isolated) ROS graph, odometry profile stepped by its timer
 (real vehicles: the system clock): nothing before a first sample, then a state per tick
 carried to the tick's time, a lost agent reported, a NaN sample ignored and counted; the
-timer refused on sim time."""
+timer refused on sim time. Stepped by the odometry itself, one silent agent does not stall
+the state."""
 
 from __future__ import annotations
 
@@ -21,7 +22,7 @@ from coquad_model.vehicle import VehicleDescription
 from coquad_ros import qos, topics
 from coquad_ros.conversions import state_to_list
 from coquad_sim.sensors import SensorSuite, Truth, sensor_config
-from coquad_sim.sensors_node import _fill_odometry
+from coquad_sim.sensors_node import fill_agent_odometry
 from coquad_testing.standins import spin_in_thread
 
 TIMEOUT_S = 20.0
@@ -29,9 +30,9 @@ POSITION_NED_M = (1.0, 2.0, -3.0)
 YAW_RAD = 0.3
 
 
-def _timer_params(use_sim_time: bool = False) -> list[Parameter]:
-    return [Parameter("profile", value="odometry"), Parameter("step_source", value="timer"),
-            Parameter("control_rate_hz", value=100.0),
+def _params(step_source: str = "timer", use_sim_time: bool = False) -> list[Parameter]:
+    return [Parameter("profile", value="odometry"), Parameter("step_source", value=step_source),
+            Parameter("control_rate_hz", value=100.0), Parameter("lockstep", value=False),
             Parameter("use_sim_time", value=use_sim_time)]
 
 
@@ -52,9 +53,9 @@ class Vehicles:
         for j in range(2):
             p, r_wa = suite.agent_pose(x, j)
             msg = Odometry()
-            _fill_odometry(msg, {"position_ned_m": p, "quaternion": quat_from_matrix(r_wa),
-                                 "velocity_ned_m_s": np.zeros(3),
-                                 "rate_frd_rad_s": np.zeros(3)}, config)
+            fill_agent_odometry(msg, {"position_ned_m": p, "quaternion": quat_from_matrix(r_wa),
+                                      "velocity_ned_m_s": np.zeros(3),
+                                      "rate_frd_rad_s": np.zeros(3)}, config)
             msg.header.frame_id = topics.WORLD_FRAME_ENU
             msg.child_frame_id = topics.agent_flu_frame(j + 1)
             self.messages.append(msg)
@@ -65,7 +66,7 @@ class Vehicles:
         self.send_nan = threading.Event()
         self.invalid_counted = threading.Event()
         self.states: list[tuple[int, np.ndarray]] = []
-        self.enough = threading.Event()
+        self._received = threading.Condition()
         self.lost_2 = threading.Event()
         self.node.create_subscription(SystemState, topics.STATE, self._on_state, qos.CONTROL)
         self.node.create_subscription(DiagnosticArray, topics.DIAGNOSTICS, self._on_diag,
@@ -91,10 +92,15 @@ class Vehicles:
             self.first_sample_ns = now.sec * 1_000_000_000 + now.nanosec
 
     def _on_state(self, msg: SystemState) -> None:
-        self.states.append((msg.header.stamp.sec * 1_000_000_000 + msg.header.stamp.nanosec,
-                            np.array(state_to_list(msg))))
-        if len(self.states) >= 30:
-            self.enough.set()
+        with self._received:
+            self.states.append((msg.header.stamp.sec * 1_000_000_000
+                                + msg.header.stamp.nanosec, np.array(state_to_list(msg))))
+            self._received.notify_all()
+
+    def wait_states(self, n: int) -> bool:
+        """At least ``n`` states received, within ``TIMEOUT_S``."""
+        with self._received:
+            return self._received.wait_for(lambda: len(self.states) >= n, TIMEOUT_S)
 
     def _on_diag(self, msg: DiagnosticArray) -> None:
         for st in msg.status:
@@ -106,11 +112,11 @@ class Vehicles:
 
 
 def test_timer_steps_on_the_system_clock_from_the_first_sample(ros_context):
-    estimator = EstimatorNode(context=ros_context, parameter_overrides=_timer_params())
+    estimator = EstimatorNode(context=ros_context, parameter_overrides=_params())
     vehicles = Vehicles(ros_context)
     stops = [spin_in_thread(estimator), spin_in_thread(vehicles.node)]
     try:
-        assert vehicles.enough.wait(TIMEOUT_S), f"{len(vehicles.states)} states"
+        assert vehicles.wait_states(30), f"{len(vehicles.states)} states"
         stamps = np.array([s for s, _ in vehicles.states])
         assert stamps[0] >= vehicles.first_sample_ns, "a state before any odometry"
         assert np.all(np.diff(stamps) > 0)
@@ -133,4 +139,25 @@ def test_timer_steps_on_the_system_clock_from_the_first_sample(ros_context):
 
 def test_the_timer_refuses_sim_time(ros_context):
     with pytest.raises(ValueError, match="^step_source: timer"):
-        EstimatorNode(context=ros_context, parameter_overrides=_timer_params(True))
+        EstimatorNode(context=ros_context, parameter_overrides=_params(use_sim_time=True))
+
+
+def test_a_silent_agent_does_not_stall_the_odometry_steps(ros_context):
+    estimator = EstimatorNode(context=ros_context, parameter_overrides=_params("odometry"))
+    vehicles = Vehicles(ros_context)
+    stops = [spin_in_thread(estimator), spin_in_thread(vehicles.node)]
+    try:
+        assert vehicles.wait_states(20), f"{len(vehicles.states)} states"
+        vehicles.agent_2_silent.set()
+        assert vehicles.lost_2.wait(TIMEOUT_S), "agent 2's silence never reported"
+        n = len(vehicles.states)
+        assert vehicles.wait_states(n + 30), "the states stopped with agent 2"
+        stamps = np.array([s for s, _ in vehicles.states])
+        assert np.all(np.diff(stamps) > 0)
+        x = np.array([v for _, v in vehicles.states[n:]])
+        assert np.allclose(x[:, 0:3], POSITION_NED_M, atol=1e-9), "agent 1 alone moved it"
+    finally:
+        for stop in stops:
+            stop()
+        vehicles.node.destroy_node()
+        estimator.destroy_node()

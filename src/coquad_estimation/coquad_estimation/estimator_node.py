@@ -11,7 +11,8 @@ Thin: messages -> NED/FRD arrays -> ``Estimator`` (estimator.py) -> ``SystemStat
 - ``imu`` (hardware): step on each set of IMU messages of one stamp (one per agent), with
   whatever other measurements have arrived; the step counts from 0;
 - ``odometry`` (odometry profile, a lockstep plant that stamps every vehicle alike, such as
-  the PX4 stand-in): step on each set of odometry messages of one stamp, one per agent;
+  the PX4 stand-in): step on each set of odometry messages of one stamp, one per agent (an
+  agent silent for ``agent_timeout_s`` of the others' stamps is left out: reported lost);
 - ``timer`` (odometry profile, real vehicles, ``use_sim_time`` false): step at
   ``control_rate_hz`` on the system clock with the odometry that has arrived, each agent's
   newest carried to the tick's time; nothing is published before a first sample.
@@ -161,26 +162,41 @@ class EstimatorNode(EstimatorFusion, Node):
 
     def _try_stamp_step(self) -> None:
         """Step on each set of the stepping kind's messages (IMU or odometry) of one stamp,
-        one per agent, with every other measurement that has arrived."""
+        one per agent, with every other measurement that has arrived.
+
+        An agent that falls silent while another's samples run more than ``agent_timeout_s``
+        past the oldest one waiting is left out of that step (the odometry fusion reports it
+        lost, the IMU estimator skips the step with a warning): one vehicle that stops must
+        not stall the state, nor let the others' samples pile up."""
         kind, make = self.config.step_source, self._stepping
         heads = [self._queues[make(j)] for j in range(1, self.n + 1)]
-        while all(heads):
-            stamps = [stamp_ns(q[0].header.stamp) for q in heads]
-            t = max(stamps)
-            for q, s in zip(heads, stamps):      # drop samples no other agent has
-                if s < t:
-                    q.popleft()
-            if not all(heads) or any(stamp_ns(q[0].header.stamp) != t for q in heads):
-                continue
-            if not self._commands_due(any(len(q) > 1 for q in heads)):
+        wait_ns = round(self.config.agent_timeout_s * 1e9)
+        while any(heads):
+            stamps = [stamp_ns(q[0].header.stamp) for q in heads if q]
+            if all(heads):
+                t = max(stamps)
+                for q in heads:                  # drop samples no other agent has
+                    if stamp_ns(q[0].header.stamp) < t:
+                        q.popleft()
+                if not all(heads) or any(stamp_ns(q[0].header.stamp) != t for q in heads):
+                    continue
+                newer = any(len(q) > 1 for q in heads)
+            else:
+                t = min(stamps)
+                if max(stamp_ns(q[-1].header.stamp) for q in heads if q) - t <= wait_ns:
+                    return                       # the silent agents may yet answer
+                newer = True
+            if not self._commands_due(newer):
                 return
             taken = {name: list(q) for name, q in self._queues.items()
                      if self._topic_kind[name][0] != kind}
             for name in taken:
                 self._queues[name].clear()
-            stamp = heads[0][0].header.stamp
-            for j in range(1, self.n + 1):
-                taken[make(j)] = [self._queues[make(j)].popleft()]
+            stamp = None
+            for j, q in enumerate(heads, 1):
+                if q and stamp_ns(q[0].header.stamp) == t:
+                    taken[make(j)] = [q.popleft()]
+                    stamp = taken[make(j)][0].header.stamp
             self._step(self._hw_step, t, stamp, taken)
             self._hw_step += 1
 

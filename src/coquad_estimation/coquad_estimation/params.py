@@ -25,7 +25,8 @@ ESTIMATOR_PARAMETERS: tuple[ParameterSpec, ...] = (
                   "manifest: fuse step k once every message of the sim's coquad/sensor_step "
                   "is in (lockstep, deterministic); imu: once every agent's IMU of one stamp "
                   "is in (hardware); odometry: once every agent's odometry of one stamp is in "
-                  "(a lockstep plant that stamps every vehicle alike: the PX4 stand-in); "
+                  "(a lockstep plant that stamps every vehicle alike: the PX4 stand-in), "
+                  "without an agent silent for agent_timeout_s of the others' stamps; "
                   "timer: at control_rate_hz on the node's clock, the newest odometry carried "
                   "to now (odometry profile, real vehicles)"),
     ParameterSpec("lockstep", True,

@@ -16,8 +16,9 @@ import numpy as np
 from sensor_msgs.msg import FluidPressure, Imu, MagneticField, NavSatFix, NavSatStatus
 
 from coquad_interfaces.msg import SensorStep
-from coquad_model.rotations import quat_ned_frd_to_enu_flu, rotation_from_quat
+from coquad_model.rotations import quat_ned_frd_to_enu_flu
 from coquad_ros import qos, topics
+from coquad_sim import telemetry
 from coquad_sim.sensors import SensorSuite, ned_to_geodetic, sensor_config, truth_of
 
 #: message type and topic of each sensor kind (GNSS: two topics, fix and velocity)
@@ -121,20 +122,17 @@ class SimSensors:
             f = msg.magnetic_field
             f.x, f.y, f.z = _flu(d["field_frd_t"])
         elif make is topics.agent_odometry:
-            _fill_odometry(msg, d, c)
+            fill_agent_odometry(msg, d, c)
 
 
-def _fill_odometry(msg: Odometry, d: dict, c) -> None:
-    """As the PX4 bridge publishes it (REP-103, nav_msgs/Odometry): pose in ``map`` (ENU),
-    twist in the child frame (the agent's FLU body), covariances the model's variances."""
-    p = msg.pose.pose.position
-    p.x, p.y, p.z = _enu(d["position_ned_m"])
-    o = msg.pose.pose.orientation
-    o.w, o.x, o.y, o.z = (float(v) for v in quat_ned_frd_to_enu_flu(d["quaternion"]))
-    v_frd = rotation_from_quat(np.asarray(d["quaternion"])).T @ d["velocity_ned_m_s"]
-    lin, ang = msg.twist.twist.linear, msg.twist.twist.angular
-    lin.x, lin.y, lin.z = _flu(v_frd)
-    ang.x, ang.y, ang.z = _flu(d["rate_frd_rad_s"])
+def fill_agent_odometry(msg: Odometry, d: dict, c) -> None:
+    """An agent's odometry sample ``d`` as the PX4 bridge publishes it (REP-103,
+    nav_msgs/Odometry: pose in ``map`` (ENU), twist in the child frame, the agent's FLU body),
+    covariances the sensing model's variances (``c``, the sim's ``sensing.odometry.*``)."""
+    telemetry.fill_odometry_motion(msg, [float(v) for v in d["position_ned_m"]],
+                                   [float(v) for v in d["quaternion"]],
+                                   [float(v) for v in d["velocity_ned_m_s"]],
+                                   [float(v) for v in d["rate_frd_rad_s"]])
     pose_var = [c["odometry.position_std_m"] ** 2] * 3 + [c["odometry.attitude_std_rad"] ** 2] * 3
     twist_var = [c["odometry.velocity_std_m_s"] ** 2] * 3 + [c["odometry.rate_std_rad_s"] ** 2] * 3
     msg.pose.covariance = np.diag(pose_var).ravel().tolist()

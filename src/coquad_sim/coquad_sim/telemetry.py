@@ -16,12 +16,21 @@ def fill_odometry(o, x, q, sec: int, nsec: int):
     """Write the (15,) state ``x`` with attitude quaternion ``q`` (FRD -> NED) into the
     ``nav_msgs/Odometry`` ``o`` (ENU position, FLU twist)."""
     o.header.stamp.sec, o.header.stamp.nanosec = sec, nsec
+    return fill_odometry_motion(o, x[ly.POSITION], q, x[ly.VELOCITY].tolist(),
+                                x[ly.BODY_RATE].tolist())
+
+
+def fill_odometry_motion(o, position_ned_m, q, velocity_ned_m_s, body_rate_frd_rad_s):
+    """Write a body's motion (NED position and velocity, attitude ``q`` FRD -> NED, FRD body
+    rates) into the ``nav_msgs/Odometry`` ``o`` as REP-103 has it: pose in the world ENU
+    frame, twist in the child frame (the body's FLU). Header and covariances are the
+    caller's."""
     pose = o.pose.pose
-    n, e, d = x[ly.POSITION]
+    n, e, d = position_ned_m
     pose.position.x, pose.position.y, pose.position.z = float(e), float(n), float(-d)
     qo = pose.orientation
     qo.w, qo.x, qo.y, qo.z = enu_flu_quaternion(q)
-    lin, ang = odometry_twist(q, x[ly.VELOCITY].tolist(), x[ly.BODY_RATE].tolist())
+    lin, ang = odometry_twist(q, velocity_ned_m_s, body_rate_frd_rad_s)
     tw = o.twist.twist
     tw.linear.x, tw.linear.y, tw.linear.z = lin
     tw.angular.x, tw.angular.y, tw.angular.z = ang
