@@ -1,8 +1,8 @@
 """The estimator node on a real (isolated) ROS graph, odometry profile stepped by its timer
-(real vehicles: the system clock): nothing before a first sample, then a state per tick
+(real vehicles: the system clock): nothing before a first valid sample, then a state per tick
 carried to the tick's time, a lost agent reported, a NaN sample ignored and counted; the
 timer refused on sim time. Stepped by the odometry itself, one silent agent does not stall
-the state."""
+the state, and its backlog delivered late does not take the state's stamp back."""
 
 from __future__ import annotations
 
@@ -13,6 +13,7 @@ from nav_msgs.msg import Odometry
 import numpy as np
 import pytest
 from rclpy.parameter import Parameter
+from rclpy.serialization import deserialize_message, serialize_message
 
 from coquad_estimation.estimator_node import EstimatorNode
 from coquad_interfaces.msg import SystemState
@@ -38,9 +39,11 @@ def _params(step_source: str = "timer", use_sim_time: bool = False) -> list[Para
 
 class Vehicles:
     """Both agents' odometry of a vehicle at rest at a known pose, stamped on the system
-    clock at 100 Hz; agent 2 falls silent when told; the states and diagnostics received."""
+    clock at 100 Hz, the first ``invalid_ticks`` of them NaN; agent 2 falls silent when told,
+    or holds its samples back and sends them all at once when released; the states and
+    diagnostics received."""
 
-    def __init__(self, ctx) -> None:
+    def __init__(self, ctx, invalid_ticks: int = 0) -> None:
         import rclpy
         self.node = rclpy.create_node("test_vehicles", context=ctx)
         model = VehicleModel.from_description(VehicleDescription())
@@ -61,13 +64,19 @@ class Vehicles:
             self.messages.append(msg)
         self.pubs = [self.node.create_publisher(Odometry, topics.agent_odometry(j + 1),
                                                 qos.CONTROL) for j in range(2)]
-        self.first_sample_ns = None
+        self.invalid_ticks = invalid_ticks
+        self.first_sample_ns = None              # of the first valid sample
         self.agent_2_silent = threading.Event()
+        self.hold_agent_2 = threading.Event()
+        self.held: list[Odometry] = []
         self.send_nan = threading.Event()
-        self.invalid_counted = threading.Event()
+        self.invalid_seen = 0                    # the estimator's count, last reported
+        self.invalid_over = 0
+        self.invalid_counted = threading.Event()  # reported above invalid_over
         self.states: list[tuple[int, np.ndarray]] = []
         self._received = threading.Condition()
         self.lost_2 = threading.Event()
+        self.found_2 = threading.Event()        # no agent lost, after agent 2 was
         self.node.create_subscription(SystemState, topics.STATE, self._on_state, qos.CONTROL)
         self.node.create_subscription(DiagnosticArray, topics.DIAGNOSTICS, self._on_diag,
                                       qos.TELEMETRY)
@@ -79,7 +88,14 @@ class Vehicles:
             if j == 1 and self.agent_2_silent.is_set():
                 continue
             msg.header.stamp = now
-            if j == 0 and self.send_nan.is_set():
+            if j == 1 and self.hold_agent_2.is_set():
+                self.held.append(deserialize_message(serialize_message(msg), Odometry))
+                continue
+            if j == 1 and self.held:
+                for old in self.held:
+                    pub.publish(old)
+                self.held.clear()
+            if self.invalid_ticks or (j == 0 and self.send_nan.is_set()):
                 self.send_nan.clear()            # one bad sample
                 bad = Odometry()
                 bad.header = msg.header
@@ -88,7 +104,9 @@ class Vehicles:
                 pub.publish(bad)
                 continue
             pub.publish(msg)
-        if self.first_sample_ns is None:
+        if self.invalid_ticks:
+            self.invalid_ticks -= 1
+        elif self.first_sample_ns is None:
             self.first_sample_ns = now.sec * 1_000_000_000 + now.nanosec
 
     def _on_state(self, msg: SystemState) -> None:
@@ -107,18 +125,23 @@ class Vehicles:
             values = {kv.key: kv.value for kv in st.values}
             if st.name == "estimator" and values.get("lost_agents") == "2":
                 self.lost_2.set()
-            if st.name == "estimator" and int(values.get("invalid", "0")) > 0:
-                self.invalid_counted.set()
+            if st.name == "estimator" and values.get("lost_agents") == "" \
+                    and self.lost_2.is_set():
+                self.found_2.set()
+            if st.name == "estimator":
+                self.invalid_seen = int(values.get("invalid", "0"))
+                if self.invalid_seen > self.invalid_over:
+                    self.invalid_counted.set()
 
 
 def test_timer_steps_on_the_system_clock_from_the_first_sample(ros_context):
     estimator = EstimatorNode(context=ros_context, parameter_overrides=_params())
-    vehicles = Vehicles(ros_context)
+    vehicles = Vehicles(ros_context, invalid_ticks=5)
     stops = [spin_in_thread(estimator), spin_in_thread(vehicles.node)]
     try:
         assert vehicles.wait_states(30), f"{len(vehicles.states)} states"
         stamps = np.array([s for s, _ in vehicles.states])
-        assert stamps[0] >= vehicles.first_sample_ns, "a state before any odometry"
+        assert stamps[0] >= vehicles.first_sample_ns, "a state before any valid odometry"
         assert np.all(np.diff(stamps) > 0)
         x = np.array([v for _, v in vehicles.states])
         assert np.allclose(x[:, 0:3], POSITION_NED_M, atol=1e-9)
@@ -127,6 +150,8 @@ def test_timer_steps_on_the_system_clock_from_the_first_sample(ros_context):
         vehicles.agent_2_silent.set()
         assert vehicles.lost_2.wait(TIMEOUT_S), "agent 2's silence never reported"
         assert np.isfinite(vehicles.states[-1][1]).all()
+        vehicles.invalid_over = vehicles.invalid_seen      # the first ticks' NaN
+        vehicles.invalid_counted.clear()
         vehicles.send_nan.set()                  # agent 1 sends NaN: ignored and counted
         assert vehicles.invalid_counted.wait(TIMEOUT_S), "the NaN sample was not counted"
         assert all(np.isfinite(x).all() for _, x in vehicles.states)
@@ -148,16 +173,50 @@ def test_a_silent_agent_does_not_stall_the_odometry_steps(ros_context):
     stops = [spin_in_thread(estimator), spin_in_thread(vehicles.node)]
     try:
         assert vehicles.wait_states(20), f"{len(vehicles.states)} states"
-        vehicles.agent_2_silent.set()
+        vehicles.hold_agent_2.set()
         assert vehicles.lost_2.wait(TIMEOUT_S), "agent 2's silence never reported"
         n = len(vehicles.states)
         assert vehicles.wait_states(n + 30), "the states stopped with agent 2"
-        stamps = np.array([s for s, _ in vehicles.states])
-        assert np.all(np.diff(stamps) > 0)
         x = np.array([v for _, v in vehicles.states[n:]])
         assert np.allclose(x[:, 0:3], POSITION_NED_M, atol=1e-9), "agent 1 alone moved it"
+        backlog = len(vehicles.held)
+        vehicles.hold_agent_2.clear()            # its held samples arrive at once, late
+        assert vehicles.found_2.wait(TIMEOUT_S), "agent 2 never found again"
+        assert vehicles.wait_states(len(vehicles.states) + 10)
+        stamps = np.array([s for s, _ in vehicles.states])
+        assert np.all(np.diff(stamps) > 0), "a state stamped before the one it followed"
+        assert backlog > 0 and estimator.core.counters.too_old > 0
     finally:
         for stop in stops:
             stop()
         vehicles.node.destroy_node()
+        estimator.destroy_node()
+
+
+def test_a_replayed_backlog_does_not_take_the_state_back(ros_context):
+    """Agent 2's samples of steps already fused, delivered again (a reconnected writer's
+    transient-local history) while agent 1's queue is empty: dropped and counted, no step
+    (called directly: the order of arrival is the test's)."""
+    estimator = EstimatorNode(context=ros_context, parameter_overrides=_params("odometry"))
+    try:
+        template = Vehicles(ros_context)
+        names = [topics.agent_odometry(j) for j in (1, 2)]
+
+        def sample(j: int, k: int) -> Odometry:
+            m = deserialize_message(serialize_message(template.messages[j]), Odometry)
+            m.header.stamp.sec, m.header.stamp.nanosec = 1, k * 10_000_000
+            return m
+
+        fused = []
+        for k in range(1, 21):
+            for j in (0, 1):
+                estimator._on_sensor(names[j], sample(j, k))
+            fused.append(estimator._last_fused_ns)
+        assert fused == [1_000_000_000 + k * 10_000_000 for k in range(1, 21)]
+        for k in range(1, 21):
+            estimator._on_sensor(names[1], sample(1, k))
+        assert estimator._last_fused_ns == fused[-1], "a step back in time"
+        assert estimator.core.counters.too_old == 20
+        template.node.destroy_node()
+    finally:
         estimator.destroy_node()

@@ -96,15 +96,15 @@ def test_fifo_preset_puts_the_critical_path_on_one_cpu():
     assert p["recorder"] == Placement(nice=10, cpus=frozenset({max(ALLOWED)}))
 
 
-def test_lockstep_puts_the_chain_on_one_cpu_unless_told_otherwise():
+def test_pin_chain_puts_the_chain_on_one_cpu_unless_told_otherwise():
     first = frozenset({min(ALLOWED)})
-    p = cli.parse_placements([], ["allocator=all"], (*NODES, "estimator"), lockstep=True)
+    p = cli.parse_placements([], ["allocator=all"], (*NODES, "estimator"), pin_chain=True)
     for node in ("sim", "estimator", "controller"):
         assert p[node].cpus == first
     assert p["allocator"].cpus == ALLOWED            # --cpus wins
     assert p["guidance"].cpus == ALLOWED             # off the chain
     assert p["recorder"].cpus == frozenset({max(ALLOWED)})
-    assert cli.parse_placements([], [], NODES, 50, lockstep=True)["sim"].fifo == 50
+    assert cli.parse_placements([], [], NODES, 50, pin_chain=True)["sim"].fifo == 50
 
 
 def test_the_launcher_places_by_the_mode_the_params_file_gives(tmp_path):

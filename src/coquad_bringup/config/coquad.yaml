@@ -410,14 +410,16 @@
     # the plant waits for every agent's command before its next step (the odometry profile
     # then waits for them too: the same in every run); false in real time. --mode sets it
     lockstep: true
-    # [s] how far back a delayed measurement is fused where it belongs (>= the largest latency)
+    # [s] how far back a delayed measurement is fused where it belongs (>= the largest latency);
+    # odometry: how far back the predictor keeps the agent commands
     history_s: 0.3
     # [-] innovation gate: chi-square 0.999 quantile times this (0: no gate); odometry: an
     # agent's CG pose against the prediction, 6 degrees of freedom
     gate_scale: 1.0
     # [-] a sensor rejected this many times in a row is accepted once without the gate (re-acquisitio
     gate_reset_count: 30
-    # [s] an agent without an accepted position fix this long is reported lost
+    # [s] an agent without an accepted position fix this long is reported lost (odometry: also
+    # how long a step waits for a silent agent, how far ahead a sample may be stamped)
     agent_timeout_s: 0.1
     # [s] no accepted position fix from any agent this long: the state is degraded (position and velo
     position_timeout_s: 0.25

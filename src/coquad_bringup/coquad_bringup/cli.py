@@ -169,14 +169,15 @@ def placements(args: argparse.Namespace, mode: str | None) -> dict:
     from coquad_ros.graph import NODE_NAMES
     return parse_placements(getattr(args, "priority", []), getattr(args, "cpus", []),
                             NODE_NAMES, args.fifo,
-                            lockstep=mode == "lockstep" and getattr(args, "pin_chain", False))
+                            pin_chain=mode == "lockstep" and getattr(args, "pin_chain", False))
 
 
 def parse_placements(priority: list[str], cpus: list[str], nodes,
-                     fifo: int | None = None, lockstep: bool = False) -> dict:
+                     fifo: int | None = None, pin_chain: bool = False) -> dict:
     """--priority, --cpus and --fifo over their defaults -> {node: scheduling.Placement},
     every field set (a child inherits nothing, whatever the launcher's own scheduling).
-    ``lockstep``: the chain on the first CPU unless --fifo places it."""
+    ``pin_chain`` (--pin-chain, lockstep): the chain on the first CPU unless --fifo places
+    it."""
     mine = scheduling.Placement(nice=os.getpriority(os.PRIO_PROCESS, 0),
                                 cpus=frozenset(os.sched_getaffinity(0)))
     prio, cpu = dict(DEFAULT_PRIORITY), dict(DEFAULT_CPUS)
@@ -185,7 +186,7 @@ def parse_placements(priority: list[str], cpus: list[str], nodes,
         # all of them, where the chain's wake-ups cross CPUs and meet the off-path nodes
         for node in CRITICAL_PATH:
             prio[node], cpu[node] = f"fifo:{fifo}", "first"
-    elif lockstep:
+    elif pin_chain:
         # a lockstep step runs one chain node at a time: on one CPU its wake-ups need no
         # cross-CPU IPI (one graph: RTF better in 11 of 11 alternating pairs, median +27 %;
         # three graphs at once: 0.50 against 0.68, every chain on the same CPU; so not the

@@ -4,11 +4,12 @@ from __future__ import annotations
 
 from coquad_ros import topics
 
-#: a replacement may keep its own clock, and need not take the recorder's back-pressure
-OPTIONAL_FOR_REPLACEMENTS = (topics.CLOCK, topics.RECORD_PROGRESS)
+#: a replacement need not read these: it may keep its own clock, and need not take the
+#: recorder's back-pressure
+NOT_READ_BY_REPLACEMENTS = (topics.CLOCK, topics.RECORD_PROGRESS)
 #: the sim's lockstep manifest: a plant that replaces the sim need not publish it (the
 #: estimator then steps on its inputs' stamps or a timer, ``estimator.step_source``)
-OPTIONAL_FROM_REPLACEMENTS = (topics.SENSOR_STEP,)
+NOT_PUBLISHED_BY_REPLACEMENTS = (topics.SENSOR_STEP,)
 
 
 def expected_endpoints(spec, started: set[str], other_hosts: bool,
@@ -29,14 +30,14 @@ def expected_endpoints(spec, started: set[str], other_hosts: bool,
                 len([s for s in spec.subscribers if s not in skip]))
     users = [s for s in spec.subscribers if s != "recorder"]
     pubs = len([p for p in spec.publishers if p in started])
-    if not pubs and spec.name in OPTIONAL_FROM_REPLACEMENTS:
+    if not pubs and spec.name in NOT_PUBLISHED_BY_REPLACEMENTS:
         return 0, 0
     if any(p not in started for p in spec.publishers) and any(s in started for s in users):
         pubs += 1
     subs = len([s for s in users if s in started])
     # a replacement must listen to what it needs
     if pubs and any(s not in started for s in users) and \
-            spec.name not in OPTIONAL_FOR_REPLACEMENTS:
+            spec.name not in NOT_READ_BY_REPLACEMENTS:
         subs += 1
     if pubs and "recorder" in spec.subscribers and "recorder" in started:
         subs += 1

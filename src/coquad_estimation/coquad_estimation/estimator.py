@@ -49,10 +49,12 @@ POSITION_KINDS = ("mocap", "gnss")
 
 @dataclass
 class Measurement:
-    """One measurement: ``kind`` (mocap, gnss, baro, mag), agent (0-based), stamp, data.
+    """One measurement: ``kind`` (mocap, gnss, baro, mag, odometry), agent (0-based), stamp,
+    data.
 
     mocap: ``position_ned_m``, ``quaternion`` (agent FRD -> NED); gnss: ``position_ned_m``,
-    ``velocity_ned_m_s`` (either may be None); baro: ``altitude_m``; mag: ``field_frd_t``."""
+    ``velocity_ned_m_s`` (either may be None); baro: ``altitude_m``; mag: ``field_frd_t``;
+    odometry: as ``OdometryFusion.to_cg`` takes it (odometry_fusion.py)."""
 
     kind: str
     agent: int
@@ -78,7 +80,9 @@ class Counters:
     accepted: dict = field(default_factory=dict)     # (kind, agent) -> n
     rejected: dict = field(default_factory=dict)
     too_old: int = 0
-    invalid: int = 0            # a message that cannot be a measurement (NaN, no rotation)
+    #: a message that cannot be a measurement (NaN, no rotation); odometry: also a sample
+    #: stamped out of the step's window (a vehicle clock not on ours), a non-finite command
+    invalid: int = 0
     gate_resets: int = 0
     replayed_steps: int = 0
 

@@ -15,7 +15,7 @@ Thin: messages -> NED/FRD arrays -> ``Estimator`` (estimator.py) -> ``SystemStat
   agent silent for ``agent_timeout_s`` of the others' stamps is left out: reported lost);
 - ``timer`` (odometry profile, real vehicles, ``use_sim_time`` false): step at
   ``control_rate_hz`` on the system clock with the odometry that has arrived, each agent's
-  newest carried to the tick's time; nothing is published before a first sample.
+  newest carried to the tick's time; nothing is published before a first valid sample.
 
 The odometry profile also reads every ``agent_j/cmd`` (the commands the plant applies) to
 carry each agent's sample to the step's time through the rigid body's dynamics
@@ -112,6 +112,10 @@ class EstimatorNode(EstimatorFusion, Node):
         got = self._command_sets.setdefault(t, {})
         got[j] = msg
         if len(got) < self.n:
+            # a set an agent never completes (its commands stopped) goes after history_s
+            keep = t - round(self.config.history_s * 1e9)
+            for old in [s for s in self._command_sets if s < keep]:
+                del self._command_sets[old]
             return
         for old in [s for s in self._command_sets if s <= t]:
             done = self._command_sets.pop(old)
@@ -167,11 +171,21 @@ class EstimatorNode(EstimatorFusion, Node):
         An agent that falls silent while another's samples run more than ``agent_timeout_s``
         past the oldest one waiting is left out of that step (the odometry fusion reports it
         lost, the IMU estimator skips the step with a warning): one vehicle that stops must
-        not stall the state, nor let the others' samples pile up."""
+        not stall the state, nor let the others' samples pile up. A sample stamped at or
+        before the last step fused (a backlog delivered late) is dropped and counted
+        ``too_old``: the state's stamp never goes back."""
         kind, make = self.config.step_source, self._stepping
         heads = [self._queues[make(j)] for j in range(1, self.n + 1)]
         wait_ns = round(self.config.agent_timeout_s * 1e9)
         while any(heads):
+            last = self._last_fused_ns
+            if last is not None:
+                for q in heads:
+                    while q and stamp_ns(q[0].header.stamp) <= last:
+                        q.popleft()
+                        self.core.counters.too_old += 1
+                if not any(heads):
+                    return
             stamps = [stamp_ns(q[0].header.stamp) for q in heads if q]
             if all(heads):
                 t = max(stamps)

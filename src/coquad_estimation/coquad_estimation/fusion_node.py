@@ -69,8 +69,9 @@ def sensor_topics(profile: str, n_agents: int) -> dict[str, tuple[str, int, type
 
 def _variance(value: float, std: float) -> float:
     """A message's variance, or ``std^2`` where it is unknown (<= 0 or not finite: REP-103
-    and nav_msgs say -1 / 0 for unknown)."""
-    return value if math.isfinite(value) and value > 0.0 else std * std
+    and nav_msgs say -1 / 0 for unknown); at least 1e-18 (the schema's smallest std
+    squared), so that its inverse-variance weight is finite."""
+    return max(value, 1e-18) if math.isfinite(value) and value > 0.0 else std * std
 
 
 def odometry_data(m: Odometry, c) -> dict | None:
@@ -85,12 +86,12 @@ def odometry_data(m: Odometry, c) -> dict | None:
     if not all(map(math.isfinite, values)) or not 0.5 < norm < 1.5:
         return None
     q = quat_enu_flu_to_ned_frd(np.array([o.w, o.x, o.y, o.z]) / norm)
-    v_frd = np.array(_frd(m.twist.twist.linear))
+    v_frd = np.array(_frd(t.linear))
     pc, tc = m.pose.covariance, m.twist.covariance
-    return {"position_ned_m": np.array([p.y, p.x, -p.z]),
+    return {"position_ned_m": np.array(_ned(p)),
             "quaternion": q,
             "velocity_ned_m_s": rotation_from_quat(q) @ v_frd,
-            "rate_frd_rad_s": np.array(_frd(m.twist.twist.angular)),
+            "rate_frd_rad_s": np.array(_frd(t.angular)),
             # ENU axes -> NED: x and y swap (variances are per axis, signs do not matter)
             "var_position": np.array([_variance(pc[i], c.odometry_position_std_m)
                                       for i in (7, 0, 14)]),
@@ -141,9 +142,8 @@ class EstimatorFusion:
                 if kind == "imu":
                     imus[j] = (_frd(m.angular_velocity), _frd(m.linear_acceleration))
                 elif kind == "mocap":
-                    p = m.pose.position
                     meas.append(Measurement("mocap", j, s, {
-                        "position_ned_m": (p.y, p.x, -p.z),
+                        "position_ned_m": _ned(m.pose.position),
                         "quaternion": _ned_frd(m.pose.orientation)}))
                 elif kind == "gnss":
                     meas.append(Measurement("gnss", j, s, {
@@ -171,10 +171,13 @@ class EstimatorFusion:
             invalid = self.core.counters.invalid
             x = self.core.step(t_ns, meas)
             if self.core.counters.invalid > invalid:
+                off = self.core.clock_offset_s
                 self.get_logger().warning(
-                    f"odometry stamped {self.core.ahead_s:.3f} s after the step's time: left "
-                    "out (is the vehicle's clock on this host's? PX4: UXRCE_DDS_SYNCT 1)",
-                    throttle_duration_sec=1.0)
+                    f"odometry stamped {abs(off):.3f} s {'after' if off > 0 else 'before'} "
+                    "the step's time: left out (is the vehicle's clock on this host's? PX4: "
+                    "UXRCE_DDS_SYNCT 1)", throttle_duration_sec=1.0)
+            if c.step_source == "timer" and all(e is None for e in self.core.latest):
+                return                    # real vehicles: nothing before a first valid sample
         elif any(i is None for i in imus):
             self.get_logger().warning(f"step {k}: an agent's IMU is missing; step skipped",
                                       throttle_duration_sec=1.0)
@@ -201,7 +204,11 @@ class EstimatorFusion:
         """Every agent's command ``(T, Mx, My, Mz)`` of the state stamped ``t_ns`` (what the
         plant applies from then on): the odometry profile's predictor uses them."""
         if self.config.profile == "odometry":
+            invalid = self.core.counters.invalid
             self.core.add_commands(t_ns, rows)
+            if self.core.counters.invalid > invalid:
+                self.get_logger().warning("agent commands with a non-finite value: left out "
+                                          "of the predictor", throttle_duration_sec=1.0)
 
     def _geodetic_to_ned(self, m: NavSatFix) -> tuple[float, float, float]:
         c = self.config

@@ -23,8 +23,10 @@ agents' CG estimates are fused as independent estimates of one quantity.
   dead time", Chem. Eng. Prog. 53(5), 1957). At constant rate instead, the central TLQR's roll
   loop limit-cycles on that delay (--sensing odometry, 20 s set-point: rotors saturated 65 % of
   the time against 0.2 %). Without commands (none known yet): constant body rate, ``R(t) = R_wb
-  Exp(w_b (t - s))``. The position at constant velocity, ``p(t) = p + v (t - s)``, ``var_p +=
-  var_v (t - s)^2``.
+  Exp(w_b (t - s))``. The translation with them: ``p(t) = p + v (t - s) + dp``, ``v(t) = v +
+  dv``, ``dp`` and ``dv`` the same integration's, of the thrust along the carried attitude
+  and gravity (the external forces, drag and wind, are not known: zero); without commands
+  at constant velocity. ``var_p += var_v (t - s)^2``.
 - **Fusion** of the agents in use: position, velocity and rate by inverse-variance weighting
   per axis (the minimum-variance combination of independent unbiased estimates; Bar-Shalom,
   Li, Kirubarajan, "Estimation with Applications to Tracking and Navigation", 2001, §1.4);
@@ -44,8 +46,10 @@ agents' CG estimates are fused as independent estimates of one quantity.
   the prediction, not the agents, is wrong (e.g. every autopilot reset its origin): the next
   sample is accepted without the gate (re-acquisition, counted in ``gate_resets``), before
   the state would degrade at ``position_timeout_s``.
-- **Clocks**: a sample stamped more than ``agent_timeout_s`` after the step is counted
-  invalid and left out (a vehicle clock not on the estimator's; PX4: ``UXRCE_DDS_SYNCT``).
+- **Clocks**: a sample stamped more than ``agent_timeout_s`` after the step, or more than
+  ``position_timeout_s`` before it (it could not be fused), is counted invalid and left out:
+  a vehicle clock not on the estimator's (PX4: ``UXRCE_DDS_SYNCT``; without it PX4 stamps
+  time since boot), or a delivery that late.
 - **Availability**: as the IMU estimator (``estimator.py``): an agent whose last accepted
   sample is older than ``agent_timeout_s`` is *lost* and left out (the others carry the
   estimate); none within it: the newest samples up to ``position_timeout_s`` old are used;
@@ -102,12 +106,14 @@ class CgEstimate:
         return self.moved(t_ns, self.r_wb @ rot_exp(self.rate_frd_rad_s * dt),
                           self.rate_frd_rad_s)
 
-    def moved(self, t_ns: int, r_wb: np.ndarray, rate_frd_rad_s: np.ndarray) -> CgEstimate:
-        """At ``t_ns`` with the attitude and rate given, the position at constant velocity,
-        the variances grown with the time."""
+    def moved(self, t_ns: int, r_wb: np.ndarray, rate_frd_rad_s: np.ndarray,
+              dp_ned_m=0.0, dv_ned_m_s=0.0) -> CgEstimate:
+        """At ``t_ns`` with the attitude and rate given, the position at constant velocity
+        plus ``dp_ned_m`` and the velocity plus ``dv_ned_m_s``, the variances grown with the
+        time."""
         dt = (t_ns - self.stamp_ns) * 1e-9
-        return CgEstimate(t_ns, self.position_ned_m + self.velocity_ned_m_s * dt,
-                          self.velocity_ned_m_s, r_wb, rate_frd_rad_s,
+        return CgEstimate(t_ns, self.position_ned_m + self.velocity_ned_m_s * dt + dp_ned_m,
+                          self.velocity_ned_m_s + dv_ned_m_s, r_wb, rate_frd_rad_s,
                           self.var_position + self.var_velocity * dt * dt, self.var_velocity,
                           self.var_attitude + self.var_rate * dt * dt, self.var_rate)
 
@@ -146,7 +152,8 @@ class OdometryFusion:
         self.t_ns: int | None = None
         self.fused: CgEstimate | None = None       # the newest fused estimate
         self.current = False                       # fused at the latest step (not degraded)
-        self.ahead_s = 0.0        # how far the last sample stamped in the future was ahead
+        #: [s] the last sample left out for its stamp: how far after (> 0) or before the step
+        self.clock_offset_s = 0.0
         c = config
         self._prior = CgEstimate(0, np.array(c.initial_position_ned_m, dtype=float),
                                  np.zeros(3), rotation_from_quat(quat_from_euler(
@@ -174,8 +181,13 @@ class OdometryFusion:
                           float(d["var_attitude"]), float(d["var_rate"]))
 
     def add_commands(self, t_ns: int, agent_commands) -> None:
-        """The (N, 4) agent commands the plant applies from ``t_ns`` on (to the next)."""
+        """The (N, 4) agent commands the plant applies from ``t_ns`` on (to the next). A set
+        with a non-finite value is counted ``invalid`` and left out (the carry goes on under
+        the previous set): one NaN would otherwise poison every carry after it."""
         u = np.asarray(agent_commands, dtype=float)
+        if not np.isfinite(u).all():
+            self.counters.invalid += 1
+            return
         if self.lag:
             if self._wrenches:                 # the speeds the last command left them at
                 omega0 = self._wrenches[-1].speeds((t_ns - self._wrench_t[-1]) * 1e-9)
@@ -195,9 +207,9 @@ class OdometryFusion:
             del self._wrench_t[:old], self._wrenches[:old]
 
     def carry(self, e: CgEstimate, t_ns: int, j: int | None = None) -> CgEstimate:
-        """``e`` carried to ``t_ns``: the rotation through the rigid body's dynamics under
-        the commands applied in between (when known), the translation at constant
-        velocity. ``j``: the agent whose ``latest`` ``e`` is (continues its last carry)."""
+        """``e`` carried to ``t_ns`` through the rigid body's dynamics under the commands
+        applied in between (when known; else at constant velocity and rate). ``j``: the
+        agent whose ``latest`` ``e`` is (continues its last carry)."""
         ts, ws = self._wrench_t, self._wrenches
         if t_ns <= e.stamp_ns or not ts or ts[0] > e.stamp_ns:
             return e.at(t_ns)
@@ -221,19 +233,23 @@ class OdometryFusion:
             i += 1
         if j is not None:
             self._carried[j] = (e.stamp_ns, x, t_ns)
+        # x[0:6]: the displacement and velocity beyond constant velocity (started at zero)
         qn = np.array(x[6:10])
-        return e.moved(t_ns, rotation_from_quat(qn / np.linalg.norm(qn)), np.array(x[10:13]))
+        return e.moved(t_ns, rotation_from_quat(qn / np.linalg.norm(qn)), np.array(x[10:13]),
+                       np.array(x[0:3]), np.array(x[3:6]))
 
     # ------------------------------------------------------------------ step
     def step(self, t_ns: int, measurements: list[Measurement]) -> np.ndarray:
         """Fuse the odometry that arrived with step ``t_ns``; return the (15,) state at it."""
         ahead = round(self.config.agent_timeout_s * 1e9)
-        for m in sorted(measurements, key=Measurement.key):
+        behind = round(self.config.position_timeout_s * 1e9)
+        for m in measurements:
             if m.kind != KIND:
                 raise ValueError(f"the odometry profile fuses odometry, not {m.kind!r}")
-            if m.stamp_ns > t_ns + ahead:
-                self.counters.invalid += 1     # a clock not on the estimator's (timer mode)
-                self.ahead_s = (m.stamp_ns - t_ns) * 1e-9
+        for m in sorted(measurements, key=Measurement.key):
+            if not t_ns - behind <= m.stamp_ns <= t_ns + ahead:
+                self.counters.invalid += 1     # a clock not on the estimator's (module)
+                self.clock_offset_s = (m.stamp_ns - t_ns) * 1e-9
                 continue
             self._offer(m)
         self.t_ns = t_ns
@@ -280,7 +296,7 @@ class OdometryFusion:
         w_p = np.array([1.0 / e.var_position for e in est])        # (k, 3)
         w_v = np.array([1.0 / e.var_velocity for e in est])
         w_a = np.array([1.0 / e.var_attitude for e in est])
-        w_w = np.array([1.0 / max(e.var_rate, 1e-300) for e in est])
+        w_w = np.array([1.0 / e.var_rate for e in est])
         p = (w_p * [e.position_ned_m for e in est]).sum(axis=0) / w_p.sum(axis=0)
         v = (w_v * [e.velocity_ned_m_s for e in est]).sum(axis=0) / w_v.sum(axis=0)
         w = (w_w[:, None] * [e.rate_frd_rad_s for e in est]).sum(axis=0) / w_w.sum()

@@ -37,7 +37,9 @@ ESTIMATOR_PARAMETERS: tuple[ParameterSpec, ...] = (
                   "it from --mode"),
     ParameterSpec("history_s", 0.3,
                   "[s] how far back a delayed measurement is fused where it belongs (>= the "
-                  "largest latency)", 0.0, 5.0),
+                  "largest latency); odometry: how far back the predictor keeps the agent "
+                  "commands (>= latency plus one period, else it carries at constant rate)",
+                  0.0, 5.0),
     ParameterSpec("gate_scale", 1.0,
                   "[-] innovation gate: chi-square 0.999 quantile times this (0: no gate); "
                   "odometry: an agent's CG pose against the prediction, 6 degrees of freedom",
@@ -47,12 +49,15 @@ ESTIMATOR_PARAMETERS: tuple[ParameterSpec, ...] = (
                   "the gate (re-acquisition; 0: never; the odometry profile re-acquires "
                   "after agent_timeout_s instead)", 0, 100000),
     ParameterSpec("agent_timeout_s", 0.1,
-                  "[s] an agent without an accepted position fix this long is reported lost",
-                  1e-3, 100.0),
+                  "[s] an agent without an accepted position fix this long is reported lost; "
+                  "odometry: also how long a step waits for a silent agent (step_source "
+                  "odometry), how far ahead of the step a sample may be stamped, and how "
+                  "fresh the gate's prediction must be", 1e-3, 100.0),
     ParameterSpec("position_timeout_s", 0.25,
                   "[s] no accepted position fix from any agent this long: the state is "
                   "degraded (position and velocity published as NaN: the controller's "
-                  "failsafe engages)", 1e-3, 100.0),
+                  "failsafe engages); odometry: a sample stamped longer before the step is "
+                  "left out", 1e-3, 100.0),
     ParameterSpec("diagnostics_period_s", 0.1,
                   "[s] period of the estimator status on /diagnostics (state time)", 0.01,
                   3600.0),

@@ -111,8 +111,18 @@ def test_the_message_round_trip_is_the_sample():
         assert d["var_rate"] == pytest.approx(c["odometry.rate_std_rad_s"] ** 2)
     msg = Odometry()
     msg.pose.pose.orientation.w = 1.0
-    msg.pose.covariance[0] = -1.0                  # unknown: the filter's model instead
-    assert odometry_data(msg, CONFIG)["var_position"][1] == CONFIG.odometry_position_std_m ** 2
+    pc, tc = msg.pose.covariance, msg.twist.covariance
+    pc[0], pc[7], pc[14] = 0.01, 0.04, 0.09        # x east, y north, z up
+    pc[21], pc[28], pc[35] = 1e-4, 4e-4, 9e-4
+    tc[0], tc[7], tc[14] = 0.25, 0.36, 0.49
+    tc[21], tc[28], tc[35] = 1e-6, 4e-6, 9e-6
+    d = odometry_data(msg, CONFIG)
+    assert np.allclose(d["var_position"], (0.04, 0.01, 0.09))          # north, east, down
+    assert d["var_attitude"] == 9e-4 and d["var_rate"] == 9e-6         # the largest axis
+    assert np.allclose(d["var_velocity"], 0.49)
+    pc[7] = -1.0                                    # unknown: the filter's model instead
+    assert np.allclose(odometry_data(msg, CONFIG)["var_position"],
+                       (CONFIG.odometry_position_std_m ** 2, 0.01, 0.09))
     # ENU/FLU identity = NED/FRD yawed +90 deg (x east); a scaled quaternion is normalised
     level_east = (math.cos(math.pi / 4), 0.0, 0.0, math.sin(math.pi / 4))
     assert np.allclose(odometry_data(msg, CONFIG)["quaternion"], level_east, atol=1e-12)
@@ -163,21 +173,25 @@ def fly(steps=1500, sensing=None, config=None, hook=None, commands=True, excite=
 def test_late_samples_are_carried_through_the_dynamics_under_the_commands():
     """Exact odometry 8 ms late (100 Hz): carried under the commands applied since (the
     plant's own kernel, coquad_model.dynamics: a Smith predictor, O. J. M. Smith, "Closer
-    control of loops with dead time", Chem. Eng. Prog. 53(5), 1957) the attitude and rates
-    are the truth's; at constant rate (no commands) they lag the fast roll motion."""
+    control of loops with dead time", Chem. Eng. Prog. 53(5), 1957) the attitude, rates,
+    position and velocity are the truth's; at constant rate and velocity (no commands) they
+    lag the fast roll motion."""
     exact = {f"sensing.odometry.{k}": 0.0 for k in
              ("position_std_m", "attitude_std_rad", "velocity_std_m_s", "rate_std_rad_s")}
     exact["sensing.odometry.latency_s"] = 0.008
     errors = {}
     for commands in (True, False):
         t, e, _ = fly(steps=500, sensing=exact, commands=commands, excite=0.3)
-        errors[commands] = (np.abs(e[250:, 6:9] - t[250:, 6:9]).max(),
-                            np.abs(e[250:, 12:15] - t[250:, 12:15]).max())
-    print(f"8 ms late, max attitude / rate error: with the commands {errors[True]}, "
-          f"at constant rate {errors[False]}")
+        errors[commands] = [np.abs(e[250:, i] - t[250:, i]).max()
+                            for i in (slice(6, 9), slice(12, 15), slice(0, 3), slice(3, 6))]
+    print("8 ms late, max attitude / rate / position / velocity error: with the commands "
+          f"{errors[True]}, at constant rate and velocity {errors[False]}")
     # what remains is the sim's interpolation of the truth between two steps (slerp)
     assert errors[True][0] < 2e-5 and errors[True][1] < 1e-4
     assert errors[False][0] > 20 * errors[True][0] and errors[False][1] > 100 * errors[True][1]
+    # the translation through the same integration: thrust along the attitude, gravity
+    assert errors[True][2] < 1e-5 and errors[True][3] < 1e-4
+    assert errors[False][2] > 100 * errors[True][2] and errors[False][3] > 100 * errors[True][3]
 
 
 def test_the_carry_follows_the_rotors_lag():
@@ -327,14 +341,37 @@ def test_the_gate_weighs_the_disagreement_by_the_covariances():
     assert np.isfinite(e).all()
 
 
-def test_a_sample_from_a_clock_ahead_is_left_out_and_counted():
+@pytest.mark.parametrize("stamp_ns, offset_s", [(2_000_000_000, 1.0), (500_000_000, -0.5)])
+def test_a_sample_from_a_clock_ahead_or_behind_is_left_out_and_counted(stamp_ns, offset_s):
+    """1 s ahead (over agent_timeout_s) or 0.5 s behind (over position_timeout_s, e.g. PX4's
+    time since boot): left out, counted; 1 ms behind: fused."""
     model = VehicleModel.from_description(VehicleDescription())
     x = truth(0, (0.0, 0.0, -3.0), (0, 0, 0), (0, 0, 0), (0, 0, 0))
     samples = noiseless_suite(model).step(x)
     fusion = OdometryFusion(model, CONFIG)
-    late_clock = [replace(measurement(s), stamp_ns=2_000_000_000) for s in samples]
-    state = fusion.step(1_000_000_000, late_clock)        # stamped 1 s after the step
-    assert fusion.counters.invalid == 2 and fusion.ahead_s == pytest.approx(1.0)
+    off_clock = [replace(measurement(s), stamp_ns=stamp_ns) for s in samples]
+    state = fusion.step(1_000_000_000, off_clock)
+    assert fusion.counters.invalid == 2 and fusion.clock_offset_s == pytest.approx(offset_s)
     assert all(e is None for e in fusion.latest) and np.isnan(state[0])
     fusion.step(1_000_000_000, [replace(measurement(s), stamp_ns=999_000_000) for s in samples])
     assert fusion.counters.invalid == 2 and all(e is not None for e in fusion.latest)
+
+
+def test_a_non_finite_command_is_counted_and_does_not_poison_the_carry():
+    """A NaN in one agent's command: the set is left out (counted ``invalid``); the carry goes
+    on under the previous set, the state stays finite (with the rotors' lag too)."""
+    plain = VehicleDescription()
+    for desc in (plain, replace(plain, quad=replace(plain.quad, motor_time_constant_s=0.03))):
+        model = VehicleModel.from_description(desc)
+        fusion = OdometryFusion(model, CONFIG)
+        hover = hover_commands(model)
+        x = truth(0, (0.0, 0.0, -3.0), (0, 0, 0), (0, 0, 0), (0, 0, 0))
+        fusion.add_commands(0, hover)
+        bad = hover.copy()
+        bad[1, 2] = float("nan")
+        fusion.add_commands(4_000_000, bad)
+        assert fusion.counters.invalid == 1
+        samples = [replace(measurement(s), stamp_ns=0) for s in noiseless_suite(model).step(x)]
+        state = fusion.step(8_000_000, samples)
+        assert np.isfinite(state).all()
+        assert np.allclose(state[0:3], (0.0, 0.0, -3.0), atol=1e-9)

@@ -191,6 +191,11 @@ class Px4BridgeNode(Node):
             self.get_logger().warn(f"vehicle_odometry not converted: {exc}",
                                    throttle_duration_sec=2.0)
             return
+        if not o.heading_referenced:
+            self.get_logger().warn(
+                "vehicle_odometry in PX4's FRD world frame (no heading reference): its axes "
+                "are not the other vehicles', and the estimator fuses every agent in one "
+                "world frame", throttle_duration_sec=10.0)
         out = Odometry()
         if self.config.odometry_stamp == "px4":
             sec, nsec = divmod(px4_stamp_ns(msg.timestamp_sample, msg.timestamp), 10**9)
