@@ -43,9 +43,9 @@ agents' CG estimates are fused as independent estimates of one quantity.
   or mocap-grade ones by centimetres.
   The gate holds only while the prediction is fresh: some agent's sample within
   ``agent_timeout_s`` of this one was accepted. When every agent has been rejected that long
-  the prediction, not the agents, is wrong (e.g. every autopilot reset its origin): the next
-  sample is accepted without the gate (re-acquisition, counted in ``gate_resets``), before
-  the state would degrade at ``position_timeout_s``.
+  the prediction, not the agents, is wrong (e.g. every autopilot reset its origin): that
+  step's samples are accepted without the gate (re-acquisition, counted in ``gate_resets``),
+  before the state would degrade at ``position_timeout_s``.
 - **Clocks**: a sample stamped more than ``agent_timeout_s`` after the step, or more than
   ``position_timeout_s`` before it (it could not be fused), is counted invalid and left out:
   a vehicle clock not on the estimator's (PX4: ``UXRCE_DDS_SYNCT``; without it PX4 stamps
@@ -152,6 +152,7 @@ class OdometryFusion:
         self.t_ns: int | None = None
         self.fused: CgEstimate | None = None       # the newest fused estimate
         self.current = False                       # fused at the latest step (not degraded)
+        self._reacquiring = False                  # this step's samples bypass the gate
         #: [s] the last sample left out for its stamp: how far after (> 0) or before the step
         self.clock_offset_s = 0.0
         c = config
@@ -246,6 +247,7 @@ class OdometryFusion:
         for m in measurements:
             if m.kind != KIND:
                 raise ValueError(f"the odometry profile fuses odometry, not {m.kind!r}")
+        self._reacquiring = False
         for m in sorted(measurements, key=Measurement.key):
             if not t_ns - behind <= m.stamp_ns <= t_ns + ahead:
                 self.counters.invalid += 1     # a clock not on the estimator's (module)
@@ -267,9 +269,11 @@ class OdometryFusion:
             return
         cg = self.to_cg(m)
         ok = True
-        gated = self.current and c.gate_scale > 0
+        gated = self.current and c.gate_scale > 0 and not self._reacquiring
         if gated and not self._fresh(m.stamp_ns):
-            gated = False                      # every agent rejected too long: re-acquire
+            # every agent rejected too long: re-acquire on the whole step's samples (the
+            # others gated against the stale prediction would be rejected once more)
+            gated, self._reacquiring = False, True
             self.counters.gate_resets += 1
         if gated:
             ok = mahalanobis2(cg, self.fused.at(m.stamp_ns)) <= CHI2_999[6] * c.gate_scale

@@ -250,7 +250,7 @@ def test_every_agent_lost_degrades_within_the_position_timeout():
 def test_an_outlier_is_rejected_a_persistent_jump_is_reacquired():
     """One sample of agent 1 1 m off: rejected, counted, the estimate unmoved. Every agent
     1 m off from 2 s on (a re-origin of both autopilots): rejected for ``agent_timeout_s``,
-    then accepted (counted) and followed, the state never degraded."""
+    then both accepted at the same step (counted) and followed, the state never degraded."""
     done = []
 
     def outlier(k, meas):
@@ -271,6 +271,8 @@ def test_an_outlier_is_rejected_a_persistent_jump_is_reacquired():
         return meas
     t, e, fusion = fly(steps=900, hook=jump)
     assert fusion.counters.gate_resets == 1
+    # both re-acquired at the same step: neither rejected once more than the other
+    assert fusion.counters.rejected[("odometry", 0)] == fusion.counters.rejected[("odometry", 1)]
     assert abs(e[-1, 0] - t[-1, 0] - 1.0) < 0.1           # follows the agents' new origin
     assert np.isfinite(e).all()
 
