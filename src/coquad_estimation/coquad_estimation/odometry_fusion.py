@@ -202,6 +202,9 @@ class OdometryFusion:
                  self.rotors.angular_momentum_z(np.sqrt(omega2)), 0.0)
         self._wrench_t.append(t_ns)
         self._wrenches.append(w)
+        for j, done in enumerate(self._carried):
+            if done is not None and done[2] > t_ns:
+                self._carried[j] = None        # carried past it without it (real time): redo
         keep = t_ns - round(self.config.history_s * 1e9)
         old = bisect.bisect_right(self._wrench_t, keep) - 1
         if old > 0:

@@ -377,3 +377,26 @@ def test_a_non_finite_command_is_counted_and_does_not_poison_the_carry():
         state = fusion.step(8_000_000, samples)
         assert np.isfinite(state).all()
         assert np.allclose(state[0:3], (0.0, 0.0, -3.0), atol=1e-9)
+
+
+def test_a_command_that_arrives_after_its_interval_was_carried_is_used():
+    """Real time: the command of 4 ms arrives after a carry to 8 ms went past it. The next
+    carry starts again from the sample, under it: the same state as in time (to the RK4's
+    step split), not the cached carry's."""
+    model = VehicleModel.from_description(VehicleDescription())
+    hover = hover_commands(model)
+    roll = hover.copy()
+    roll[:, 1] = 0.5                                 # [N m] a roll moment from 4 ms on
+    x = truth(0, (0.0, 0.0, -3.0), (0, 0, 0), (0, 0, 0), (0, 0, 0))
+    samples = [replace(measurement(s), stamp_ns=0)
+               for s in noiseless_suite(model).step(x)]
+    in_time, late = OdometryFusion(model, CONFIG), OdometryFusion(model, CONFIG)
+    in_time.add_commands(0, hover)
+    in_time.add_commands(4_000_000, roll)
+    in_time.step(8_000_000, samples)
+    late.add_commands(0, hover)
+    late.step(8_000_000, samples)                     # carried under hover alone
+    late.add_commands(4_000_000, roll)
+    a, b = in_time.step(12_000_000, []), late.step(12_000_000, [])
+    assert np.allclose(a, b, rtol=0, atol=1e-7)       # without it: half the roll rate
+    assert abs(a[12]) > 1e-3                          # the roll rate the late command made
