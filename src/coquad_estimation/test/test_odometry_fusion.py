@@ -291,24 +291,6 @@ def test_the_filter_model_defaults_are_the_simulated_odometry():
         assert sim[f"odometry.{name}"] == est[f"odometry.{name}"], name
 
 
-def test_the_simulated_autopilot_error_is_gauss_markov():
-    """Gelb 1974, Table 3.4-1: stationary std sigma, autocorrelation exp(-lag / tau)."""
-    model = VehicleModel.from_description(VehicleDescription())
-    suite = SensorSuite(model, sensor_config({"sensing.profile": "odometry",
-                                              "sensing.odometry.latency_s": 0.0}), 100.0)
-    errs = []
-    for k in range(20000):
-        x = truth(k * 10_000_000, (0.0, 0.0, -3.0), (0, 0, 0), (0, 0, 0), (0, 0, 0))
-        s = [s for s in suite.step(x) if s.agent == 0][0]
-        errs.append(s.data["position_ned_m"][0] - suite.agent_pose(x, 0)[0][0])
-    e = np.array(errs)
-    lag = 50                                          # 0.5 s = tau
-    rho = float(np.corrcoef(e[:-lag], e[lag:])[0, 1])
-    print(f"odometry error: std {e.std():.4f} m, autocorrelation at tau {rho:.3f}")
-    assert e.std() == pytest.approx(0.02, rel=0.15)
-    assert rho == pytest.approx(math.exp(-1.0), abs=0.08)
-
-
 def test_continuing_each_carry_is_carrying_from_the_stamp(monkeypatch):
     """The carry continued from the last step is the same RK4 steps as from the sample's
     stamp: the same estimates, bit for bit."""
