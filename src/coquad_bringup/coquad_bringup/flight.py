@@ -61,6 +61,8 @@ def _environment(args) -> tuple[dict, int | None]:
         env["ROS_DOMAIN_ID"] = str(args.domain_id)
     env.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
     env["PYTHONUNBUFFERED"] = "1"
+    # a node killed by a fault in native code (rmw, numpy) leaves its Python stacks in its log
+    env.setdefault("PYTHONFAULTHANDLER", "1")
     return env, (int(env["ROS_DOMAIN_ID"]) if env.get("ROS_DOMAIN_ID") else None)
 
 
