@@ -2,7 +2,8 @@
 (real vehicles: the system clock): nothing before a first valid sample, then a state per tick
 carried to the tick's time, a lost agent reported, a NaN sample ignored and counted; the
 timer refused on sim time. Stepped by the odometry itself, one silent agent does not stall
-the state, and its backlog delivered late does not take the state's stamp back."""
+the state, and its backlog delivered late does not take the state's stamp back. Stepped by
+the sim's manifest, a command late in real time acts from the sim's next step."""
 
 from __future__ import annotations
 
@@ -15,15 +16,19 @@ import pytest
 from rclpy.parameter import Parameter
 from rclpy.serialization import deserialize_message, serialize_message
 
+from coquad_estimation.estimator import Measurement
 from coquad_estimation.estimator_node import EstimatorNode
-from coquad_interfaces.msg import SystemState
+from coquad_estimation.fusion_node import odometry_data
+from coquad_estimation.odometry_fusion import OdometryFusion
+from coquad_interfaces.msg import AgentCommand, SensorStep, SystemState
 from coquad_model.model import VehicleModel
 from coquad_model.rotations import quat_from_euler, quat_from_matrix
 from coquad_model.vehicle import VehicleDescription
 from coquad_ros import qos, topics
-from coquad_ros.conversions import state_to_list
+from coquad_ros.conversions import fill_state, state_to_list
 from coquad_sim.sensors import SensorSuite, Truth, sensor_config
 from coquad_sim.sensors_node import fill_agent_odometry
+from coquad_sim.watchdog import hover_commands
 from coquad_testing.standins import spin_in_thread
 
 TIMEOUT_S = 20.0
@@ -31,9 +36,10 @@ POSITION_NED_M = (1.0, 2.0, -3.0)
 YAW_RAD = 0.3
 
 
-def _params(step_source: str = "timer", use_sim_time: bool = False) -> list[Parameter]:
+def _params(step_source: str = "timer", use_sim_time: bool = False,
+            lockstep: bool = False) -> list[Parameter]:
     return [Parameter("profile", value="odometry"), Parameter("step_source", value=step_source),
-            Parameter("control_rate_hz", value=100.0), Parameter("lockstep", value=False),
+            Parameter("control_rate_hz", value=100.0), Parameter("lockstep", value=lockstep),
             Parameter("use_sim_time", value=use_sim_time)]
 
 
@@ -220,3 +226,76 @@ def test_a_replayed_backlog_does_not_take_the_state_back(ros_context):
         template.node.destroy_node()
     finally:
         estimator.destroy_node()
+
+
+def _late_command(ctx, lockstep: bool) -> tuple[np.ndarray, np.ndarray]:
+    """The estimator's state at t_3 when the commands of state 1 (a roll moment) arrive after
+    the manifest of step 2, and the odometry fusion's with them applied from t_2 (real time)
+    or t_1 (lockstep)."""
+    estimator = EstimatorNode(context=ctx, parameter_overrides=_params(
+        "manifest", use_sim_time=True, lockstep=lockstep))
+    template = Vehicles(ctx)
+    try:
+        model = VehicleModel.from_description(VehicleDescription())
+        core = OdometryFusion(model, estimator.config)
+        published = []
+        estimator._state_pub.publish = lambda msg: published.append(state_to_list(msg))
+        names = [topics.agent_odometry(j) for j in (1, 2)]
+        t = [1_000_000_000 + k * 4_000_000 for k in range(4)]
+        hover = hover_commands(model)
+        roll = hover.copy()
+        roll[:, 1] = 0.5                                 # [N m]
+
+        def manifest(k: int) -> None:
+            m = SensorStep(step=k, topics=names, counts=[1 if k == 0 else 0] * 2)
+            m.header.stamp.sec, m.header.stamp.nanosec = divmod(t[k], 1_000_000_000)
+            estimator._on_manifest(m)
+
+        def commands(k: int, u) -> None:
+            for j in (0, 1):
+                c = AgentCommand(step=k, thrust_n=u[j, 0], moment_x_nm=u[j, 1],
+                                 moment_y_nm=u[j, 2], moment_z_nm=u[j, 3])
+                c.header.stamp.sec, c.header.stamp.nanosec = divmod(t[k], 1_000_000_000)
+                estimator._on_command(j, c)
+
+        samples = []
+        for j in (0, 1):
+            m = deserialize_message(serialize_message(template.messages[j]), Odometry)
+            m.header.stamp.sec, m.header.stamp.nanosec = divmod(t[0], 1_000_000_000)
+            estimator._on_sensor(names[j], m)
+            samples.append(Measurement("odometry", j, t[0],
+                                       odometry_data(m, estimator.config)))
+        manifest(0)
+        commands(0, hover)
+        manifest(1)
+        manifest(2)                           # real time: fused at once, under hover
+        commands(1, roll)                     # lockstep: step 2 fused now, under the roll
+        commands(2, roll)
+        manifest(3)
+        assert len(published) == 4
+        core.step(t[0], samples)
+        core.add_commands(t[0], hover)
+        core.step(t[1], [])
+        core.add_commands(t[1] if lockstep else t[2], roll)
+        core.step(t[2], [])
+        core.add_commands(t[2], roll)
+        expected = SystemState()
+        fill_state(expected, core.step(t[3], []))
+        return np.array(published[-1]), np.array(state_to_list(expected))
+    finally:
+        template.node.destroy_node()
+        estimator.destroy_node()
+
+
+def test_a_late_command_acts_from_the_sims_next_step_in_real_time(ros_context):
+    """In real time the sim holds a command that arrives after its next step until then
+    (coquad_sim.lockstep.RealtimeArrivals): the predictor carries the odometry under it from
+    the newest manifest's time; in lockstep the plant waits for it: from its state's. Either
+    way the state is the odometry fusion's under the commands at those times, bit for bit
+    (called directly: the order of arrival is the test's)."""
+    realtime, expected = _late_command(ros_context, lockstep=False)
+    assert np.array_equal(realtime, expected)
+    lockstep, expected = _late_command(ros_context, lockstep=True)
+    assert np.array_equal(lockstep, expected)
+    # rolled for 4 ms against 8 ms from rest: half the roll rate
+    assert lockstep[12] > 1e-3 and realtime[12] == pytest.approx(0.5 * lockstep[12], rel=0.02)

@@ -87,6 +87,7 @@ class EstimatorNode(EstimatorFusion, Node):
         self._command_sets: dict[int, dict[int, AgentCommand]] = {}  # stamp -> agent -> msg
         self._commanded_ns: int | None = None       # stamp of the newest complete set
         self._last_fused_ns: int | None = None
+        self._plant_ns = -1                           # stamp of the newest manifest
         if c.profile == "odometry":
             for j in range(n):
                 self.create_subscription(AgentCommand, topics.agent_command(j + 1),
@@ -120,13 +121,27 @@ class EstimatorNode(EstimatorFusion, Node):
         for old in [s for s in self._command_sets if s <= t]:
             done = self._command_sets.pop(old)
             if old == t:
-                self._commands(t, [[m.thrust_n, m.moment_x_nm, m.moment_y_nm, m.moment_z_nm]
-                                   for _, m in sorted(done.items())])
+                self._commands(self._applied_ns(t),
+                               [[m.thrust_n, m.moment_x_nm, m.moment_y_nm, m.moment_z_nm]
+                                for _, m in sorted(done.items())])
         self._commanded_ns = t
         if self.config.step_source == "manifest":
             self._try_steps()
         elif self.config.step_source == "odometry":
             self._try_stamp_step()
+
+    def _applied_ns(self, stamp: int) -> int:
+        """When the plant applies the commands of the state stamped ``stamp``. Lockstep: from
+        that state on. Real time: a command acts from when it reaches the vehicle, and the
+        estimator hears it about then, so from the newest time it knows the plant at, if
+        later: the sim's newest manifest (the sim holds a late command until its next
+        step), else the system clock (real vehicles)."""
+        if self.config.lockstep:
+            return stamp
+        if self.config.step_source == "manifest":
+            return max(stamp, self._plant_ns)
+        clock = self.get_clock()
+        return stamp if clock.ros_time_is_active else max(stamp, clock.now().nanoseconds)
 
     def _commands_due(self, newer: bool) -> bool:
         """Lockstep, odometry profile: the commands that answered the last fused state are
@@ -146,6 +161,7 @@ class EstimatorNode(EstimatorFusion, Node):
 
     def _on_manifest(self, msg: SensorStep) -> None:
         self._manifests[msg.step] = msg
+        self._plant_ns = max(self._plant_ns, stamp_ns(msg.header.stamp))
         if self._next_step is None or msg.step < self._next_step:
             self._next_step = msg.step
         self._try_steps()

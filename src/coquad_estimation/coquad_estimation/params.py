@@ -33,7 +33,8 @@ ESTIMATOR_PARAMETERS: tuple[ParameterSpec, ...] = (
                   "the plant waits for every agent's command before its next step (the sim in "
                   "lockstep, the PX4 stand-in): the odometry profile then fuses step k once "
                   "the commands that answered state k - 1 are in, the same in every run; "
-                  "false (real time): with the commands that have arrived. The launcher sets "
+                  "false (real time): with the commands that have arrived, each from when it "
+                  "arrived if after its stamp. The launcher sets "
                   "it from --mode"),
     ParameterSpec("history_s", 0.3,
                   "[s] how far back a delayed measurement is fused where it belongs (>= the "
