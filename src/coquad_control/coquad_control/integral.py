@@ -31,6 +31,7 @@ from coquad_control.lqr_design import (
     TlqrWeights,
     altitude_model,
     attitude_model,
+    dlqr,
     zoh,
 )
 
@@ -49,7 +50,6 @@ def augmented(a: np.ndarray, b: np.ndarray, c: np.ndarray, dt_s: float
 def design_lqi(a: np.ndarray, b: np.ndarray, c: np.ndarray, q: np.ndarray, qi: np.ndarray,
                r: np.ndarray, dt_s: float, qi_name: str = "Q_i") -> LqrGain:
     """Discrete LQI gain ``K = (K_x, K_i)`` of shape (m, n + p) (module docstring)."""
-    import control  # heavy (see lqr_design.design)
     qi = np.atleast_2d(np.asarray(qi, float))
     if not np.all(np.isfinite(qi)) or np.linalg.eigvalsh(qi).min() <= 0.0:
         raise DesignError(f"{qi_name}: integral weights must be finite and > 0")
@@ -57,8 +57,7 @@ def design_lqi(a: np.ndarray, b: np.ndarray, c: np.ndarray, q: np.ndarray, qi: n
     q_aug = np.zeros_like(a_aug)
     n = a.shape[0]
     q_aug[:n, :n], q_aug[n:, n:] = np.atleast_2d(q), qi
-    k, p, e = control.dlqr(a_aug, b_aug, q_aug * dt_s, np.atleast_2d(r) * dt_s)
-    return LqrGain(np.asarray(k), np.asarray(p), np.asarray(e), dt_s)
+    return LqrGain(*dlqr(a_aug, b_aug, q_aug * dt_s, np.atleast_2d(r) * dt_s), dt_s)
 
 
 def sampled_radius(a: np.ndarray, b: np.ndarray, c: np.ndarray, k: np.ndarray, dt_s: float

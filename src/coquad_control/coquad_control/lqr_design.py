@@ -8,10 +8,12 @@ Two decoupled linear models of the rigid system, built from ``VehicleModel`` mas
 * altitude, eq. 32-33: ``X = (z, z_dot)`` in NED (z down), ``z_dd = g - U1/M`` linearised about
   hover, i.e. ``B = (0, -1/M)`` acting on the thrust deviation ``U1 - M g`` (errata 12).
 
-Gains: eq. 28-31 (continuous, ``control.lqr``) as the paper designs them, and the discrete
-design the sampled controller needs (errata 17): ``control.dlqr`` on the zero-order-hold model
-at the control period ``dt`` with cost ``Q dt, R dt`` (the Riemann sum of eq. 29). Weights
-default to eq. 35-38.
+Gains: eq. 28-31 (continuous, ``lqr``) as the paper designs them, and the discrete design the
+sampled controller needs (errata 17): ``dlqr`` on the zero-order-hold model at the control
+period ``dt`` with cost ``Q dt, R dt`` (the Riemann sum of eq. 29). Weights default to eq.
+35-38. The Riccati equations are scipy's solvers (python-control's ``lqr``/``dlqr`` without
+slycot call the same; the tests check against them): importing python-control takes 1.3 s
+(matplotlib, scipy.signal), paid at every controller start and launcher check.
 """
 
 from __future__ import annotations
@@ -90,6 +92,25 @@ def is_detectable(a: np.ndarray, q: np.ndarray, discrete: bool) -> bool:
     return is_stabilizable(a.T, c.T, discrete)
 
 
+def lqr(a: np.ndarray, b: np.ndarray, q: np.ndarray, r: np.ndarray
+        ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Eq. 30-31: ``P`` the stabilising solution of ``A^T P + P A - P B R^-1 B^T P + Q = 0``,
+    ``K = R^-1 B^T P``; returns ``(K, P, eig(A - B K))``."""
+    p = scipy.linalg.solve_continuous_are(a, b, q, r)
+    k = np.linalg.solve(r, b.T @ p)
+    return k, p, np.linalg.eigvals(a - b @ k)
+
+
+def dlqr(ad: np.ndarray, bd: np.ndarray, q: np.ndarray, r: np.ndarray
+         ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The discrete counterpart (errata 17; Franklin, Powell and Workman, "Digital Control of
+    Dynamic Systems", 3rd ed., sec. 9.2): ``P`` the stabilising solution of the discrete
+    Riccati equation, ``K = (R + Bd^T P Bd)^-1 Bd^T P Ad``; returns ``(K, P, eig(Ad - Bd K))``."""
+    p = scipy.linalg.solve_discrete_are(ad, bd, q, r)
+    k = np.linalg.solve(r + bd.T @ p @ bd, bd.T @ p @ ad)
+    return k, p, np.linalg.eigvals(ad - bd @ k)
+
+
 @dataclass(frozen=True)
 class LqrGain:
     """One LQR design: ``u = -K x``.
@@ -115,7 +136,6 @@ def design(a: np.ndarray, b: np.ndarray, q: np.ndarray, r: np.ndarray, *, discre
     Raises ``DesignError`` naming ``q_name``/``r_name`` when the weights are invalid or the
     pair is not stabilisable/detectable.
     """
-    import control  # 1.3 s of imports (matplotlib, scipy.stats): only where gains are designed
     q, r = np.atleast_2d(np.asarray(q, float)), np.atleast_2d(np.asarray(r, float))
     _check_weights(q, r, q_name, r_name)
     if not (math.isfinite(dt_s) and dt_s > 0.0):
@@ -126,14 +146,12 @@ def design(a: np.ndarray, b: np.ndarray, q: np.ndarray, r: np.ndarray, *, discre
             raise DesignError(f"{r_name}: (A, B) is not stabilisable")
         if not is_detectable(ad, q, True):
             raise DesignError(f"{q_name}: (A, Q) is not detectable: weight every angle/position")
-        k, p, e = control.dlqr(ad, bd, q * dt_s, r * dt_s)
-        return LqrGain(np.asarray(k), np.asarray(p), np.asarray(e), dt_s)
+        return LqrGain(*dlqr(ad, bd, q * dt_s, r * dt_s), dt_s)
     if not is_stabilizable(a, b, False):
         raise DesignError(f"{r_name}: (A, B) is not stabilisable")
     if not is_detectable(a, q, False):
         raise DesignError(f"{q_name}: (A, Q) is not detectable: weight every angle/position")
-    k, p, e = control.lqr(a, b, q, r)
-    return LqrGain(np.asarray(k), np.asarray(p), np.asarray(e), 0.0)
+    return LqrGain(*lqr(a, b, q, r), 0.0)
 
 
 @dataclass(frozen=True)

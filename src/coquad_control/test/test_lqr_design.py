@@ -57,6 +57,28 @@ def test_discrete_gain_solves_the_discrete_riccati_equation_with_q_dt_r_dt():
     np.testing.assert_allclose(bd, ref.B, atol=1e-14)
 
 
+def test_lqr_and_dlqr_are_python_controls():
+    """The designs against an independent implementation: python-control's lqr / dlqr."""
+    dt = 0.004
+    for a, b, q, r in ((*ld.attitude_model(MODEL.principal_inertia_kg_m2),
+                        np.diag(ld.ATTITUDE_Q_DIAG), np.diag(ld.ATTITUDE_R_DIAG)),
+                       (*ld.altitude_model(MODEL.mass.mass_kg), np.diag(ld.ALTITUDE_Q_DIAG),
+                        np.array([[ld.ALTITUDE_R]]))):
+        k, p, e = control.lqr(a, b, q, r)
+        g = ld.design(a, b, q, r, discrete=False, dt_s=dt)
+        np.testing.assert_allclose(g.k, k, rtol=1e-10, atol=1e-12)
+        np.testing.assert_allclose(g.p, p, rtol=1e-10, atol=1e-12)
+        np.testing.assert_allclose(np.sort_complex(g.closed_loop_eigs), np.sort_complex(e),
+                                   rtol=1e-10)
+        ad, bd = ld.zoh(a, b, dt)
+        k, p, e = control.dlqr(ad, bd, q * dt, r * dt)
+        g = ld.design(a, b, q, r, discrete=True, dt_s=dt)
+        np.testing.assert_allclose(g.k, k, rtol=1e-10, atol=1e-12)
+        np.testing.assert_allclose(g.p, p, rtol=1e-10, atol=1e-12)
+        np.testing.assert_allclose(np.sort_complex(g.closed_loop_eigs), np.sort_complex(e),
+                                   rtol=1e-10)
+
+
 def test_errata17_continuous_gain_sampled_at_500hz_is_unstable():
     """The paper's gains through a ZOH: |eig| ~2.6 (default inertia), ~3.1 at I_X = 0.015."""
     inertia = MODEL.principal_inertia_kg_m2
