@@ -94,6 +94,11 @@ def test_fifo_preset_puts_the_critical_path_on_one_cpu():
     assert p["controller"] == Placement(fifo=50, cpus=ALLOWED)
     assert p["allocator"] == Placement(fifo=60, cpus=first)
     assert p["recorder"] == Placement(nice=10, cpus=frozenset({max(ALLOWED)}))
+    # with the estimator on the chain: FIFO on every CPU
+    p = cli.parse_placements([], ["sim=first"], (*NODES, "estimator"), 50, estimator=True)
+    for node in ("estimator", "controller", "allocator"):
+        assert p[node] == Placement(fifo=50, cpus=ALLOWED)
+    assert p["sim"] == Placement(fifo=50, cpus=first)         # --cpus wins
 
 
 def test_pin_chain_puts_the_chain_on_one_cpu_unless_told_otherwise():
@@ -114,6 +119,12 @@ def test_the_launcher_places_by_the_mode_the_params_file_gives(tmp_path):
     assert cli.placements(args, "realtime")["controller"].cpus == ALLOWED
     unpinned = cli.parse_args(["--out", str(tmp_path)])
     assert cli.placements(unpinned, "lockstep")["controller"].cpus == ALLOWED
+
+
+def test_the_real_time_set_up_spreads_a_chain_with_the_estimator(tmp_path):
+    for sensing, cpus in (("ideal", {min(ALLOWED)}), ("odometry", ALLOWED)):
+        args = cli.parse_args(["--out", str(tmp_path), "--fifo", "50", "--sensing", sensing])
+        assert cli.placements(args, "realtime")["controller"].cpus == cpus, sensing
 
 
 @pytest.mark.parametrize(("prio", "cpus", "says"), [

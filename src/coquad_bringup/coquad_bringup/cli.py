@@ -105,7 +105,8 @@ def parse_args(argv: list[str]) -> argparse.Namespace:
                         "overrides it per node")
     p.add_argument("--fifo", type=int, metavar="P", default=None,
                    help="real-time set-up: sim, estimator, controller and allocator on "
-                        "SCHED_FIFO priority P, all on the first CPU (needs CAP_SYS_NICE); "
+                        "SCHED_FIFO priority P, all on the first CPU (with the estimator: on "
+                        "every CPU, one is too few for four) (needs CAP_SYS_NICE); "
                         "--priority and --cpus still override it per node")
     p.add_argument("--cpu-latency", type=int, metavar="US", default=None,
                    help="hold a CPU latency request of US microseconds (/dev/cpu_dma_latency, "
@@ -166,26 +167,32 @@ def _node_items(option: str, items: list[str], nodes) -> dict:
 def placements(args: argparse.Namespace, mode: str | None) -> dict:
     """The children's scheduling for a run in ``mode`` (None: not known yet, as if real time);
     ``--pin-chain`` counts in lockstep only."""
+    from coquad_bringup.monitor import Monitor
     from coquad_ros.graph import NODE_NAMES
     return parse_placements(getattr(args, "priority", []), getattr(args, "cpus", []),
                             NODE_NAMES, args.fifo,
-                            pin_chain=mode == "lockstep" and getattr(args, "pin_chain", False))
+                            pin_chain=mode == "lockstep" and getattr(args, "pin_chain", False),
+                            estimator="estimator" in Monitor.started(args))
 
 
 def parse_placements(priority: list[str], cpus: list[str], nodes,
-                     fifo: int | None = None, pin_chain: bool = False) -> dict:
+                     fifo: int | None = None, pin_chain: bool = False,
+                     estimator: bool = False) -> dict:
     """--priority, --cpus and --fifo over their defaults -> {node: scheduling.Placement},
     every field set (a child inherits nothing, whatever the launcher's own scheduling).
     ``pin_chain`` (--pin-chain, lockstep): the chain on the first CPU unless --fifo places
-    it."""
+    it. ``estimator``: the estimator is on the chain (--fifo then leaves it every CPU)."""
     mine = scheduling.Placement(nice=os.getpriority(os.PRIO_PROCESS, 0),
                                 cpus=frozenset(os.sched_getaffinity(0)))
     prio, cpu = dict(DEFAULT_PRIORITY), dict(DEFAULT_CPUS)
     if fifo is not None:
         # measured (docs/performance.md): one CPU for the whole chain beats FIFO spread over
-        # all of them, where the chain's wake-ups cross CPUs and meet the off-path nodes
+        # all of them, where the chain's wake-ups cross CPUs and meet the off-path nodes; not
+        # with the estimator: four chain processes take about 3.5 ms of CPU per 4 ms period at
+        # 250 Hz (one CPU: 59 and 75 % of the commands late; spread: 6 and 14 %,
+        # src/coquad_estimation/README.md)
         for node in CRITICAL_PATH:
-            prio[node], cpu[node] = f"fifo:{fifo}", "first"
+            prio[node], cpu[node] = f"fifo:{fifo}", "all" if estimator else "first"
     elif pin_chain:
         # a lockstep step runs one chain node at a time: on one CPU its wake-ups need no
         # cross-CPU IPI (one graph: RTF better in 11 of 11 alternating pairs, median +27 %;
