@@ -134,14 +134,12 @@ class EstimatorNode(EstimatorFusion, Node):
         """When the plant applies the commands of the state stamped ``stamp``. Lockstep: from
         that state on. Real time: a command acts from when it reaches the vehicle, and the
         estimator hears it about then, so from the newest time it knows the plant at, if
-        later: the sim's newest manifest (the sim holds a late command until its next
-        step), else the system clock (real vehicles)."""
+        later: the sim's newest manifest (the sim holds a late command until its next step),
+        the node's clock (the system clock with real vehicles; on sim time the last step
+        fused)."""
         if self.config.lockstep:
             return stamp
-        if self.config.step_source == "manifest":
-            return max(stamp, self._plant_ns)
-        clock = self.get_clock()
-        return stamp if clock.ros_time_is_active else max(stamp, clock.now().nanoseconds)
+        return max(stamp, self._plant_ns, self.get_clock().now().nanoseconds)
 
     def _commands_due(self, newer: bool) -> bool:
         """Lockstep, odometry profile: the commands that answered the last fused state are
