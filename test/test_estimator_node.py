@@ -18,7 +18,6 @@ from rclpy.serialization import deserialize_message, serialize_message
 
 from coquad_estimation.estimator import Measurement
 from coquad_estimation.estimator_node import EstimatorNode
-from coquad_estimation.fusion_node import odometry_data
 from coquad_estimation.odometry_fusion import OdometryFusion
 from coquad_interfaces.msg import AgentCommand, SensorStep, SystemState
 from coquad_model.model import VehicleModel
@@ -26,8 +25,8 @@ from coquad_model.rotations import quat_from_euler, quat_from_matrix
 from coquad_model.vehicle import VehicleDescription
 from coquad_ros import qos, topics
 from coquad_ros.conversions import fill_state, state_to_list
+from coquad_ros.sensor_messages import SensorMessageConfig, fill_agent_odometry, odometry_data
 from coquad_sim.sensors import SensorSuite, Truth, sensor_config
-from coquad_sim.sensors_node import fill_agent_odometry
 from coquad_sim.watchdog import hover_commands
 from coquad_testing.standins import spin_in_thread
 
@@ -64,7 +63,8 @@ class Vehicles:
             msg = Odometry()
             fill_agent_odometry(msg, {"position_ned_m": p, "quaternion": quat_from_matrix(r_wa),
                                       "velocity_ned_m_s": np.zeros(3),
-                                      "rate_frd_rad_s": np.zeros(3)}, config)
+                                      "rate_frd_rad_s": np.zeros(3)},
+                                SensorMessageConfig.from_sensing(config))
             msg.header.frame_id = topics.WORLD_FRAME_ENU
             msg.child_frame_id = topics.agent_flu_frame(j + 1)
             self.messages.append(msg)

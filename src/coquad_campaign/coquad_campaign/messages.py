@@ -1,7 +1,7 @@
 """The messages of a runner's ``Record``, filled as the nodes fill them, serialized (CDR).
 
 One reused message per topic, as each node keeps one: the sim's state, odometry and markers
-(``coquad_sim.telemetry``), the guidance's references, the controller's command and tracking
+(``coquad_ros.telemetry``), the guidance's references, the controller's command and tracking
 error, the allocator's agent commands, the sim's statuses; with sensing the sim's sensor
 messages and manifests as it filled them, its truth and the estimator's state.
 """
@@ -18,10 +18,9 @@ def step_messages(r, types: dict) -> Iterator[tuple[str, int, bytes]]:
     """(topic, log time [ns], CDR) of every message of the record ``r``, step by step."""
     import numpy as np
     from rclpy.serialization import serialize_message as ser
-    from visualization_msgs.msg import Marker
 
+    from coquad_ros import telemetry
     from coquad_ros.conversions import fill_position_reference, fill_reference, fill_state
-    from coquad_sim import telemetry
     m = {t: cls() for t, cls in types.items()}
     m[rec.STATE].header.frame_id = m[rec.REFERENCE].header.frame_id = topics.WORLD_FRAME_NED
     if rec.TRUTH in m:
@@ -34,14 +33,7 @@ def step_messages(r, types: dict) -> Iterator[tuple[str, int, bytes]]:
     agent_topics = ["/" + topics.agent_command(j + 1) for j in range(r.n_agents)]
     for j, t in enumerate(agent_topics):
         m[t].header.frame_id = topics.agent_frame(j + 1)
-    shapes = {"cube": Marker.CUBE, "cylinder": Marker.CYLINDER}
-    for ns_, mid, shape, scale, rgb in telemetry.marker_specs(r.model):
-        mk = Marker()
-        mk.header.frame_id = topics.WORLD_FRAME_ENU
-        mk.ns, mk.id, mk.type, mk.action = ns_, mid, shapes[shape], Marker.ADD
-        mk.scale.x, mk.scale.y, mk.scale.z = scale
-        mk.color.r, mk.color.g, mk.color.b, mk.color.a = (*rgb, 1.0)
-        m[rec.MARKERS].markers.append(mk)
+    m[rec.MARKERS] = telemetry.new_markers(r.model)
     diags = sorted(r.diagnostic_msgs, key=lambda d: (d.header.stamp.sec, d.header.stamp.nanosec))
     di = 0
     answers = {row[0]: i for i, row in enumerate(r.references)}

@@ -1,8 +1,8 @@
 """The ``estimator`` node: every agent's sensor topics -> ``coquad/state`` (docs/interfaces.md).
 
-Thin: messages -> NED/FRD arrays -> ``Estimator`` (estimator.py) -> ``SystemState``, in
-``fusion_node.py`` (shared with the in-process campaign runner). The step is decided by
-``step_source``:
+Thin: messages -> readings (``coquad_ros.sensor_messages``) -> ``EstimatorCore`` (core.py,
+which the in-process campaign runner calls too) -> ``SystemState``. This node decides which
+messages make a step, by ``step_source``:
 
 - ``manifest`` (lockstep, the sim): step k is fused once the sim's ``coquad/sensor_step`` of
   step k is in *and* every message it announces (per topic, in the order received: one writer
@@ -38,18 +38,21 @@ from functools import partial
 from diagnostic_msgs.msg import DiagnosticArray
 from rclpy.node import Node
 
-from coquad_estimation.fusion_node import EstimatorFusion, stamp_ns
+from coquad_estimation.core import EstimatorCore, read
 from coquad_estimation.params import ESTIMATOR_NODE_PARAMETERS, estimator_config
 from coquad_interfaces.msg import AgentCommand, SensorStep, SystemState
 from coquad_model.model import VehicleModel
 from coquad_model.params import vehicle_from_parameters
 from coquad_ros import qos, topics
-from coquad_ros.node_main import run_node
+from coquad_ros.conversions import fill_state
+from coquad_ros.diagnostics import status_message
+from coquad_ros.node_main import log_events, run_node
 from coquad_ros.parameters import declare_specs
+from coquad_ros.sensor_messages import sensor_topics, stamp_ns
 from coquad_ros.step_clock import StepClock
 
 
-class EstimatorNode(EstimatorFusion, Node):
+class EstimatorNode(Node):
     """State estimator node ``estimator``. ``kwargs`` go to ``rclpy.node.Node``."""
 
     def __init__(self, **kwargs) -> None:
@@ -62,16 +65,22 @@ class EstimatorNode(EstimatorFusion, Node):
 
     def _configure(self) -> None:
         values = declare_specs(self, ESTIMATOR_NODE_PARAMETERS)
-        c = estimator_config(values)
-        self._setup_steps(VehicleModel.from_description(vehicle_from_parameters(values)), c)
-        n = self.n
+        self.config = c = estimator_config(values)
+        self.core = EstimatorCore(VehicleModel.from_description(vehicle_from_parameters(values)),
+                                  c)
+        n = self.n = self.core.n
+        self._state = SystemState()
+        self._state.header.frame_id = topics.WORLD_FRAME_NED
         self._state_pub = self.create_publisher(SystemState, topics.STATE, qos.CONTROL)
         self._diag_pub = self.create_publisher(DiagnosticArray, topics.DIAGNOSTICS,
                                                qos.TELEMETRY)
+        #: the sensor topics read, by name
+        self.sensor_topics = {t.name: t for t in sensor_topics(c.profile, n)}
         self._queues: dict[str, deque] = {}
-        for name, (_kind, _j, mtype) in self.sensor_topics.items():
+        for name, t in self.sensor_topics.items():
             self._queues[name] = deque()
-            self.create_subscription(mtype, name, partial(self._on_sensor, name), qos.CONTROL)
+            self.create_subscription(t.channel.msg_type, name, partial(self._on_sensor, name),
+                                     qos.CONTROL)
         self._manifests: dict[int, SensorStep] = {}
         if c.step_source == "manifest":
             self.create_subscription(SensorStep, topics.SENSOR_STEP, self._on_manifest,
@@ -102,7 +111,17 @@ class EstimatorNode(EstimatorFusion, Node):
     def _step(self, k: int, t_ns: int, stamp, taken: dict[str, list]) -> None:
         if stamp is not None:
             self._step_clock.tick(stamp)
-        super()._step(k, t_ns, stamp, taken)
+        topics_, c = self.sensor_topics, self.config
+        out = self.core.step(k, t_ns, [read(topics_[name], m, c)
+                                       for name, msgs in taken.items() for m in msgs])
+        log_events(self.get_logger(), out.events, throttle_s=1.0)
+        if out.state is not None:
+            msg = self._state
+            msg.header.stamp.sec, msg.header.stamp.nanosec = divmod(t_ns, 1_000_000_000)
+            msg.step = k
+            self._state_pub.publish(fill_state(msg, out.state))
+        if out.status is not None:
+            self._diag_pub.publish(status_message(out.status, t_ns))
         self._last_fused_ns = t_ns
 
     # ------------------------------------------------------------------ commands
@@ -121,9 +140,10 @@ class EstimatorNode(EstimatorFusion, Node):
         for old in [s for s in self._command_sets if s <= t]:
             done = self._command_sets.pop(old)
             if old == t:
-                self._commands(self._applied_ns(t),
-                               [[m.thrust_n, m.moment_x_nm, m.moment_y_nm, m.moment_z_nm]
-                                for _, m in sorted(done.items())])
+                log_events(self.get_logger(), self.core.add_commands(
+                    self._applied_ns(t), [[m.thrust_n, m.moment_x_nm, m.moment_y_nm,
+                                           m.moment_z_nm] for _, m in sorted(done.items())]),
+                    throttle_s=1.0)
         self._commanded_ns = t
         if self.config.step_source == "manifest":
             self._try_steps()
@@ -154,7 +174,7 @@ class EstimatorNode(EstimatorFusion, Node):
         self._queues[name].append(msg)
         if self.config.step_source == "manifest":
             self._try_steps()
-        elif self._topic_kind[name][0] == self.config.step_source:
+        elif self.sensor_topics[name].channel.name == self.config.step_source:
             self._try_stamp_step()
 
     def _on_manifest(self, msg: SensorStep) -> None:
@@ -197,7 +217,7 @@ class EstimatorNode(EstimatorFusion, Node):
                 for q in heads:
                     while q and stamp_ns(q[0].header.stamp) <= last:
                         q.popleft()
-                        self.core.counters.too_old += 1
+                        self.core.fusion.counters.too_old += 1
                 if not any(heads):
                     return
             stamps = [stamp_ns(q[0].header.stamp) for q in heads if q]
@@ -217,7 +237,7 @@ class EstimatorNode(EstimatorFusion, Node):
             if not self._commands_due(newer):
                 return
             taken = {name: list(q) for name, q in self._queues.items()
-                     if self._topic_kind[name][0] != kind}
+                     if self.sensor_topics[name].channel.name != kind}
             for name in taken:
                 self._queues[name].clear()
             stamp = None
@@ -230,7 +250,7 @@ class EstimatorNode(EstimatorFusion, Node):
 
     def _on_timer(self) -> None:
         taken = {name: list(q) for name, q in self._queues.items() if q}
-        if not taken and all(e is None for e in self.core.latest):
+        if not taken and not self.core.heard_from_any:
             return                                # no vehicle heard from yet
         for q in self._queues.values():
             q.clear()

@@ -12,16 +12,15 @@ import numpy as np
 import pytest
 
 from coquad_estimation.estimator import Measurement
-from coquad_estimation.fusion_node import odometry_data
 from coquad_estimation.odometry_fusion import OdometryFusion
 from coquad_estimation.params import ESTIMATOR_PARAMETERS, EstimatorConfig, estimator_config
 from coquad_model.model import VehicleModel
 from coquad_model.rotations import quat_from_euler, rotation_from_quat
 from coquad_model.vehicle import VehicleDescription
+from coquad_ros.sensor_messages import SensorMessageConfig, fill_agent_odometry, odometry_data
 from coquad_sim.config import PlantConfig
 from coquad_sim.plant import Plant
 from coquad_sim.sensors import SENSOR_PARAMETERS, SensorSuite, Truth, sensor_config
-from coquad_sim.sensors_node import fill_agent_odometry
 from coquad_sim.watchdog import hover_commands
 
 RATE_HZ = 250.0
@@ -101,7 +100,7 @@ def test_the_message_round_trip_is_the_sample():
     x = truth(0, (1.0, -2.0, -3.0), (0.5, 0.2, -0.1), (0.2, -0.1, 0.7), (0.3, -0.4, 0.5))
     for s in SensorSuite(model, c, RATE_HZ).step(x):
         msg = Odometry()
-        fill_agent_odometry(msg, s.data, c)
+        fill_agent_odometry(msg, s.data, SensorMessageConfig.from_sensing(c))
         d = odometry_data(msg, CONFIG)
         for key in ("position_ned_m", "velocity_ned_m_s", "rate_frd_rad_s"):
             assert np.allclose(d[key], s.data[key], atol=1e-12), key

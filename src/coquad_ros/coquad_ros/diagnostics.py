@@ -16,3 +16,12 @@ def status_array(name: str, level: bytes, message: str,
     status = DiagnosticStatus(name=name, hardware_id="coquad", level=level, message=message,
                               values=[KeyValue(key=k, value=str(v)) for k, v in values])
     return DiagnosticArray(status=[status])
+
+
+def status_message(status, stamp_ns: int | None = None) -> DiagnosticArray:
+    """A ``coquad_ros.status.Status`` as the DiagnosticArray nodes publish (stamped
+    ``stamp_ns`` when given, else the caller stamps it)."""
+    arr = status_array(status.name, bytes([status.level]), status.message, status.values)
+    if stamp_ns is not None:
+        arr.header.stamp.sec, arr.header.stamp.nanosec = divmod(stamp_ns, 1_000_000_000)
+    return arr

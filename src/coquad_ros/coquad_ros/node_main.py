@@ -12,7 +12,8 @@ from rclpy.node import Node
 from coquad_model.vehicle import VehicleConfigError
 from coquad_ros.executors import make_executor
 
-__all__ = ["make_executor", "run_node"]   # make_executor: kept here for existing importers
+# make_executor: kept here for existing importers
+__all__ = ["log_events", "make_executor", "run_node"]
 
 
 def run_node(make_node: Callable[[], Node], args: list[str] | None = None) -> int:
@@ -42,3 +43,11 @@ def run_node(make_node: Callable[[], Node], args: list[str] | None = None) -> in
         rclpy.try_shutdown()
     return code
 
+
+
+def log_events(logger, events, throttle_s: float | None = None) -> None:
+    """Log a core's ``coquad_ros.status.Event`` values at their levels (at most one line per
+    ``throttle_s`` for each event's call site and level, when given)."""
+    kw = {} if throttle_s is None else {"throttle_duration_sec": throttle_s}
+    for e in events:
+        getattr(logger, e.level)(e.text, **kw)

@@ -53,6 +53,12 @@ import math
 
 import numpy as np
 
+from coquad_model.geodesy import (
+    altitude_from_pressure,
+    geodetic_to_ned,
+    ned_to_geodetic,
+    pressure_from_altitude,
+)
 from coquad_model.model import VehicleModel
 from coquad_model.rotations import quat_from_matrix, rot_z, rotation_from_quat
 from coquad_sim.sensor_params import (
@@ -65,41 +71,6 @@ from coquad_sim.sensor_params import (
 __all__ = ["SENSING_PROFILES", "SENSOR_PARAMETERS", "SensorConfig", "sensor_config", "Sample",
            "SensorSuite", "Truth", "interpolate", "ned_to_geodetic", "geodetic_to_ned",
            "pressure_from_altitude", "altitude_from_pressure"]
-
-#: ISA troposphere (ICAO Doc 7488): P = P0 (1 - BARO_K h)^BARO_EXP
-BARO_K = 2.25577e-5
-BARO_EXP = 5.25588
-#: [m] mean Earth radius, for the small-distance geodetic conversion
-EARTH_RADIUS_M = 6_371_000.0
-
-
-def pressure_from_altitude(h_m: float, p0_pa: float) -> float:
-    """[Pa] ISA troposphere pressure at altitude ``h_m`` above the reference (ICAO Doc 7488)."""
-    return p0_pa * (1.0 - BARO_K * h_m) ** BARO_EXP
-
-
-def altitude_from_pressure(p_pa: float, p0_pa: float) -> float:
-    """[m] inverse of ``pressure_from_altitude``."""
-    return (1.0 - (p_pa / p0_pa) ** (1.0 / BARO_EXP)) / BARO_K
-
-
-def ned_to_geodetic(p_ned_m, lat0_deg: float, lon0_deg: float, alt0_m: float
-                    ) -> tuple[float, float, float]:
-    """(lat deg, lon deg, alt m) of a local NED point: local tangent plane on a sphere of
-    radius ``EARTH_RADIUS_M`` (errors ~1e-7 relative over the km of a mission)."""
-    n, e, d = (float(v) for v in p_ned_m)
-    lat = lat0_deg + math.degrees(n / EARTH_RADIUS_M)
-    lon = lon0_deg + math.degrees(e / (EARTH_RADIUS_M * math.cos(math.radians(lat0_deg))))
-    return lat, lon, alt0_m - d
-
-
-def geodetic_to_ned(lat_deg: float, lon_deg: float, alt_m: float, lat0_deg: float,
-                    lon0_deg: float, alt0_m: float) -> tuple[float, float, float]:
-    """Inverse of ``ned_to_geodetic``."""
-    n = math.radians(lat_deg - lat0_deg) * EARTH_RADIUS_M
-    e = math.radians(lon_deg - lon0_deg) * EARTH_RADIUS_M * math.cos(math.radians(lat0_deg))
-    return n, e, alt0_m - alt_m
-
 
 @dataclass
 class Truth:

@@ -1,13 +1,13 @@
 """The ``sim`` node: the plant of the coquad graph, owner of ``/clock`` (docs/interfaces.md).
 
-Thin: messages in -> arrays -> ``Plant`` / ``CommandWatchdog`` / ``StepBarrier`` -> messages
-out. Lockstep has no step timer: the callback that completes step k integrates and publishes
-k+1. A slow wall timer only checks the lockstep timeout, autostart and idle diagnostics.
+Thin: messages in -> ``SimCore`` (core.py) -> messages out, with the step protocol around it
+(``StepBarrier``, ``RecordGate``: lockstep.py) and the graph's checks (graph_checks.py).
+Lockstep has no step timer: the callback that completes step k integrates and publishes k+1.
+A slow wall timer checks the lockstep timeout, the dead nodes, autostart and idle diagnostics.
 """
 
 from __future__ import annotations
 
-from dataclasses import replace
 from functools import partial
 import time
 
@@ -18,32 +18,28 @@ from rcl_interfaces.msg import SetParametersResult
 from rclpy.node import Node
 from rosgraph_msgs.msg import Clock
 from std_srvs.srv import Trigger
-from visualization_msgs.msg import Marker, MarkerArray
+from visualization_msgs.msg import MarkerArray
 
-from coquad_interfaces.msg import AgentCommand, RecordProgress, SystemState
+from coquad_interfaces.msg import AgentCommand, RecordProgress, SensorStep, SystemState
 from coquad_interfaces.srv import NodeEvent
-from coquad_model import layout as ly
-from coquad_model.model import VehicleModel
-from coquad_model.params import vehicle_from_parameters
-from coquad_model.rotations import quat_from_euler
-from coquad_ros import qos, topics
+from coquad_ros import qos, telemetry, topics
 from coquad_ros.conversions import fill_state
-from coquad_ros.node_main import run_node
+from coquad_ros.diagnostics import status_message
+from coquad_ros.node_main import log_events, run_node
 from coquad_ros.parameters import declare_specs
-from coquad_sim import telemetry
-from coquad_sim.config import SIM_NODE_PARAMETERS, configs_from_parameters
+from coquad_ros.sensor_messages import fill_manifest, new_manifest, sample_messages
+from coquad_sim.config import SIM_NODE_PARAMETERS
+from coquad_sim.core import SimCore, SimFacts
+from coquad_sim.graph_checks import GraphChecks
 from coquad_sim.lockstep import Arrival, LostPacer, RealtimeArrivals, RecordGate, StepBarrier
-from coquad_sim.mismatch import describe, truth_vehicle
-from coquad_sim.plant import Plant
-from coquad_sim.sensors_node import SimSensors
-from coquad_sim.supervision_node import SimSupervision
-from coquad_sim.watchdog import CommandLimits, CommandWatchdog, hover_commands
 
 #: parameters that may change at run time (validated in the on-set-parameters callback)
 RUNTIME_PARAMETERS = ("lockstep_timeout_s", "watchdog_timeout_s", "failsafe", "marker_decimation")
+#: nodes on the command path: when one is dead, lockstep stops waiting for the agents
+COMMAND_PATH = ("guidance", "controller", "allocator")
 
 
-class SimNode(SimSensors, SimSupervision, Node):
+class SimNode(Node):
     """Plant simulator node ``sim``. ``kwargs`` go to ``rclpy.node.Node`` (context, overrides).
 
     Raises ValueError (VehicleConfigError) naming the parameter when a parameter is invalid.
@@ -57,101 +53,68 @@ class SimNode(SimSensors, SimSupervision, Node):
             self.destroy_node()
             raise
 
-    # ------------------------------------------------------------------ set-up
     def _configure(self) -> None:
         if self.get_parameter("use_sim_time").value:
             raise ValueError("use_sim_time: the sim owns /clock and must run on the wall clock")
-        values = declare_specs(self, SIM_NODE_PARAMETERS)
-        self.plant_config, self.config = configs_from_parameters(values)
-        self.model = VehicleModel.from_description(vehicle_from_parameters(values))
-        truth = truth_vehicle(self.model.vehicle, self.plant_config.air)   # issue 14
-        self.plant = Plant(VehicleModel.from_description(truth) if truth is not self.model.vehicle
-                           else self.model, self.plant_config)
-        self.mismatch = describe(self.model.vehicle, truth)
-        if self.mismatch:
+        self.core = core = SimCore(declare_specs(self, SIM_NODE_PARAMETERS))
+        if core.mismatch:
             self.get_logger().warning(f"the plant flies another vehicle than the one the other "
-                                      f"nodes believe (believed, flown): {self.mismatch}")
-        n = self.n_agents = self.model.n_agents
-        self.watchdog = CommandWatchdog(
-            n, CommandLimits.from_model(self.model, self.config.command_range_margin),
-            self.config.watchdog_timeout_s, self.config.failsafe, hover_commands(self.model))
-        self.barrier = StepBarrier(n)
-        self.arrivals = RealtimeArrivals(n)
-        self.lockstep = self.config.mode == "lockstep"
-        self._rate_hz = self.plant_config.control_rate_hz
-        self._period_s = self.plant_config.control_period_s
-        self._final_step = (round(self.config.duration_s * self._rate_hz)
-                            if self.config.duration_s > 0 else None)
-        self._diag_steps = max(1, round(self.config.diagnostics_period_s * self._rate_hz))
-
-        self._step = 0
-        self._running = False
-        self._finished = False
-        self._published_wall = 0.0
-        self._diag_wall = time.monotonic()
-        self._diag_step = 0
-        self._ignored_idle = 0
+                                      f"nodes believe (believed, flown): {core.mismatch}")
+        c, n = core.config, core.n_agents
+        self.lockstep = c.mode == "lockstep"
+        self.barrier, self.arrivals = StepBarrier(n), RealtimeArrivals(n)
+        self.gate, self.pacer = RecordGate(c.record_window_steps), LostPacer(core.rate_hz)
+        self._diag_steps = max(1, round(c.diagnostics_period_s * core.rate_hz))
+        self._running = self._finished = False
+        self._published_wall, self._diag_wall = 0.0, time.monotonic()
+        self._diag_step = self._ignored_idle = 0
         self._step_timer = None
-
-        self._clock_pub = self.create_publisher(Clock, topics.CLOCK, qos.CLOCK)
-        self._setup_sensors(values)     # sensing on: the truth on ground_truth, sensors
-        self._state_pub = self.create_publisher(
-            SystemState, topics.GROUND_TRUTH if self.sensing.enabled else topics.STATE,
-            qos.CONTROL)
-        self._odom_pub = self.create_publisher(Odometry, topics.ODOMETRY, qos.TELEMETRY)
-        self._marker_pub = self.create_publisher(MarkerArray, topics.MARKERS, qos.TELEMETRY)
-        self._diag_pub = self.create_publisher(DiagnosticArray, topics.DIAGNOSTICS,
-                                               qos.TELEMETRY)
-        self._wind_pub = self.create_publisher(Vector3Stamped, topics.WIND, qos.TELEMETRY)
-        self._wind_every = telemetry.wind_every_step(self.plant)       # issue 14
-        self._cmd_subs = [
-            self.create_subscription(AgentCommand, topics.agent_command(j + 1),
-                                     partial(self._on_command, j), qos.CONTROL)
-            for j in range(n)]
-        self.gate = RecordGate(self.config.record_window_steps)
-        self.pacer = LostPacer(self._rate_hz)
         self._held: tuple[int, ...] | None = None     # the step waiting for the recorder
         self._dead: set[str] = set()
         self._conflicts: list[str] = []
-        self._per_step = None        # (names, agent command pattern): SimSupervision._is_per_step
-        self._progress_sub = self.create_subscription(
-            RecordProgress, topics.RECORD_PROGRESS, self._on_progress, qos.CONTROL)
+
+        pub = self.create_publisher
+        self._clock_pub = pub(Clock, topics.CLOCK, qos.CLOCK)
+        self._sensor_pubs = {t.name: pub(t.channel.msg_type, t.name, qos.CONTROL)
+                             for t in core.sensor_topics}
+        if core.suite is not None:
+            self._manifest_pub = pub(SensorStep, topics.SENSOR_STEP, qos.CONTROL)
+            self._manifest = new_manifest([t.name for t in core.sensor_topics])
+        self._state_pub = pub(SystemState, topics.GROUND_TRUTH if core.suite is not None
+                              else topics.STATE, qos.CONTROL)
+        self._odom_pub = pub(Odometry, topics.ODOMETRY, qos.TELEMETRY)
+        self._marker_pub = pub(MarkerArray, topics.MARKERS, qos.TELEMETRY)
+        self._diag_pub = pub(DiagnosticArray, topics.DIAGNOSTICS, qos.TELEMETRY)
+        self._wind_pub = pub(Vector3Stamped, topics.WIND, qos.TELEMETRY)
+        cmd_subs = [self.create_subscription(AgentCommand, topics.agent_command(j + 1),
+                                             partial(self._on_command, j), qos.CONTROL)
+                    for j in range(n)]
+        progress = self.create_subscription(RecordProgress, topics.RECORD_PROGRESS,
+                                            self._on_progress, qos.CONTROL)
+        self.checks = GraphChecks(self, self._state_pub, cmd_subs, progress)
         self.create_service(NodeEvent, topics.NODE_EVENT, self._on_node_event,
                             qos_profile=qos.SERVICE)
         self.create_service(Trigger, topics.START, self._on_start, qos_profile=qos.SERVICE)
-        self._check_period_s = min(0.1, self.config.lockstep_timeout_s / 4.0)
-        self.create_timer(self._check_period_s, self._on_check)
+        self.create_timer(min(0.1, c.lockstep_timeout_s / 4.0), self._on_check)
         self.add_on_set_parameters_callback(self._on_set_parameters)
-        self._make_messages()
-        self.get_logger().info(
-            f"sim ready: {n} agents, {self.config.mode}, {self._rate_hz:g} Hz control, "
-            f"{self.plant_config.physics_rate_hz:g} Hz RK4, failsafe {self.config.failsafe}; "
-            + ("autostart" if self.config.autostart else f"waiting for {topics.START}"))
-
-    def _make_messages(self) -> None:
-        self._clock_msg = Clock()
-        self._state_msg = SystemState()
+        self._clock_msg, self._state_msg = Clock(), SystemState()
         self._state_msg.header.frame_id = topics.WORLD_FRAME_NED
         self._odom_msg = Odometry()
         self._odom_msg.header.frame_id = topics.WORLD_FRAME_ENU
         self._odom_msg.child_frame_id = topics.BODY_FRAME_FLU
-        self._markers = MarkerArray()
+        self._markers = telemetry.new_markers(core.model)
         self._wind_msg = Vector3Stamped()
         self._wind_msg.header.frame_id = topics.WORLD_FRAME_ENU
-        shapes = {"cube": Marker.CUBE, "cylinder": Marker.CYLINDER}
-        for ns, mid, shape, scale, rgb in telemetry.marker_specs(self.model):
-            m = Marker()
-            m.header.frame_id = topics.WORLD_FRAME_ENU
-            m.ns, m.id, m.type, m.action = ns, mid, shapes[shape], Marker.ADD
-            m.scale.x, m.scale.y, m.scale.z = scale
-            m.color.r, m.color.g, m.color.b, m.color.a = (*rgb, 1.0)
-            self._markers.markers.append(m)
+        self.get_logger().info(
+            f"sim ready: {n} agents, {c.mode}, {core.rate_hz:g} Hz control, "
+            f"{core.plant_config.physics_rate_hz:g} Hz RK4, failsafe {c.failsafe}; "
+            + ("autostart" if c.autostart else f"waiting for {topics.START}"))
 
     # ------------------------------------------------------------------ run control
     @property
     def step(self) -> int:
         """Index of the latest published state."""
-        return self._step
+        return self.core.step
 
     @property
     def running(self) -> bool:
@@ -161,70 +124,39 @@ class SimNode(SimSensors, SimSupervision, Node):
     def finished(self) -> bool:
         return self._finished
 
-    def _stamp_ns(self, k: int) -> int:
-        return round(k * 1e9 / self._rate_hz)
-
-    def _sim_time_s(self) -> float:
-        return self._step * self._period_s
-
-    def _connected(self) -> bool:
-        return (self._state_pub.get_subscription_count() > 0
-                and all(s.get_publisher_count() > 0 for s in self._cmd_subs))
-
-    def _unmatched(self) -> list[str]:
-        """Endpoints DDS has discovered but not matched yet: a message sent now would be lost
-        there (the graph's counts come from discovery, the matched counts from the writers
-        and readers themselves). Every per-step publisher of the sim: the odometry is volatile,
-        a reader matched late misses its first messages. (Not the others: a reader with an
-        incompatible QoS, a tool's, is discovered and never matched.)"""
-        out = [f"{p.topic_name}: {p.get_subscription_count()}/"
-               f"{self.count_subscribers(p.topic_name)} subscribers matched"
-               for p in self.publishers if self._is_per_step(p.topic_name)
-               and p.get_subscription_count() < self.count_subscribers(p.topic_name)]
-        out += [f"{s.topic_name}: {s.get_publisher_count()}/"
-                f"{self.count_publishers(s.topic_name)} publishers matched"
-                for s in (*self._cmd_subs, self._progress_sub)
-                if s.get_publisher_count() < self.count_publishers(s.topic_name)]
-        return out
-
     def _on_start(self, request, response):
         unmatched = [] if self._running or self._finished else \
-            self._unmatched() + self._unrecorded()
-        conflicts = self._find_conflicts()
+            self.checks.unmatched() + self.checks.unrecorded()
+        conflicts = self.checks.conflicts()
+        response.success = False
         if conflicts:
-            response.success = False
             response.message = "refused: " + "; ".join(conflicts)
         elif self._finished:
-            response.success, response.message = False, "the run has finished"
+            response.message = "the run has finished"
         elif self._running:
-            response.success, response.message = False, f"already running (step {self._step})"
+            response.message = f"already running (step {self.core.step})"
         elif unmatched:
-            response.success = False
             response.message = "not matched yet, call again: " + "; ".join(unmatched)
         else:
             self._start()
-            response.success, response.message = True, f"started ({self.config.mode})"
+            response.success, response.message = True, f"started ({self.core.config.mode})"
         return response
 
     def _start(self) -> None:
         self._running = True
-        self._step = 0
-        self._diag_step = 0
-        self._diag_wall = time.monotonic()
-        self.watchdog.reset(0.0 if self.lockstep else time.monotonic())
-        self.get_logger().info(f"start: {self.config.mode}, t = 0")
-        self._publish_step()
+        self._diag_step, self._diag_wall = 0, time.monotonic()
+        self.get_logger().info(f"start: {self.core.config.mode}, t = 0")
+        self._publish(self.core.start(0.0 if self.lockstep else time.monotonic()))
         if self._running and not self.lockstep:
-            self._step_timer = self.create_timer(self._period_s, self._on_tick)
+            self._step_timer = self.create_timer(self.core.period_s, self._on_tick)
 
     def _finish(self) -> None:
-        self._running = False
-        self._finished = True
+        self._running, self._finished = False, True
         if self._step_timer is not None:
             self._step_timer.cancel()
         self.get_logger().info(
-            f"finished: duration_s = {self.config.duration_s:g} s reached at step "
-            f"{self._step}; the sim stops stepping and keeps spinning")
+            f"finished: duration_s = {self.core.config.duration_s:g} s reached at step "
+            f"{self.core.step}; the sim stops stepping and keeps spinning")
         self._publish_diagnostics()
 
     # ------------------------------------------------------------------ hot path
@@ -238,90 +170,158 @@ class SimNode(SimSensors, SimSupervision, Node):
                 self._dead.clear()
             if self.barrier.offer(j, msg.step) is not Arrival.ACCEPTED:
                 return
-            now = self._sim_time_s()
+            now = self.core.sim_time_s
         else:
-            self.arrivals.offer(j, msg.step, self._step)
+            self.arrivals.offer(j, msg.step, self.core.step)
             now = time.monotonic()
-        if not self.watchdog.offer(j, msg.thrust_n, msg.moment_x_nm, msg.moment_y_nm,
-                                   msg.moment_z_nm, now):
-            self.get_logger().warning(
-                f"agent_{j + 1}: command of step {msg.step} rejected "
-                f"({self.watchdog.last_reason[j]}); {self.watchdog.rejected[j]} so far",
-                throttle_duration_sec=1.0)
+        if not self.core.offer(j, msg.thrust_n, msg.moment_x_nm, msg.moment_y_nm,
+                               msg.moment_z_nm, now):
+            reason, count = self.core.rejection(j)
+            self.get_logger().warning(f"agent_{j + 1}: command of step {msg.step} rejected "
+                                      f"({reason}); {count} so far", throttle_duration_sec=1.0)
         if self.lockstep and self.barrier.complete:
             self._advance(self.barrier.lost_agents())
 
     def _on_tick(self) -> None:
         if self._running:
-            self.arrivals.tick(self._step)
+            self.arrivals.tick(self.core.step)
             self._advance(())
 
     def _advance(self, force_failsafe: tuple[int, ...]) -> None:
-        if self.lockstep and not self.gate.allows(
-                self._step + 1, self._progress_sub.get_publisher_count() > 0):
+        core = self.core
+        if self.lockstep and not self.gate.allows(core.step + 1, self.checks.recorder_present()):
             self._held = force_failsafe      # released by the recorder's progress
             self.gate.waits += 1
             return
-        now = self._sim_time_s() if self.lockstep else time.monotonic()
-        commands = self.watchdog.commands(now, force_failsafe)
-        if self.watchdog.changed:
-            self._log_watchdog()
-        self.plant.advance(commands)
-        self._step += 1
-        self._publish_step()
+        changed = core.apply(core.sim_time_s if self.lockstep else time.monotonic(),
+                             force_failsafe)
+        if changed:
+            log_events(self.get_logger(), core.failsafe_events(changed))
+            self._publish_diagnostics()     # the record then has the exact step of the change
+        self._publish(core.advance())
 
-    def _publish_step(self) -> None:
-        k = self._step
-        ns = self._stamp_ns(k)
+    def _publish(self, out) -> None:
+        k, ns = out.step, out.stamp_ns
         sec, nsec = divmod(ns, 1_000_000_000)
         clock = self._clock_msg.clock
         clock.sec, clock.nanosec = sec, nsec
         self._clock_pub.publish(self._clock_msg)
-
-        if self.suite is not None:
-            self._publish_sensors(k, ns, sec, nsec)
-        x = self.plant.observed_state() if self.suite is None else self.plant.true_state()
+        if self.core.suite is not None:
+            sensed = sample_messages(out.samples, self.core.message_config)
+            for name, msg in sensed:
+                self._sensor_pubs[name].publish(msg)
+            self._manifest_pub.publish(fill_manifest(self._manifest, k, ns, sensed))
         msg = self._state_msg
-        msg.header.stamp.sec, msg.header.stamp.nanosec = sec, nsec
-        msg.step = k
-        fill_state(msg, x)
-        self._state_pub.publish(msg)
-        if k % self.config.odometry_decimation == 0:
-            self._publish_odometry(x, sec, nsec)
-        if k % self.config.marker_decimation == 0:
-            self._publish_markers(x, sec, nsec)
-        if self._wind_every or k % self.config.marker_decimation == 0:
-            self._wind_pub.publish(telemetry.fill_wind(
-                self._wind_msg, self.plant.wind.velocity_ned_m_s, sec, nsec))
+        msg.header.stamp.sec, msg.header.stamp.nanosec, msg.step = sec, nsec, k
+        self._state_pub.publish(fill_state(msg, out.state))
+        if out.odometry_quaternion is not None:
+            self._odom_pub.publish(telemetry.fill_odometry(
+                self._odom_msg, out.state, out.odometry_quaternion, sec, nsec))
+        if out.markers:
+            self._marker_pub.publish(telemetry.fill_markers(self._markers, self.core.model,
+                                                            out.state, sec, nsec))
+        if out.wind_ned_m_s is not None:
+            self._wind_pub.publish(telemetry.fill_wind(self._wind_msg, out.wind_ned_m_s,
+                                                       sec, nsec))
         if k - self._diag_step >= self._diag_steps:
             self._publish_diagnostics()
-
-        if self._final_step is not None and k >= self._final_step:
+        if out.final:
             self._finish()
         elif self.lockstep:
             self.barrier.begin(k)
             self._published_wall = time.monotonic()
 
-    def _publish_odometry(self, x, sec: int, nsec: int) -> None:
-        # orientation from the integrated quaternion (noise-free attitude when noise is off;
-        # with noise, from the noisy Euler angles so odometry and state agree)
-        q = self.plant.quaternion if not self.plant.noise.enabled else quat_from_euler(x[ly.EULER])
-        self._odom_pub.publish(telemetry.fill_odometry(self._odom_msg, x, q, sec, nsec))
+    # ------------------------------------------------------------------ slow path
+    def _on_progress(self, msg: RecordProgress) -> None:
+        self.gate.record(msg.step)
+        self._release_held()
 
-    def _publish_markers(self, x, sec: int, nsec: int) -> None:
-        self._marker_pub.publish(
-            telemetry.fill_markers(self._markers, self.model, x, sec, nsec))
+    def _release_held(self) -> None:
+        held = self._held
+        if held is not None and self._running and self.gate.allows(
+                self.core.step + 1, self.checks.recorder_present()):
+            self._held = None
+            self._advance(held)
+
+    def _on_node_event(self, request, response):
+        node, event = request.node, request.event
+        if node not in ("sim", "recorder", *COMMAND_PATH) or event not in ("died", "respawned"):
+            response.accepted = False
+            response.message = f"unknown node or event: {node!r} {event!r}"
+            return response
+        response.accepted = True
+        if event == "respawned":
+            self._dead.discard(node)
+            response.message = f"{node} back: its agents rejoin when they answer"
+        elif node in COMMAND_PATH:
+            self._dead.add(node)
+            response.message = (f"{node} dead: failsafe '{self.core.config.failsafe}' for "
+                                "every agent until commands come back; stepping on in real "
+                                "time")
+            self._on_check()        # at once, not at the next check
+        else:
+            response.message = f"{node} dead: nothing to wait for"
+        self.get_logger().warning(f"launcher: {node} {event}; {response.message}")
+        return response
+
+    def _on_check(self) -> None:
+        now, c = time.monotonic(), self.core.config
+        if self._running and self.lockstep:
+            self._release_held()                 # the recorder may have gone away
+            conflicts = self.checks.conflicts()
+            if conflicts != self._conflicts:
+                self._conflicts = conflicts
+                if conflicts:
+                    self.get_logger().error("commands of another graph: " + "; ".join(
+                        conflicts) + f"; failsafe '{c.failsafe}' until it is gone")
+            if (self._dead or conflicts) and self._held is None:
+                missing = self.barrier.time_out()
+                if missing:
+                    self._advance(missing)
+            if self.barrier.complete and self.barrier.lost_agents() and self._held is None:
+                # every agent lost: nobody answers, so step on here, at real time
+                for _ in range(min(self.pacer.steps_due(now, self.core.step),
+                                   round(self.core.rate_hz))):
+                    if not (self._running and self.barrier.complete) or self._held:
+                        break
+                    self._advance(self.barrier.lost_agents())
+            else:
+                self.pacer.reset()
+            if now - self._published_wall > c.lockstep_timeout_s and self._held is None:
+                missing = self.barrier.time_out()
+                names = ", ".join(f"agent_{j + 1}" for j in missing)
+                self.get_logger().warning(
+                    f"step {self.core.step}: no command from {names} after "
+                    f"{c.lockstep_timeout_s:g} s; applying failsafe '{c.failsafe}'",
+                    throttle_duration_sec=1.0)
+                self._advance(missing)
+        elif not self._running:
+            if (c.autostart and not self._finished and (not self.lockstep or (
+                    self.checks.connected() and not self.checks.unrecorded()))):
+                self._start()
+            elif now - self._diag_wall >= c.diagnostics_period_s:
+                self._publish_diagnostics()
+
+    def _publish_diagnostics(self) -> None:
+        now = time.monotonic()
+        step = self.core.step
+        rate = ((step - self._diag_step) / max(now - self._diag_wall, 1e-9)
+                if self._running or self._finished else 0.0)
+        self._diag_step, self._diag_wall = step, now
+        facts = SimFacts(
+            "finished" if self._finished else "running" if self._running else "idle", rate,
+            self._ignored_idle, self.gate.waits, self.gate.recorded, tuple(self._dead),
+            tuple(self._conflicts), self.barrier, self.arrivals)
+        self._diag_pub.publish(status_message(self.core.status(facts),
+                                              self.core.stamp_ns(step)))
 
     def _on_set_parameters(self, params) -> SetParametersResult:
         changes = {p.name: p.value for p in params if p.name in RUNTIME_PARAMETERS}
-        if not changes:
-            return SetParametersResult(successful=True)
         try:
-            config = replace(self.config, **changes)
+            if changes:
+                self.core.reconfigure(**changes)
         except (ValueError, TypeError) as exc:
             return SetParametersResult(successful=False, reason=str(exc))
-        self.watchdog.configure(config.watchdog_timeout_s, config.failsafe)
-        self.config = config
         return SetParametersResult(successful=True)
 
 

@@ -76,7 +76,7 @@ def make(ctx, overrides=(), answer=None):
     ex = make_executor(ctx, kind="single")
     ex.add_node(sim)
     ex.add_node(agents.node)
-    spin_until(ex, lambda: sim._connected() and all(
+    spin_until(ex, lambda: sim.checks.connected() and all(
         p.get_subscription_count() > 0 for p in agents.pubs)
         and agents.start_client.service_is_ready(), "discovery of sim and test agents")
     return sim, agents, ex
@@ -115,7 +115,7 @@ def test_lockstep_advances_on_commands_and_finishes(ros_context):
             assert stamp_ns == k * 4_000_000                      # t_k = k * control period
             assert stamp_ns in agents.clock_ns                    # /clock carried t_k
             np.testing.assert_allclose(x[:3], [0.0, 0.0, -2.0], atol=1e-9)   # hovering
-        assert sim.watchdog.rejected == [0, 0] and sim.barrier.timeouts == [0, 0]
+        assert sim.core.watchdog.rejected == [0, 0] and sim.barrier.timeouts == [0, 0]
         spin_until(ex, lambda: any(s.message.startswith("finished") for a in agents.diag
                                    for s in a.status), "the final 'finished' diagnostic")
         # odometry_decimation 5: steps 0, 5, ..., 100
@@ -163,9 +163,9 @@ def test_nan_command_rejected_and_counted(ros_context):
     try:
         call_start(ex, agents)
         spin_until(ex, lambda: sim.step >= 10, "10 lockstep steps")
-        assert sim.watchdog.rejected == [1, 0]
+        assert sim.core.watchdog.rejected == [1, 0]
         assert sim.barrier.timeouts == [0, 0]                      # it did not stall
-        assert "non-finite" in sim.watchdog.last_reason[0]
+        assert "non-finite" in sim.core.watchdog.last_reason[0]
         for _, _, x in agents.states:
             assert np.isfinite(x).all()
             np.testing.assert_allclose(x[:3], [0.0, 0.0, -2.0], atol=1e-9)  # last valid held
@@ -195,7 +195,7 @@ def test_runtime_parameters_validated(ros_context):
         res = sim.set_parameters([Parameter("failsafe", value="land")])[0]
         assert not res.successful and "failsafe" in res.reason
         assert sim.set_parameters([Parameter("failsafe", value="hold")])[0].successful
-        assert sim.watchdog.failsafe == "hold"
+        assert sim.core.watchdog.failsafe == "hold"
         assert not sim.set_parameters([Parameter("physics_rate_hz", value=500.0)])[0].successful
     finally:
         sim.destroy_node()
@@ -259,15 +259,15 @@ def test_start_waits_until_the_recorder_has_every_per_step_topic(ros_context):
         for name, mtype in ((topics.STATE, SystemState), (topics.CLOCK, Clock),
                             *((topics.agent_command(j), AgentCommand) for j in (1, 2))):
             recorder.create_subscription(mtype, name, lambda _m: None, qos.RECORDER)
-        spin_until(ex, lambda: sim._progress_sub.get_publisher_count() > 0 and not any(
-            t in u for u in sim._unrecorded() for t in ("state", "clock", "agent_")),
+        spin_until(ex, lambda: sim.checks.recorder_present() and not any(
+            t in u for u in sim.checks.unrecorded() for t in ("state", "clock", "agent_")),
             "the sim to see the recorder and its subscriptions")
         refused = call_start(ex, agents)
         assert not refused.success and refused.message.startswith("not matched yet")
         assert f"/{topics.ODOMETRY}: not recorded yet" in refused.message, refused.message
         assert not sim.running
         recorder.create_subscription(Odometry, topics.ODOMETRY, lambda _m: None, qos.RECORDER)
-        spin_until(ex, lambda: not sim._unrecorded(), "the recorder's odometry subscription")
+        spin_until(ex, lambda: not sim.checks.unrecorded(), "the recorder's odometry subscription")
         res = call_start(ex, agents)
         assert res.success, res.message
     finally:

@@ -1,15 +1,14 @@
-"""The sim node's telemetry: odometry and markers (REP-103 ENU/FLU, for standard tools) and the
-per-agent diagnostics values. Pure: it fills the message objects the node passes in (duck
-typed) and never imports a message type; the frame conversions are ``frames.py``."""
+"""The sim's telemetry messages: odometry, wind and markers (REP-103 ENU/FLU, for standard
+tools), filled in place so that a node reuses one message per topic; the frame conversions are
+``frames.py``. The sim node and the in-process runner's record both use them."""
 
 from __future__ import annotations
 
 from coquad_model import layout as ly
 from coquad_model.model import VehicleModel
 from coquad_model.rotations import quat_from_euler
-from coquad_sim.frames import enu_flu_quaternion, marker_poses, odometry_twist
-from coquad_sim.lockstep import RealtimeArrivals, StepBarrier
-from coquad_sim.watchdog import CommandWatchdog
+from coquad_ros import topics
+from coquad_ros.frames import enu_flu_quaternion, marker_poses, odometry_twist
 
 
 def fill_odometry(o, x, q, sec: int, nsec: int):
@@ -46,11 +45,6 @@ def fill_wind(w, wind_ned_m_s, sec: int, nsec: int):
     return w
 
 
-def wind_every_step(plant) -> bool:
-    """The sim publishes the wind with every state when it has wind, else with the markers."""
-    return plant.config.air.wind_enabled
-
-
 def marker_specs(model: VehicleModel) -> list[tuple[str, int, str, tuple, tuple]]:
     """``(namespace, id, shape, scale_m (x, y, z), rgb)`` of every marker: the payload beam
     (``"cube"``) and one rotor disc per agent (``"cylinder"``)."""
@@ -63,6 +57,22 @@ def marker_specs(model: VehicleModel) -> list[tuple[str, int, str, tuple, tuple]
     return specs
 
 
+def new_markers(model: VehicleModel):
+    """The ``MarkerArray`` of ``marker_specs``, in the world ENU frame, ready for
+    ``fill_markers``."""
+    from visualization_msgs.msg import Marker, MarkerArray
+    shapes = {"cube": Marker.CUBE, "cylinder": Marker.CYLINDER}
+    markers = MarkerArray()
+    for ns, mid, shape, scale, rgb in marker_specs(model):
+        m = Marker()
+        m.header.frame_id = topics.WORLD_FRAME_ENU
+        m.ns, m.id, m.type, m.action = ns, mid, shapes[shape], Marker.ADD
+        m.scale.x, m.scale.y, m.scale.z = scale
+        m.color.r, m.color.g, m.color.b, m.color.a = (*rgb, 1.0)
+        markers.markers.append(m)
+    return markers
+
+
 def fill_markers(markers, model: VehicleModel, x, sec: int, nsec: int):
     """Pose every marker of the ``MarkerArray`` (made from ``marker_specs``) from the (15,)
     state ``x``."""
@@ -73,26 +83,3 @@ def fill_markers(markers, model: VehicleModel, x, sec: int, nsec: int):
         o = m.pose.orientation
         o.w, o.x, o.y, o.z = map(float, quat)
     return markers
-
-
-def agent_diagnostics(wd: CommandWatchdog, br: StepBarrier, ar: RealtimeArrivals
-                      ) -> list[tuple[str, object]]:
-    """``agent_j.*`` key-values of the sim's diagnostics: watchdog, lockstep and real-time
-    arrival counters of every agent."""
-    values: list[tuple[str, object]] = []
-    for j in range(len(wd.engaged)):
-        a = f"agent_{j + 1}."
-        values += [
-            (a + "watchdog", f"failsafe:{wd.failsafe}" if wd.engaged[j] else "ok"),
-            (a + "accepted", wd.accepted[j]),
-            (a + "rejected", wd.rejected[j]),
-            (a + "last_reject_reason", wd.last_reason[j] or ""),
-            (a + "stale", br.stale[j]),
-            (a + "duplicate", br.duplicate[j]),
-            (a + "future", br.future[j]),
-            (a + "lockstep_timeouts", br.timeouts[j]),
-            (a + "late", ar.late[j]),
-            (a + "missing", ar.missing[j]),
-            (a + "failsafe_engagements", wd.engagements[j]),
-        ]
-    return values

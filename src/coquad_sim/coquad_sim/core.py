@@ -1,0 +1,237 @@
+"""The plant simulator's core: parameters in, one ``SimStep`` per control step out. Pure.
+
+The ``sim`` node (``sim_node.py``) and the in-process runner (``coquad_campaign.runner``) both
+drive this object, the node from messages and timers, the runner from a plain loop:
+
+    core = SimCore(values)
+    out = core.start(now_s)                      # state 0
+    while not out.final:
+        for j: core.offer(j, thrust_n, mx, my, mz, now_s)    # the agents' commands
+        changed = core.apply(now_s, lost)        # the watchdog's choice (failsafe changes)
+        out = core.advance()                     # the plant -> state k + 1
+
+``now_s`` is the watchdog's clock: sim time in lockstep, the wall clock in real time.
+``SimStep`` holds what the node publishes at a step (state, odometry attitude, markers, wind,
+sensor samples); ``status`` makes the
+sim's diagnostics from the core and the facts only the node knows (``SimFacts``).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, replace
+
+import numpy as np
+
+from coquad_model import layout as ly
+from coquad_model.model import VehicleModel
+from coquad_model.params import vehicle_from_parameters
+from coquad_model.rotations import quat_from_euler
+from coquad_ros import topics
+from coquad_ros.sensor_messages import SensorMessageConfig, sensor_topics
+from coquad_ros.status import OK, WARN, Event, Status
+from coquad_sim.config import configs_from_parameters
+from coquad_sim.mismatch import describe, truth_vehicle
+from coquad_sim.plant import Plant
+from coquad_sim.sensors import Sample, SensorSuite, sensor_config, truth_of
+from coquad_sim.watchdog import CommandLimits, CommandWatchdog, hover_commands
+
+
+@dataclass(frozen=True)
+class SimStep:
+    """What the sim publishes at step ``step`` (stamp ``stamp_ns``).
+
+    ``state``: the (15,) state on ``coquad/state`` (the measured state without sensing, the
+    true one, on ``coquad/ground_truth``, with it); ``odometry_quaternion``: the attitude of
+    ``coquad/odom`` (FRD -> NED) on the steps that publish it, else None; ``markers``: the
+    markers are published; ``wind_ned_m_s``: the wind published, or None; ``samples``: the
+    sensor samples released at this step, in publication order; ``final``: the last step of
+    ``duration_s``."""
+
+    step: int
+    stamp_ns: int
+    state: np.ndarray
+    odometry_quaternion: np.ndarray | None
+    markers: bool
+    wind_ned_m_s: tuple[float, float, float] | None
+    samples: tuple[Sample, ...]
+    final: bool
+
+
+@dataclass(frozen=True)
+class SimFacts:
+    """What the sim's status says that only its driver knows: the run state (``idle``,
+    ``running``, ``finished``), the step rate it measured [Hz], commands received before the
+    start, the recorder's back-pressure (waits, newest recorded step), the nodes it was told
+    are dead, the foreign writers it found, and the per-agent lockstep and real-time arrival
+    counters (``StepBarrier``, ``RealtimeArrivals``)."""
+
+    run_state: str
+    step_rate_hz: float
+    commands_before_start: int
+    record_waits: int
+    recorded_step: int
+    dead_nodes: tuple[str, ...]
+    conflicts: tuple[str, ...]
+    barrier: object
+    arrivals: object
+
+
+class SimCore:
+    """The plant, the agents' command watchdog and the sensors, stepped at the control rate.
+
+    ``values``: the sim's parameter values (``coquad_sim.config.SIM_NODE_PARAMETERS``).
+    Raises ValueError naming the parameter when one is invalid."""
+
+    def __init__(self, values: dict) -> None:
+        self.plant_config, self.config = configs_from_parameters(values)
+        self.model = VehicleModel.from_description(vehicle_from_parameters(values))
+        truth = truth_vehicle(self.model.vehicle, self.plant_config.air)
+        self.plant = Plant(VehicleModel.from_description(truth) if truth is not self.model.vehicle
+                           else self.model, self.plant_config)
+        #: how the flown vehicle differs from the one the other nodes believe ("" if not)
+        self.mismatch = describe(self.model.vehicle, truth)
+        n = self.n_agents = self.model.n_agents
+        self.watchdog = CommandWatchdog(
+            n, CommandLimits.from_model(self.model, self.config.command_range_margin),
+            self.config.watchdog_timeout_s, self.config.failsafe, hover_commands(self.model))
+        self.sensing = sensor_config(values)
+        self.suite = (SensorSuite(self.model, self.sensing, self.plant_config.control_rate_hz)
+                      if self.sensing.enabled else None)
+        #: the sensor topics in publication order (the manifest's), empty without sensing
+        self.sensor_topics = sensor_topics(self.sensing.profile, n)
+        self.message_config = (SensorMessageConfig.from_sensing(self.sensing)
+                               if self.sensing.enabled else None)
+        self.rate_hz = self.plant_config.control_rate_hz
+        self.period_s = self.plant_config.control_period_s
+        self.final_step = (round(self.config.duration_s * self.rate_hz)
+                           if self.config.duration_s > 0 else None)
+        self.wind_every_step = self.plant_config.air.wind_enabled
+        self.step = 0
+        self._commands = hover_commands(self.model)
+
+    # ------------------------------------------------------------------ time
+    def stamp_ns(self, k: int) -> int:
+        """[ns] the stamp of step ``k`` (exact: integer nanoseconds of ``k / rate``)."""
+        return round(k * 1e9 / self.rate_hz)
+
+    @property
+    def sim_time_s(self) -> float:
+        return self.step * self.period_s
+
+    # ------------------------------------------------------------------ stepping
+    def start(self, now_s: float) -> SimStep:
+        """Step 0: the watchdog's clock starts at ``now_s``."""
+        self.step = 0
+        self.watchdog.reset(now_s)
+        return self._observe()
+
+    def offer(self, j: int, thrust_n: float, mx: float, my: float, mz: float,
+              now_s: float) -> bool:
+        """Agent ``j``'s (0-based) command for the next advance; False if the watchdog
+        rejects it (``rejection(j)`` says why)."""
+        return self.watchdog.offer(j, thrust_n, mx, my, mz, now_s)
+
+    def rejection(self, j: int) -> tuple[str, int]:
+        """Why agent ``j``'s last command was rejected, and how many were."""
+        return self.watchdog.last_reason[j], self.watchdog.rejected[j]
+
+    def apply(self, now_s: float, force_failsafe: tuple[int, ...] = ()) -> tuple[int, ...]:
+        """Choose the commands of the next period: each agent's newest valid one, or its
+        failsafe when stale or in ``force_failsafe``. Returns the agents (0-based) whose
+        failsafe engaged or released (still at this step: ``failsafe_events``, ``status``)."""
+        self._commands = self.watchdog.commands(now_s, force_failsafe)
+        return tuple(self.watchdog.changed)
+
+    def advance(self) -> SimStep:
+        """Integrate one control period under the applied commands; observe the next step."""
+        self.plant.advance(self._commands)
+        self.step += 1
+        return self._observe()
+
+    def _observe(self) -> SimStep:
+        k, c, plant = self.step, self.config, self.plant
+        ns = self.stamp_ns(k)
+        samples = tuple(self.suite.step(truth_of(plant, ns))) if self.suite is not None else ()
+        x = plant.observed_state() if self.suite is None else plant.true_state()
+        q = None
+        if k % c.odometry_decimation == 0:
+            # the integrated attitude, or with noise the noisy Euler angles' (odometry and
+            # state then agree)
+            q = plant.quaternion if not plant.noise.enabled else quat_from_euler(x[ly.EULER])
+        markers = k % c.marker_decimation == 0
+        wind = (tuple(float(v) for v in plant.wind.velocity_ned_m_s)
+                if self.wind_every_step or markers else None)
+        final = self.final_step is not None and k >= self.final_step
+        return SimStep(k, ns, x, q, markers, wind, samples, final)
+
+    # ------------------------------------------------------------------ settings
+    def reconfigure(self, **changes) -> None:
+        """Change in-flight settings of the sim's config (validated; raises ValueError)."""
+        config = replace(self.config, **changes)
+        self.watchdog.configure(config.watchdog_timeout_s, config.failsafe)
+        self.config = config
+
+    # ------------------------------------------------------------------ reporting
+    def failsafe_events(self, changed: tuple[int, ...]) -> list[Event]:
+        """The log lines of failsafe changes (``apply``'s)."""
+        wd, out = self.watchdog, []
+        for j in changed:
+            if wd.engaged[j]:
+                out.append(Event(f"failsafe {j}", "warning",
+                                 f"agent_{j + 1}: no valid command for more than "
+                                 f"{wd.timeout_s:g} s: failsafe '{wd.failsafe}' engaged at "
+                                 f"step {self.step}"))
+            else:
+                out.append(Event(f"failsafe {j}", "info", f"agent_{j + 1}: commands back, "
+                                 f"failsafe released at step {self.step}"))
+        return out
+
+    def status(self, facts: SimFacts) -> Status:
+        """The sim's status (``sim: plant`` on /diagnostics), stamped by the caller with
+        ``stamp_ns(step)``."""
+        wd, n = self.watchdog, self.n_agents
+        engaged = [f"agent_{j + 1}" for j in range(n) if wd.engaged[j]]
+        if facts.run_state == "finished":
+            level, message = OK, f"finished at t = {self.sim_time_s:g} s (step {self.step})"
+        elif facts.run_state == "idle":
+            level, message = OK, (f"idle: waiting for {topics.START}"
+                                  + (" (autostart: waiting for the graph)"
+                                     if self.config.autostart else ""))
+        elif engaged:
+            level, message = WARN, f"failsafe '{wd.failsafe}' engaged: {', '.join(engaged)}"
+        else:
+            level, message = OK, f"running ({self.config.mode})"
+        values = [
+            ("mode", self.config.mode),
+            ("state", facts.run_state),
+            ("step", self.step),
+            ("sim_time_s", f"{self.sim_time_s:.6f}"),
+            ("step_rate_hz", f"{facts.step_rate_hz:.1f}"),
+            ("real_time_factor", f"{facts.step_rate_hz / self.rate_hz:.3f}"),
+            ("landed", self.plant.landed),
+            ("touchdowns", self.plant.touchdowns),
+            ("failsafe", wd.failsafe),
+            ("failsafe_engaged", bool(engaged)),
+            ("commands_before_start", facts.commands_before_start),
+            ("record_waits", facts.record_waits),
+            ("recorded_step", facts.recorded_step),
+            ("dead_nodes", ",".join(sorted(facts.dead_nodes))),
+            ("conflicts", "; ".join(facts.conflicts)),
+        ]
+        br, ar = facts.barrier, facts.arrivals
+        for j in range(n):
+            a = f"agent_{j + 1}."
+            values += [
+                (a + "watchdog", f"failsafe:{wd.failsafe}" if wd.engaged[j] else "ok"),
+                (a + "accepted", wd.accepted[j]),
+                (a + "rejected", wd.rejected[j]),
+                (a + "last_reject_reason", wd.last_reason[j] or ""),
+                (a + "stale", br.stale[j]),
+                (a + "duplicate", br.duplicate[j]),
+                (a + "future", br.future[j]),
+                (a + "lockstep_timeouts", br.timeouts[j]),
+                (a + "late", ar.late[j]),
+                (a + "missing", ar.missing[j]),
+                (a + "failsafe_engagements", wd.engagements[j]),
+            ]
+        return Status("sim: plant", level, message, tuple(values))
