@@ -70,34 +70,15 @@ def default_of(node: str, name: str) -> Any:
     return ROS_PARAMETERS.get(name)
 
 
-def _check_type(node: str, name: str, value: Any, spec) -> None:
-    d = spec.default
-    kinds = {bool: "a boolean", int: "an integer", float: "a number", str: "a string",
-             list: "a list", tuple: "a list"}
-    ok = (isinstance(value, bool) if isinstance(d, bool) else
-          isinstance(value, (int, float)) and not isinstance(value, bool)
-          if isinstance(d, float) else
-          isinstance(value, int) and not isinstance(value, bool) if isinstance(d, int) else
-          isinstance(value, str) if isinstance(d, str) else
-          isinstance(value, (list, tuple)) if isinstance(d, (list, tuple)) else True)
-    if not ok:
-        raise UsageError(f"{node}: parameter {name} must be {kinds.get(type(d), type(d))}, "
-                         f"got {value!r}")
-    lo, hi = spec.min_value, spec.max_value
-    if isinstance(value, (int, float)) and not isinstance(value, bool) and (
-            (lo is not None and value < lo) or (hi is not None and value > hi)):
-        raise UsageError(f"{node}: parameter {name} = {value!r} is outside "
-                         f"[{lo if lo is not None else '-inf'}, "
-                         f"{hi if hi is not None else 'inf'}]")
-
-
 def check_values(node: str, values: dict[str, Any]) -> None:
-    """Types and ranges against the schema, then the node's own validation."""
+    """Each value against its spec (``coquad_model.schema.check_value``: the one check, the
+    node's descriptors and configs use the same), then the node's own validation."""
+    from coquad_model.schema import check_value
     specs = schemas()[node]
-    for name, value in values.items():
-        if name in specs:
-            _check_type(node, name, value, specs[name])
     try:
+        for name, value in values.items():
+            if name in specs:
+                check_value(specs[name], value)
         _validate(node, {name: values.get(name, spec.default) for name, spec in specs.items()})
     except (ValueError, TypeError) as exc:
         raise UsageError(f"{node}: {exc}") from None

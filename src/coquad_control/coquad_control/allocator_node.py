@@ -27,7 +27,7 @@ from coquad_model.params import vehicle_from_parameters
 from coquad_ros import diagnostics as diag
 from coquad_ros import qos, topics
 from coquad_ros.node_main import run_node
-from coquad_ros.parameters import declare_specs
+from coquad_ros.parameters import declare_specs, dynamic_changes
 from coquad_ros.step_clock import StepClock
 
 
@@ -71,10 +71,7 @@ class AllocatorNode(Node):
                 f"D = {np.round(a.d, 4).tolist()}")
 
     def _on_set_parameters(self, params) -> SetParametersResult:
-        candidate = dict(self._values)
-        for p in params:
-            if p.name in candidate:
-                candidate[p.name] = p.value
+        candidate = {**self._values, **dynamic_changes(ALLOCATOR_NODE_PARAMETERS, params)}
         try:
             alloc = Allocator(self.model, allocator_config(candidate))
         except (ValueError, TypeError) as exc:

@@ -19,7 +19,6 @@ from rclpy.node import Node
 from coquad_control.controller_core import ControllerCore
 from coquad_control.params import (
     CONTROLLER_NODE_PARAMETERS,
-    CONTROLLER_PARAMETERS,
     controller_config,
 )
 from coquad_control.reference_matcher import ReferenceMatcher
@@ -30,7 +29,7 @@ from coquad_ros import diagnostics as diag
 from coquad_ros import qos, topics
 from coquad_ros.conversions import reference_to_list, state_to_list
 from coquad_ros.node_main import run_node
-from coquad_ros.parameters import declare_specs
+from coquad_ros.parameters import declare_specs, dynamic_changes
 from coquad_ros.step_clock import StepClock
 
 _THROTTLE_S = 2.0
@@ -78,11 +77,7 @@ class ControllerNode(Node):
         return float(v)
 
     def _on_set_parameters(self, params) -> SetParametersResult:
-        names = {s.name for s in CONTROLLER_PARAMETERS}
-        candidate = dict(self._values)
-        for p in params:
-            if p.name in names:
-                candidate[p.name] = p.value
+        candidate = {**self._values, **dynamic_changes(CONTROLLER_NODE_PARAMETERS, params)}
         try:
             timeout = self._check_timeout(candidate["reference_timeout_s"])
             config = controller_config(candidate)

@@ -28,7 +28,7 @@ from coquad_ros import diagnostics as diag
 from coquad_ros import qos, topics
 from coquad_ros.conversions import fill_position_reference, fill_reference, state_to_list
 from coquad_ros.node_main import run_node
-from coquad_ros.parameters import declare_specs
+from coquad_ros.parameters import declare_specs, dynamic_changes
 from coquad_ros.step_clock import StepClock
 
 #: [s] at most one goal log line per this (the counters in /diagnostics count all)
@@ -138,11 +138,7 @@ class GuidanceNode(Node):
 
     # -- parameters and status ------------------------------------------------------------
     def _on_set_parameters(self, params) -> SetParametersResult:
-        values = dict(self._values)
-        for p in params:
-            if p.name not in values:
-                continue   # not ours (use_sim_time, ...)
-            values[p.name] = p.value
+        values = {**self._values, **dynamic_changes(GUIDANCE_PARAMETERS, params)}
         try:
             config = config_from_parameters(values)
             self.guidance.reconfigure(config)

@@ -1,7 +1,7 @@
 """The guidance node's ROS parameters as a pure schema, and the config built from them.
 
-``GUIDANCE_PARAMETERS`` lists every parameter (``coquad_model.params.ParameterSpec``: dotted
-name, default, description, descriptor bounds, read-only unless it may change in flight;
+``GUIDANCE_PARAMETERS`` lists every parameter (``coquad_model.schema.ParameterSpec``: dotted
+name, default, description, descriptor bounds, ``dynamic``: may change in flight;
 ``control_rate_hz`` is the shared ``CONTROL_RATE``). ``config_from_parameters`` builds (and so
 validates) a ``GuidanceConfig``, raising ``GuidanceConfigError`` naming the parameter. The
 node declares the schema with descriptors and validates run-time changes through the same
@@ -28,8 +28,7 @@ from coquad_model.validation import floats
 def P(name: str, default: Any, description: str, dynamic: bool = False,  # noqa: N802
       min_value: float | None = None, max_value: float | None = None) -> ParameterSpec:
     """A guidance parameter; ``dynamic``: may change in flight (validated; else read-only)."""
-    return ParameterSpec(name, default, description, min_value, max_value,
-                         read_only=not dynamic)
+    return ParameterSpec(name, default, description, min_value, max_value, dynamic=dynamic)
 
 
 def _l(v):

@@ -28,6 +28,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+from coquad_model.schema import param
 from coquad_model.validation import ConfigError, finite, require
 
 #: [kg/m^3] ISA sea-level air density
@@ -38,9 +39,13 @@ ISA_AIR_DENSITY_KG_M3 = 1.225
 class AeroSpec:
     """Frame drag areas (Cd * A per body FRD axis), rotor drag coefficient, air density."""
 
-    frame_drag_area_m2: tuple[float, float, float] = (0.04, 0.13, 0.17)
-    rotor_drag_coeff_n_s_m_rad: float = 1.25e-4
-    air_density_kg_m3: float = ISA_AIR_DENSITY_KG_M3
+    frame_drag_area_m2: tuple[float, float, float] = param(
+        (0.04, 0.13, 0.17),
+        "[m^2] frame drag area Cd*A per body FRD axis: F_i = -rho/2 CdA_i |v_i| v_i")
+    rotor_drag_coeff_n_s_m_rad: float = param(
+        1.25e-4, "[N s/(m rad)] rotor drag (H-force) k_h: F = -k_h Omega v_inplane per rotor")
+    air_density_kg_m3: float = param(ISA_AIR_DENSITY_KG_M3,
+                                     "[kg/m^3] air density rho (ISA sea level)")
 
     def __post_init__(self) -> None:
         p = "vehicle.aero"

@@ -20,6 +20,7 @@ from functools import partial
 import numpy as np
 
 from coquad_model.aero import AeroSpec
+from coquad_model.schema import param
 from coquad_model.validation import ConfigError, require
 from coquad_model.validation import finite as _finite
 
@@ -41,15 +42,20 @@ class QuadrotorSpec:
     2 and 4 about -z_body (``SPIN_DIRECTIONS``).
     """
 
-    mass_kg: float = 0.65
-    inertia_kg_m2: tuple[float, float, float] = (7.5e-3, 7.5e-3, 1.3e-2)
-    arm_length_m: float = 0.23
-    thrust_coeff_n_s2: float = 3.13e-5
-    drag_coeff_nm_s2: float = 7.5e-7
-    rotor_inertia_kg_m2: float = 6.0e-5
-    rotor_speed_min_rad_s: float = 0.0
-    rotor_speed_max_rad_s: float = 450.0
-    motor_time_constant_s: float = 0.0
+    mass_kg: float = param(0.65, "[kg] mass of one agent (quadrotor)")
+    inertia_kg_m2: tuple[float, float, float] = param(
+        (7.5e-3, 7.5e-3, 1.3e-2),
+        "[kg m^2] principal inertia (Ixx, Iyy, Izz) of one agent, agent FRD frame")
+    arm_length_m: float = param(0.23, "[m] rotor arm length l (eq. 9, 21)")
+    thrust_coeff_n_s2: float = param(
+        3.13e-5, "[N s^2] rotor thrust coefficient b: T = b Omega^2 (eq. 13)")
+    drag_coeff_nm_s2: float = param(
+        7.5e-7, "[N m s^2] rotor drag coefficient d: Q = d Omega^2 (eq. 9)")
+    rotor_inertia_kg_m2: float = param(6.0e-5, "[kg m^2] rotor inertia J_r (eq. 10, 16)")
+    rotor_speed_min_rad_s: float = param(0.0, "[rad/s] minimum rotor speed")
+    rotor_speed_max_rad_s: float = param(450.0, "[rad/s] maximum rotor speed")
+    motor_time_constant_s: float = param(
+        0.0, "[s] first-order motor lag on rotor speed; 0 disables it")
 
     def __post_init__(self) -> None:
         p = "vehicle.quad"
@@ -92,11 +98,12 @@ SPIN_DIRECTIONS = np.array([1.0, -1.0, 1.0, -1.0])
 class PayloadSpec:
     """Rectangular beam payload of eq. 3: mass, width (y), height (z), length (x)."""
 
-    mass_kg: float = 1.0
-    width_m: float = 0.05
-    height_m: float = 0.05
-    length_m: float = 1.5
-    cg_offset_m: tuple[float, float, float] = (0.0, 0.0, 0.0)
+    mass_kg: float = param(1.0, "[kg] payload (beam) mass m_p")
+    width_m: float = param(0.05, "[m] beam width w (along y, eq. 3)")
+    height_m: float = param(0.05, "[m] beam height h (along z, eq. 3)")
+    length_m: float = param(1.5, "[m] beam length L (along x, eq. 3)")
+    cg_offset_m: tuple[float, float, float] = param(
+        (0.0, 0.0, 0.0), "[m] payload CG from the beam's geometric centre, structure FRD frame")
 
     def __post_init__(self) -> None:
         p = "vehicle.payload"
@@ -135,7 +142,7 @@ class VehicleDescription:
         AgentPlacement((0.5, 0.0, -0.06)),
         AgentPlacement((-0.5, 0.0, -0.06)),
     )
-    gravity_m_s2: float = 9.81
+    gravity_m_s2: float = param(9.81, "[m/s^2] gravitational acceleration")
     aero: AeroSpec = field(default_factory=AeroSpec)
 
     def __post_init__(self) -> None:

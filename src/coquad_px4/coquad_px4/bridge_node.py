@@ -29,7 +29,7 @@ from coquad_px4.offboard import OffboardSequencer, Phase
 from coquad_ros import diagnostics as diag
 from coquad_ros import qos, topics
 from coquad_ros.node_main import run_node
-from coquad_ros.parameters import declare, declare_vehicle
+from coquad_ros.parameters import declare_specs, declare_vehicle
 from px4_msgs.msg import (
     OffboardControlMode,
     VehicleCommand,
@@ -47,8 +47,7 @@ class Px4BridgeNode(Node):
     def __init__(self, **kwargs) -> None:
         super().__init__("px4_bridge", **kwargs)
         self.model = VehicleModel.from_description(declare_vehicle(self))
-        values = {s.name: declare(self, s.name, s.default, s.description, read_only=True)
-                  for s in BRIDGE_PARAMETERS}
+        values = declare_specs(self, BRIDGE_PARAMETERS)
         self.config = cfg = bridge_config(values, self.model.vehicle.quad)
         if cfg.agent_index > self.model.n_agents:
             raise ValueError(f"agent_index: {cfg.agent_index} > {self.model.n_agents} agents")

@@ -1,4 +1,6 @@
-"""The ``px4_bridge`` parameters (one schema) and what is built from them (pure, no rclpy)."""
+"""The ``px4_bridge`` parameters (one schema: defaults, bounds, choices) and what is built
+from them (pure, no rclpy). The node declares them with their descriptors
+(``coquad_ros.parameters.declare_specs``)."""
 
 from __future__ import annotations
 
@@ -7,31 +9,39 @@ from typing import Any
 
 import numpy as np
 
-from coquad_model.params import ParameterSpec
+from coquad_model.schema import ParameterSpec, check_value
 from coquad_model.vehicle import QuadrotorSpec
 from coquad_px4.normalisation import AXIS_UP_FRD, RotorGeometry, geometry_from_quadrotor
 from coquad_px4.offboard import STALE_ACTIONS, SequencerConfig
 
+ODOMETRY_STAMPS = ("px4", "receipt")
+
+#: the bridge's own parameters (all read-only: the bridge is configured at start)
 BRIDGE_PARAMETERS: tuple[ParameterSpec, ...] = (
-    ParameterSpec("agent_index", 1, "[-] j of agent_j/cmd this bridge serves (1-based)"),
+    ParameterSpec("agent_index", 1, "[-] j of agent_j/cmd this bridge serves (1-based)",
+                  1, None),
     ParameterSpec("graph_namespace", "", "namespace of the coquad graph ('' = root): the "
                   "bridge runs in its vehicle's namespace (px4_n) and reaches agent_j/cmd, "
                   "agent_j/odometry and diagnostics under this one"),
     ParameterSpec("target_system", 0, "[-] PX4's MAV_SYS_ID; 0: agent_index + 1 (PX4's "
-                  "multi-vehicle convention: instance n, namespace px4_n, MAV_SYS_ID n + 1)"),
-    ParameterSpec("source_system", 255, "[-] VehicleCommand.source_system of the bridge"),
-    ParameterSpec("source_component", 190, "[-] VehicleCommand.source_component"),
+                  "multi-vehicle convention: instance n, namespace px4_n, MAV_SYS_ID n + 1)",
+                  0, 255),
+    ParameterSpec("source_system", 255, "[-] VehicleCommand.source_system of the bridge",
+                  0, 255),
+    ParameterSpec("source_component", 190, "[-] VehicleCommand.source_component", 0, 255),
     ParameterSpec("arm", False, "engage (offboard, then arm) by itself once the heartbeat "
                   "flows; false: only on the ~/engage service. Never arms otherwise"),
     ParameterSpec("heartbeat_rate_hz", 20.0, "[Hz] OffboardControlMode rate (wall clock); "
-                  "the latest setpoints are re-sent with it; PX4 needs > 2 Hz, we keep >= 10"),
+                  "the latest setpoints are re-sent with it; PX4 needs > 2 Hz, we keep >= 10",
+                  10.0, None),
     ParameterSpec("cmd_timeout_s", 0.1, "[s] agent_j/cmd older than this (node clock) is "
                   "stale: the heartbeat stops, and while flying stale_action is taken"),
     ParameterSpec("cmd_timeout_wall_s", 3.0, "[s] the same on the wall clock: the backstop "
                   "when the node clock is /clock and /clock stops (on a real vehicle, "
                   "use_sim_time false, both clocks are the wall clock)"),
     ParameterSpec("stale_action", "land", "on a stale command stream while armed: land "
-                  "(send NAV_LAND) or stop_heartbeat (leave it to COM_OBL_RC_ACT)"),
+                  "(send NAV_LAND) or stop_heartbeat (leave it to COM_OBL_RC_ACT)",
+                  choices=STALE_ACTIONS),
     ParameterSpec("stream_before_offboard_s", 1.0, "[s] heartbeat before DO_SET_MODE"),
     ParameterSpec("ack_timeout_s", 1.0, "[s] wait for a VehicleCommandAck (wall clock)"),
     ParameterSpec("status_timeout_s", 2.0, "[s] wait for VehicleStatus to confirm an "
@@ -42,7 +52,7 @@ BRIDGE_PARAMETERS: tuple[ParameterSpec, ...] = (
                   "(v1.15; v1.16 and later: fmu/out/vehicle_status_v1)"),
     ParameterSpec("odometry_stamp", "px4", "agent_j/odometry stamp: px4 (timestamp_sample, "
                   "needs UXRCE_DDS_SYNCT = 1 so that PX4's clock is the host's) or receipt "
-                  "(node clock on arrival)"),
+                  "(node clock on arrival)", choices=ODOMETRY_STAMPS),
     ParameterSpec("ca_rotor_px_m", [0.0], "[m] CA_ROTORn_PX as set in PX4, n = 0..; [0.0] "
                   "(one value): derive all CA_ROTORn_* from vehicle.quad"),
     ParameterSpec("ca_rotor_py_m", [0.0], "[m] CA_ROTORn_PY as set in PX4"),
@@ -113,18 +123,13 @@ def configured_geometry(values: dict[str, Any], quad: QuadrotorSpec,
 
 
 def bridge_config(values: dict[str, Any], quad: QuadrotorSpec) -> BridgeConfig:
-    """Validated configuration; ``ValueError`` naming the parameter otherwise."""
+    """Validated configuration (each value against its spec, then the geometry);
+    ``ValueError`` naming the parameter otherwise."""
+    for spec in BRIDGE_PARAMETERS:
+        check_value(spec, values[spec.name])
     j = int(values["agent_index"])
-    if j < 1:
-        raise ValueError(f"agent_index: {j} (1-based)")
     target = int(values["target_system"]) or j + 1
-    if values["odometry_stamp"] not in ("px4", "receipt"):
-        raise ValueError(f"odometry_stamp: {values['odometry_stamp']!r} not px4 or receipt")
-    if values["stale_action"] not in STALE_ACTIONS:
-        raise ValueError(f"stale_action: {values['stale_action']!r} not in {STALE_ACTIONS}")
     rate = float(values["heartbeat_rate_hz"])
-    if not rate >= 10.0:
-        raise ValueError(f"heartbeat_rate_hz: {rate} < 10 Hz")
     geom, derived = configured_geometry(values, quad, float(values["geometry_tolerance"]))
     seq = SequencerConfig(
         target_system=target, cmd_timeout_s=float(values["cmd_timeout_s"]),

@@ -1,4 +1,11 @@
-"""Declare ROS parameters from the pure schemas, with descriptors (principle 4)."""
+"""Declare ROS parameters from the pure schemas, with descriptors (principle 4).
+
+Every node declares through ``declare_specs``: the descriptor of each parameter (description,
+range, read-only unless it may change in flight, the allowed values) comes from its one
+definition (``coquad_model.schema.ParameterSpec``). rclpy checks the range and read-only flag
+before any on-set-parameters callback runs; ``dynamic_changes`` picks the in-flight changes a
+callback then validates.
+"""
 
 from __future__ import annotations
 
@@ -8,31 +15,41 @@ from typing import Any
 from rcl_interfaces.msg import FloatingPointRange, IntegerRange, ParameterDescriptor
 from rclpy.node import Node
 
-from coquad_model.params import VEHICLE_PARAMETERS, ParameterSpec, vehicle_from_parameters
+from coquad_model.params import VEHICLE_PARAMETERS, vehicle_from_parameters
+from coquad_model.schema import ParameterSpec, dynamic_names
 from coquad_model.vehicle import VehicleDescription
 
 
-def declare(node: Node, name: str, default: Any, description: str, *, read_only: bool = False,
-            min_value: float | None = None, max_value: float | None = None) -> Any:
-    """Declare one parameter with a descriptor (description, range, read-only); return value."""
-    desc = ParameterDescriptor(description=description, read_only=read_only)
-    if min_value is not None or max_value is not None:
-        lo = min_value if min_value is not None else -1e300
-        hi = max_value if max_value is not None else 1e300
-        if isinstance(default, bool) or not isinstance(default, (int, float)):
-            pass
-        elif isinstance(default, int):
-            desc.integer_range = [IntegerRange(from_value=int(lo), to_value=int(hi), step=0)]
-        else:
-            desc.floating_point_range = [FloatingPointRange(from_value=float(lo),
-                                                            to_value=float(hi), step=0.0)]
-    return node.declare_parameter(name, default, desc).value
+def descriptor(spec: ParameterSpec) -> ParameterDescriptor:
+    """The ROS descriptor of one parameter: description, range (numbers), read-only."""
+    desc = ParameterDescriptor(description=spec.description, read_only=spec.read_only)
+    if spec.choices is not None:
+        desc.additional_constraints = "one of: " + ", ".join(map(str, spec.choices))
+    d = spec.default
+    if (spec.min_value is None and spec.max_value is None) or isinstance(d, bool):
+        return desc
+    lo = spec.min_value if spec.min_value is not None else -1e300
+    hi = spec.max_value if spec.max_value is not None else 1e300
+    if isinstance(d, int):
+        desc.integer_range = [IntegerRange(from_value=int(max(lo, -2**63)),
+                                           to_value=int(min(hi, 2**63 - 1)), step=0)]
+    elif isinstance(d, float):
+        desc.floating_point_range = [FloatingPointRange(from_value=float(lo),
+                                                        to_value=float(hi), step=0.0)]
+    return desc
 
 
 def declare_specs(node: Node, specs: Iterable[ParameterSpec]) -> dict[str, Any]:
     """Declare every parameter of a schema with its descriptor; return ``{name: value}``."""
-    return {s.name: declare(node, s.name, s.default, s.description, read_only=s.read_only,
-                            min_value=s.min_value, max_value=s.max_value) for s in specs}
+    return {s.name: node.declare_parameter(s.name, s.default, descriptor(s)).value
+            for s in specs}
+
+
+def dynamic_changes(specs: Iterable[ParameterSpec], params) -> dict[str, Any]:
+    """``{name: value}`` of the parameters in ``params`` (rclpy ``Parameter``s) that the
+    schema lets change in flight; the others are not the node's (``use_sim_time``, ...)."""
+    names = dynamic_names(tuple(specs))
+    return {p.name: p.value for p in params if p.name in names}
 
 
 def declare_vehicle(node: Node) -> VehicleDescription:

@@ -1,7 +1,8 @@
-"""The ``sensing.*`` parameters of the sim (issue 15): schema and validated config. Pure.
+"""The ``sensing.*`` parameters of the sim: schema and validated config. Pure.
 
-The models they parametrise are ``coquad_sim.sensors``; every error message starts with the
-parameter name.
+The models they parametrise are ``coquad_sim.sensors``; the noise figures the estimator's
+model shares are defined once in ``coquad_model.sensor_figures``. Every error message starts
+with the parameter name.
 """
 
 from __future__ import annotations
@@ -9,11 +10,16 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from typing import Any
 
-from coquad_model.params import ParameterSpec, check_value
-from coquad_model.validation import require
+from coquad_model.schema import ParameterSpec, check_value
+from coquad_model.sensor_figures import figure
 
 SENSING_PROFILES = ("ideal", "mocap", "outdoor", "odometry")
 P = "sensing."
+
+
+def _figure(name: str) -> ParameterSpec:
+    """A figure the estimator's model of the sensor shares (``coquad_model.sensor_figures``)."""
+    return figure(name).prefixed(P)
 
 
 def _outage(kind: str, what: str) -> tuple[ParameterSpec, ...]:
@@ -34,14 +40,12 @@ SENSOR_PARAMETERS: tuple[ParameterSpec, ...] = (
                   "odometry: each agent's own autopilot estimate (agent_j/odometry, as the "
                   "PX4 bridge publishes it). "
                   "Not ideal: the sim publishes the true state on coquad/ground_truth and the "
-                  "estimator publishes coquad/state"),
+                  "estimator publishes coquad/state", choices=SENSING_PROFILES),
     ParameterSpec(P + "seed", 1, "[-] seed of the sensor noise generators", 0, 2**31 - 1),
     ParameterSpec(P + "mocap.rate_hz", 120.0, "[Hz] motion-capture rate", 1.0, 1000.0),
     ParameterSpec(P + "mocap.latency_s", 0.008, "[s] motion-capture latency", 0.0, 1.0),
-    ParameterSpec(P + "mocap.position_std_m", 0.0005, "[m] position noise per axis",
-                  0.0, None),
-    ParameterSpec(P + "mocap.attitude_std_rad", 0.002,
-                  "[rad] attitude noise per axis (rotation vector, agent frame)", 0.0, None),
+    _figure("mocap.position_std_m"),
+    _figure("mocap.attitude_std_rad"),
     ParameterSpec(P + "mocap.dropout_probability", 0.01,
                   "[-] probability that one sample of one agent is lost", 0.0, 1.0),
     *_outage("mocap", "mocap body"),
@@ -51,57 +55,39 @@ SENSOR_PARAMETERS: tuple[ParameterSpec, ...] = (
     ParameterSpec(P + "mocap.outlier_time_s", 0.0, "[s] time of the injected outlier",
                   0.0, None),
     ParameterSpec(P + "mocap.outlier_offset_ned_m", [1.0, 0.0, 0.0],
-                  "[m] position offset of the injected outlier, world NED"),
-    ParameterSpec(P + "imu.gyro_noise_density_rad_s_rthz", 2.0e-4,
-                  "[rad/s/sqrt(Hz)] gyro white noise density (MEMS: 1e-4 .. 5e-4)", 0.0, None),
-    ParameterSpec(P + "imu.gyro_bias_std_rad_s", 0.005,
-                  "[rad/s] std of the initial gyro bias per axis", 0.0, None),
-    ParameterSpec(P + "imu.gyro_bias_walk_rad_s2_rthz", 2.0e-5,
-                  "[rad/s^2/sqrt(Hz)] gyro bias random walk density", 0.0, None),
-    ParameterSpec(P + "imu.accel_noise_density_m_s2_rthz", 2.0e-3,
-                  "[m/s^2/sqrt(Hz)] accelerometer white noise density (MEMS: 1e-3 .. 4e-3)",
-                  0.0, None),
-    ParameterSpec(P + "imu.accel_bias_std_m_s2", 0.05,
-                  "[m/s^2] std of the initial accelerometer bias per axis", 0.0, None),
-    ParameterSpec(P + "imu.accel_bias_walk_m_s3_rthz", 2.0e-4,
-                  "[m/s^3/sqrt(Hz)] accelerometer bias random walk density", 0.0, None),
+                  "[m] position offset of the injected outlier, world NED", length=3),
+    _figure("imu.gyro_noise_density_rad_s_rthz"),
+    _figure("imu.gyro_bias_std_rad_s"),
+    _figure("imu.gyro_bias_walk_rad_s2_rthz"),
+    _figure("imu.accel_noise_density_m_s2_rthz"),
+    _figure("imu.accel_bias_std_m_s2"),
+    _figure("imu.accel_bias_walk_m_s3_rthz"),
     ParameterSpec(P + "gnss.rate_hz", 10.0, "[Hz] GNSS rate", 0.1, 100.0),
     ParameterSpec(P + "gnss.latency_s", 0.1, "[s] GNSS latency", 0.0, 1.0),
-    ParameterSpec(P + "gnss.horizontal_std_m", 1.0, "[m] horizontal position noise per axis",
-                  0.0, None),
-    ParameterSpec(P + "gnss.vertical_std_m", 2.0, "[m] vertical position noise", 0.0, None),
-    ParameterSpec(P + "gnss.velocity_std_m_s", 0.1, "[m/s] velocity noise per axis",
-                  0.0, None),
-    ParameterSpec(P + "gnss.origin_lat_deg", 52.0, "[deg] latitude of the NED origin",
-                  -89.0, 89.0),
-    ParameterSpec(P + "gnss.origin_lon_deg", 4.4, "[deg] longitude of the NED origin",
-                  -180.0, 180.0),
-    ParameterSpec(P + "gnss.origin_alt_m", 0.0, "[m] altitude of the NED origin", None, None),
+    _figure("gnss.horizontal_std_m"),
+    _figure("gnss.vertical_std_m"),
+    _figure("gnss.velocity_std_m_s"),
+    _figure("gnss.origin_lat_deg"),
+    _figure("gnss.origin_lon_deg"),
+    _figure("gnss.origin_alt_m"),
     ParameterSpec(P + "baro.rate_hz", 50.0, "[Hz] barometer rate", 0.1, 1000.0),
     ParameterSpec(P + "baro.latency_s", 0.0, "[s] barometer latency", 0.0, 1.0),
     ParameterSpec(P + "baro.noise_std_pa", 1.2, "[Pa] pressure noise (1.2 Pa ~ 0.1 m)",
                   0.0, None),
-    ParameterSpec(P + "baro.sea_level_pressure_pa", 101325.0,
-                  "[Pa] pressure at the origin's altitude 0 (ISA)", 1e4, 2e5),
+    _figure("baro.sea_level_pressure_pa"),
     ParameterSpec(P + "mag.rate_hz", 50.0, "[Hz] magnetometer rate", 0.1, 1000.0),
     ParameterSpec(P + "mag.latency_s", 0.0, "[s] magnetometer latency", 0.0, 1.0),
-    ParameterSpec(P + "mag.noise_std_t", 3.0e-7, "[T] field noise per axis", 0.0, None),
-    ParameterSpec(P + "mag.field_ned_t", [1.9e-5, 0.0, 4.5e-5],
-                  "[T] Earth magnetic field, world NED (here: north, none east, down)"),
+    _figure("mag.noise_std_t"),
+    _figure("mag.field_ned_t"),
     ParameterSpec(P + "odometry.rate_hz", 100.0,
                   "[Hz] rate of each agent's odometry (PX4's vehicle_odometry: 100 Hz)",
                   1.0, 1000.0),
     ParameterSpec(P + "odometry.latency_s", 0.005,
                   "[s] odometry latency (the autopilot's estimator and the link)", 0.0, 1.0),
-    ParameterSpec(P + "odometry.position_std_m", 0.02,
-                  "[m] std of the position error per axis", 0.0, None),
-    ParameterSpec(P + "odometry.attitude_std_rad", 0.005,
-                  "[rad] std of the attitude error per axis (rotation vector, agent frame)",
-                  0.0, None),
-    ParameterSpec(P + "odometry.velocity_std_m_s", 0.02,
-                  "[m/s] std of the velocity error per axis", 0.0, None),
-    ParameterSpec(P + "odometry.rate_std_rad_s", 0.002,
-                  "[rad/s] std of the body-rate error per axis", 0.0, None),
+    _figure("odometry.position_std_m"),
+    _figure("odometry.attitude_std_rad"),
+    _figure("odometry.velocity_std_m_s"),
+    _figure("odometry.rate_std_rad_s"),
     ParameterSpec(P + "odometry.correlation_time_s", 0.5,
                   "[s] correlation time of the errors (first-order Gauss-Markov: a filter's "
                   "error is not white; 0: white)", 0.0, 1000.0),
@@ -119,8 +105,6 @@ class SensorConfig:
         v = {s.name[len(P):]: s.default for s in SENSOR_PARAMETERS}
         v.update(self.values)
         object.__setattr__(self, "values", v)
-        require(v["profile"] in SENSING_PROFILES, P + "profile",
-                f"must be one of {SENSING_PROFILES}, got {v['profile']!r}")
         for s in SENSOR_PARAMETERS:
             check_value(s, v[s.name[len(P):]])
 

@@ -31,7 +31,11 @@ from coquad_ros.conversions import fill_state
 from coquad_ros.node_main import run_node
 from coquad_ros.parameters import declare_specs
 from coquad_sim import telemetry
-from coquad_sim.config import SIM_NODE_PARAMETERS, configs_from_parameters
+from coquad_sim.config import (
+    SIM_DYNAMIC_PARAMETERS,
+    SIM_NODE_PARAMETERS,
+    configs_from_parameters,
+)
 from coquad_sim.lockstep import Arrival, LostPacer, RealtimeArrivals, RecordGate, StepBarrier
 from coquad_sim.mismatch import describe, truth_vehicle
 from coquad_sim.plant import Plant
@@ -39,8 +43,9 @@ from coquad_sim.sensors_node import SimSensors
 from coquad_sim.supervision_node import SimSupervision
 from coquad_sim.watchdog import CommandLimits, CommandWatchdog, hover_commands
 
-#: parameters that may change at run time (validated in the on-set-parameters callback)
-RUNTIME_PARAMETERS = ("lockstep_timeout_s", "watchdog_timeout_s", "failsafe", "marker_decimation")
+#: parameters that may change at run time (the schema's dynamic ones; validated in the
+#: on-set-parameters callback through NodeConfig)
+RUNTIME_PARAMETERS = SIM_DYNAMIC_PARAMETERS
 
 
 class SimNode(SimSensors, SimSupervision, Node):
