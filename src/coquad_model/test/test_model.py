@@ -212,13 +212,15 @@ def test_check_value_enforces_what_a_descriptor_would():
     rate = ParameterSpec("x.rate_hz", 1.0, "[Hz]", 0.5, 10.0)
     for ok in (0.5, 3, 10.0):
         check_value(rate, ok)
-    for bad, why in ((0.4, ">= 0.5"), (10.5, "<= 10.0"), (float("nan"), "finite"),
-                     (True, "finite"), ("2", "finite")):
-        with pytest.raises(ConfigError, match=rf"^x\.rate_hz: must be .*{why}"):
+    for bad, why in ((0.4, r"0\.4 is outside \[0\.5, 10\.0\]"),
+                     (10.5, r"10\.5 is outside \[0\.5, 10\.0\]"),
+                     (float("nan"), "must be finite"), (True, "must be a number"),
+                     ("2", "must be a number")):
+        with pytest.raises(ConfigError, match=rf"^x\.rate_hz: {why}"):
             check_value(rate, bad)
-    field = ParameterSpec("x.field_t", [0.0, 0.0, 1.0], "[T]")
+    field = ParameterSpec("x.field_t", [0.0, 0.0, 1.0], "[T]", length=3)
     check_value(field, (1.0, 2.0, 3.0))
     for bad in ([1.0, 2.0], [1.0, float("inf"), 0.0]):
-        with pytest.raises(ConfigError, match=r"^x\.field_t: must be three finite values"):
+        with pytest.raises(ConfigError, match=r"^x\.field_t: must be 3 finite values"):
             check_value(field, bad)
     check_value(ParameterSpec("x.name", "a", ""), "anything")   # no bounds for strings
