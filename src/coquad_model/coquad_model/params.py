@@ -15,18 +15,10 @@ from typing import Any
 
 import yaml
 
+from coquad_model import vehicle as vh
 from coquad_model.aero import AeroSpec
 from coquad_model.schema import ParameterSpec, check_value, specs_of
 from coquad_model.validation import ConfigError
-from coquad_model.vehicle import (
-    LINE_SPACING_M,
-    AgentPlacement,
-    PayloadSpec,
-    QuadrotorSpec,
-    VehicleConfigError,
-    VehicleDescription,
-    line_layout,
-)
 
 __all__ = ["ParameterSpec", "check_value", "CONTROL_RATE", "DEFAULT_CONTROL_RATE_HZ",
            "VEHICLE_PARAMETERS", "vehicle_from_parameters", "line_layout_parameters",
@@ -42,12 +34,12 @@ CONTROL_RATE = ParameterSpec(
     "the guidance's dt = 1 / control_rate_hz", 1.0, 10000.0)
 
 
-_V = VehicleDescription()
+_V = vh.VehicleDescription()
 
 #: the vehicle description, from the fields of its specs (``coquad_model.schema.param``)
 VEHICLE_PARAMETERS: tuple[ParameterSpec, ...] = (
-    *specs_of(QuadrotorSpec, "vehicle.quad."),
-    *specs_of(PayloadSpec, "vehicle.payload."),
+    *specs_of(vh.QuadrotorSpec, "vehicle.quad."),
+    *specs_of(vh.PayloadSpec, "vehicle.payload."),
     *(ParameterSpec(f"vehicle.agent_{key}", [get(a) for a in _V.agents], text)
       for key, get, text in (
           ("x_m", lambda a: a.position_m[0],
@@ -58,13 +50,13 @@ VEHICLE_PARAMETERS: tuple[ParameterSpec, ...] = (
            "[m] agent CG z in the structure frame (down), one per agent"),
           ("yaw_rad", lambda a: a.yaw_rad,
            "[rad] relative yaw psi_j of each agent frame in the body frame (eq. 14)"))),
-    *specs_of(VehicleDescription, "vehicle."),
+    *specs_of(vh.VehicleDescription, "vehicle."),
     # aerodynamics (coquad_model.aero): used by the plant only, with the sim's aero.enabled
     *specs_of(AeroSpec, "vehicle.aero."),
 )
 
 
-def vehicle_from_parameters(values: dict[str, Any]) -> VehicleDescription:
+def vehicle_from_parameters(values: dict[str, Any]) -> vh.VehicleDescription:
     """Build (and so validate) a ``VehicleDescription`` from dotted parameter values.
 
     Missing names take the schema defaults. Raises ``VehicleConfigError`` naming the
@@ -73,39 +65,39 @@ def vehicle_from_parameters(values: dict[str, Any]) -> VehicleDescription:
     v = {p.name: p.default for p in VEHICLE_PARAMETERS}
     unknown = [k for k in values if k.startswith("vehicle.") and k not in v]
     if unknown:
-        raise VehicleConfigError(f"{unknown[0]}: unknown vehicle parameter")
+        raise vh.VehicleConfigError(f"{unknown[0]}: unknown vehicle parameter")
     v.update({k: values[k] for k in values if k in v})
     columns = [list(v[f"vehicle.agent_{c}"]) for c in ("x_m", "y_m", "z_m", "yaw_rad")]
     for c, name in zip(columns[1:], ("y_m", "z_m", "yaw_rad")):
         if len(c) != len(columns[0]):
-            raise VehicleConfigError(f"vehicle.agent_{name}: needs one entry per agent "
+            raise vh.VehicleConfigError(f"vehicle.agent_{name}: needs one entry per agent "
                                      f"({len(columns[0])}, as vehicle.agent_x_m), got {len(c)}")
     try:
-        quad = QuadrotorSpec(**{k.split(".")[-1]: _tuple(v[k]) for k in v
+        quad = vh.QuadrotorSpec(**{k.split(".")[-1]: _tuple(v[k]) for k in v
                                 if k.startswith("vehicle.quad.")})
-        payload = PayloadSpec(**{k.split(".")[-1]: _tuple(v[k]) for k in v
+        payload = vh.PayloadSpec(**{k.split(".")[-1]: _tuple(v[k]) for k in v
                                  if k.startswith("vehicle.payload.")})
         aero = AeroSpec(**{k.split(".")[-1]: _tuple(v[k]) for k in v
                            if k.startswith("vehicle.aero.")})
     except ConfigError as exc:
-        raise VehicleConfigError(str(exc)) from exc
+        raise vh.VehicleConfigError(str(exc)) from exc
     except TypeError as exc:   # wrong type in YAML, e.g. a string
-        raise VehicleConfigError(f"vehicle: {exc}") from exc
-    agents = tuple(AgentPlacement((float(x), float(y), float(z)), float(psi))
+        raise vh.VehicleConfigError(f"vehicle: {exc}") from exc
+    agents = tuple(vh.AgentPlacement((float(x), float(y), float(z)), float(psi))
                    for x, y, z, psi in zip(*columns))
-    return VehicleDescription(quad=quad, payload=payload, agents=agents,
+    return vh.VehicleDescription(quad=quad, payload=payload, agents=agents,
                               gravity_m_s2=float(v["vehicle.gravity_m_s2"]), aero=aero)
 
 
 def line_layout_parameters(n_agents: int, base: dict[str, Any] | None = None,
-                           spacing_m: float = LINE_SPACING_M) -> dict[str, Any]:
+                           spacing_m: float = vh.LINE_SPACING_M) -> dict[str, Any]:
     """``vehicle.*`` parameter values for ``n_agents`` agents in a line along the beam
     (``line_layout``: centred, ``spacing_m`` apart, zero relative yaw), the beam made at least
     ``spacing_m * n_agents`` long. ``base``: the parameters the vehicle has otherwise (its
     payload length is kept if long enough; missing: the schema default)."""
-    layout = line_layout(n_agents, spacing_m=spacing_m)
+    layout = vh.line_layout(n_agents, spacing_m=spacing_m)
     base = base or {}
-    length = float(base.get("vehicle.payload.length_m", PayloadSpec().length_m))
+    length = float(base.get("vehicle.payload.length_m", vh.PayloadSpec().length_m))
     return {
         "vehicle.agent_x_m": [a.position_m[0] for a in layout],
         "vehicle.agent_y_m": [a.position_m[1] for a in layout],
