@@ -28,13 +28,14 @@ from coquad_ros.diagnostics import status_message
 from coquad_ros.node_main import log_events, run_node
 from coquad_ros.parameters import declare_specs
 from coquad_ros.sensor_messages import fill_manifest, new_manifest, sample_messages
-from coquad_sim.config import SIM_NODE_PARAMETERS
+from coquad_sim.config import SIM_DYNAMIC_PARAMETERS, SIM_NODE_PARAMETERS
 from coquad_sim.core import SimCore, SimFacts
 from coquad_sim.graph_checks import GraphChecks
 from coquad_sim.lockstep import Arrival, LostPacer, RealtimeArrivals, RecordGate, StepBarrier
 
-#: parameters that may change at run time (validated in the on-set-parameters callback)
-RUNTIME_PARAMETERS = ("lockstep_timeout_s", "watchdog_timeout_s", "failsafe", "marker_decimation")
+#: parameters that may change at run time (the schema's dynamic ones; validated in the
+#: on-set-parameters callback through NodeConfig)
+RUNTIME_PARAMETERS = SIM_DYNAMIC_PARAMETERS
 #: nodes on the command path: when one is dead, lockstep stops waiting for the agents
 COMMAND_PATH = ("guidance", "controller", "allocator")
 
