@@ -17,7 +17,7 @@ Nothing is computed: every callback copies the step and stamp and publishes a pr
 message. The sim reports ``steps / wall`` for the measured window, so the RTF of the floor is
 ``steps * period / wall``.
 
-``--shape ring``: the least a process-per-node lockstep loop must pay (issue 17's reference):
+``--shape ring``: the least a process-per-node lockstep loop must pay (the graph's reference):
 three processes, sim -> controller -> allocator -> sim, carrying only the contract's state,
 system command and agent commands; no /clock, no telemetry, no recorder. ``--shape ring4``:
 the same with the estimator's hop (sim -> estimator -> controller -> allocator -> sim): the sim
@@ -48,8 +48,8 @@ ROLES = tuple(dict.fromkeys(r for roles in SHAPES.values() for r in roles))
 
 def _executor():
     """The nodes' executor (coquad_ros's one factory); FLOOR_EXECUTOR=single: rclpy's
-    SingleThreadedExecutor instead (the EventsExecutor vs SingleThreadedExecutor table of
-    docs/performance-history.md)."""
+    SingleThreadedExecutor instead (the comparison of
+    docs/decisions/0008-events-executor-default-transport.md)."""
     from coquad_ros.executors import make_executor
     return make_executor(kind=os.environ.get("FLOOR_EXECUTOR", "events"))
 

@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
 """CPU time per step of each floor process (bench/floor.py), to set beside the graph's;
-``--shape ring`` (or ``ring4``): of the bare ring's processes, issue 17's reference.
+``--shape ring`` (or ``ring4``): of the bare ring's processes, the graph's reference.
 
 The floor's processes are sampled from /proc for their whole life; the start-up CPU (imports,
 discovery) is measured by a run of ``--short`` steps and subtracted, so the numbers are per

@@ -24,8 +24,8 @@ from coquad_bringup.scheduling import Placement, check_allowed
 
 HERE = Path(__file__).resolve().parent
 ROOT = HERE.parent
-# docs/performance.md: the critical path on SCHED_FIFO, one CPU, idle CPUs polling (no node
-# reads /clock any more: the use_sim_time overrides of the fourth pass are not needed)
+# the real-time set-up (docs/performance.md): the critical path on SCHED_FIFO, idle CPUs
+# polling; no node reads /clock, so no use_sim_time override is needed
 REALTIME_SETUP = ("--fifo", "50", "--cpu-latency", "0")
 
 

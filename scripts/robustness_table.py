@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
 """The comparison table and overlay figures of docs/robustness.md from a flown
-campaigns/wind.yaml (issue 14): per controller form and condition, the final horizontal and
+campaigns/wind.yaml: per controller form and condition, the final horizontal and
 altitude errors (mean over the last 5 s, as the targets say), the RMS position tracking error
 (against the position reference), the peak agent thrust and the saturated time.
 

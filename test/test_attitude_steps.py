@@ -1,4 +1,4 @@
-"""Issue 6's done-criterion through the graph: from hover, steps in roll, pitch, yaw and
+"""Attitude and altitude steps through the graph: from hover, steps in roll, pitch, yaw and
 altitude references are tracked by TLQR and PD without steady-state error.
 
 The launcher runs sim, controller, allocator and recorder (``--without guidance``); the test is

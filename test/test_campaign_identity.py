@@ -5,7 +5,7 @@ their own domains give the metrics of the same cases flown alone (in-process, he
 graph flies them alone).
 
 The graph's own start is racy today (the controller can pair state 0 with the reference of
-step 0, or find no reference for the first steps: see the report of issue 18), so a graph
+step 0, or find no reference for the first steps), so a graph
 flight that broke the step protocol at its start is flown again, up to ``ATTEMPTS`` times; the
 test says so if none kept the protocol.
 """

@@ -1,6 +1,6 @@
 """Lockstep loses nothing and is deterministic however busy the machine: two runs of the same
 mission, each beside three CPU burners on this 2-core machine, record every step of every
-per-step topic, and the same bytes (issue 13: back-pressure, a slow node is not a dead one)."""
+per-step topic, and the same bytes (back-pressure; a slow node is not a dead one)."""
 
 import subprocess
 import sys

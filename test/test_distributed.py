@@ -84,8 +84,8 @@ def test_graph_split_across_two_hosts(ros_domain, tmp_path):
     assert m["rejected_commands"] == 0
 
     # every step's state (every fifth's odometry) went A -> B, the system command and both
-    # agents' commands B -> A (and back to the recorder): measured ~2.6 kB/step A -> B and
-    # ~1.8 kB/step B -> A; 500 B/step is far above what discovery alone sends over a run
+    # agents' commands B -> A (and back to the recorder), kilobytes per step each way;
+    # 500 B/step is far above what discovery alone sends over a run
     steps = DURATION_S * RATE_HZ
     for ns, (dev, rx0, tx0) in before.items():
         _, rx1, tx1 = after[ns]

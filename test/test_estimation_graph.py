@@ -1,4 +1,4 @@
-"""Issue 15 through the whole graph: missions flown on the estimate (--sensing), lockstep.
+"""State estimation through the whole graph: missions flown on the estimate (--sensing), lockstep.
 
 Short missions (a 2 m set-point, 30 to 32 s of the circle); the numbers are printed. The launcher's
 report computes the mission metrics on the ground truth (coquad/ground_truth), the estimation

@@ -79,8 +79,8 @@ def test_topics_nodes_echo_hz_against_a_publisher(talker, ros_domain):
     ex, count = talker
     assert os.environ["ROS_DOMAIN_ID"] == str(ros_domain)
     # generous discovery timeouts, and the seven tools in two batches: seven Python processes
-    # starting at once on 2 busy cores starved the talker (240 of its ticks in 35 s) and one
-    # tool's discovery ran past 30 s in CI
+    # starting at once on 2 busy cores starved the talker and delayed one tool's discovery
+    # past its timeout
     batches = (
         (["topics", "-t", "--expect", "/coquad/state"],
          ["topics", "-v", "--expect", "/coquad/state"],

@@ -1,4 +1,4 @@
-"""Every coquad message type crosses a process boundary (issue 2's done-criterion)."""
+"""Every coquad message type crosses a process boundary."""
 
 import subprocess
 import sys

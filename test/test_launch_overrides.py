@@ -1,5 +1,5 @@
 """The launcher's inputs: --set typed like the schema, and every bad input refused in one line
-before anything starts (issue 13: typos, contradictions, broken files, bad values)."""
+before anything starts (typos, contradictions, broken files, bad values)."""
 
 from __future__ import annotations
 

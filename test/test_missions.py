@@ -28,8 +28,7 @@ def test_setpoint_mission(controller, ros_domain, tmp_path):
 @pytest.mark.parametrize("controller", ["tlqr", "pd"])
 def test_circle_mission(controller, ros_domain, tmp_path):
     """50 m-radius circle at 3 m, its first 25 s (take-off and speed ramp included): RMS radial
-    and altitude errors under 2 cm (issue 14: calm air keeps the circle under 2 cm RMS; 12.5
-    and 8.8 mm in-process for both controllers)."""
+    and altitude errors under 2 cm in calm air, for both controllers."""
     r = launch(tmp_path / controller, ros_domain, "--scenario", "circle",
                "--controller", controller, "--duration", "25")
     assert r.code == 0, r.output

@@ -1,4 +1,4 @@
-"""Nothing lost, nothing silent (issue 13): a second graph refused, a killed recorder's record
+"""Nothing lost, nothing silent: a second graph refused, a killed recorder's record
 repaired, a full disk one line, a respawned controller, a verdict after Ctrl-C."""
 
 from __future__ import annotations

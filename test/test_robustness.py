@@ -1,4 +1,4 @@
-"""Issue 14 targets flown in-process (coquad_campaign's runner: the nodes' cores, bit-identical
+"""Robustness targets flown in-process (coquad_campaign's runner: the nodes' cores, bit-identical
 to the lockstep graph, no DDS): the set-point in a 5 m/s wind from 8 directions with moderate
 Dryden turbulence, the same wind on the circle, the model mismatch without chatter, a crosswind
 gust, PD + integral in wind. Numbers are printed (``pytest -s``). Set-point errors are the mean

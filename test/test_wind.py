@@ -1,4 +1,4 @@
-"""Issue 14 through the whole graph in lockstep: wind, turbulence and model mismatch, rejected
+"""Robustness through the whole graph in lockstep: wind, turbulence and model mismatch, rejected
 by the integral forms (TLQR LQI + Paparazzi's horizontal integral in the guidance). Two flights
 only; the 8-direction sweep, the gust and PD + integral are flown in-process
 (test/test_robustness.py, bit-identical to the graph). Numbers are printed (``pytest -s``);

@@ -110,7 +110,7 @@
     noise.rate_std_rad_s: 0.0
     # [-] seed of the disturbance and noise generators (same seed, same run)
     seed: 0
-    # --- air and truth vehicle (issue 14; src/coquad_sim/coquad_sim/air_config.py); all off ---
+    # --- air and truth vehicle (src/coquad_sim/coquad_sim/air_config.py); all off ---
     # frame and rotor drag (vehicle.aero.*) in still air; any wind turns them on
     aero.enabled: false
     # [m/s] steady wind, velocity of the air mass (blowing towards), world NED
@@ -133,7 +133,7 @@
     truth.inertia_scale: 1.0
     # [s] the flown motors' lag; negative: the believed vehicle.quad.motor_time_constant_s
     truth.motor_time_constant_s: -1.0
-    # -- sensing (issue 15; coquad_sim.sensors): --sensing sets sensing.profile
+    # -- sensing (coquad_sim.sensors): --sensing sets sensing.profile
     # ideal: the sim publishes coquad/state (no sensors); mocap: motion capture + IMU per agent; outd
     sensing.profile: "ideal"
     # [-] seed of the sensor noise generators
@@ -365,7 +365,7 @@
     failsafe_thrust_ratio: 0.95
     # [m/s] failsafe descent rate (NED, down) when the state is usable
     failsafe_descent_rate_m_s: 0.5
-    # --- integral action (issue 14; not in the paper: false / zeros fly it as printed) ---
+    # --- integral action (not in the paper: false / zeros fly it as printed) ---
     # LQI form of the TLQR (coquad_control/integral.py): integral of the angle and z errors
     tlqr.integral: false
     # diag of Q_i, integrals of the (phi, theta, psi) errors; Q_i of the z integral

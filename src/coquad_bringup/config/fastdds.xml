@@ -6,9 +6,8 @@
 
   One change from Fast DDS's defaults: a participant announces itself every 1 s instead of
   every 3 s (leaseAnnouncement; the lease itself stays 20 s). A process that starts after its
-  peers' first announcements were sent otherwise waits up to 3 s to be discovered: the
-  launcher's graph took 7.0 to 8.4 s to connect with the default and 4.9 to 5.5 s with this
-  (5 alternating launches each, docs/performance.md). Only the timing of discovery changes:
+  peers' first announcements were sent otherwise waits up to 3 s to be discovered
+  (docs/decisions/0005-fast-dds-profile.md). Only the timing of discovery changes:
   a participant without this profile (a driver, another host) discovers and is discovered.
 -->
 <dds xmlns="http://www.eprosima.com">

@@ -12,8 +12,8 @@ from coquad_bringup.config import default_params_file
 from coquad_bringup.exits import EXIT_USAGE
 
 # the recorder only listens: it yields to the others and stays on one CPU. Guidance has one
-# step of slack only (docs/interfaces.md, "The step protocol"): lowering it too measured no
-# faster and made its first reference late (docs/performance.md, fourth pass)
+# step of slack only (docs/interfaces.md, "The step protocol"): lowered, its first reference
+# can come late (docs/decisions/0007-cpu-placement.md)
 DEFAULT_PRIORITY = {"recorder": "nice:10"}
 DEFAULT_CPUS = {"recorder": "last"}
 #: the step's chain: state -> (estimate ->) command -> agent commands -> next state
@@ -186,18 +186,15 @@ def parse_placements(priority: list[str], cpus: list[str], nodes,
                                 cpus=frozenset(os.sched_getaffinity(0)))
     prio, cpu = dict(DEFAULT_PRIORITY), dict(DEFAULT_CPUS)
     if fifo is not None:
-        # measured (docs/performance.md): one CPU for the whole chain beats FIFO spread over
-        # all of them, where the chain's wake-ups cross CPUs and meet the off-path nodes; not
-        # with the estimator: four chain processes take about 3.5 ms of CPU per 4 ms period at
-        # 250 Hz (one CPU: 59 and 75 % of the commands late; spread: 6 and 14 %,
-        # src/coquad_estimation/README.md)
+        # one CPU for the whole chain: spread over all of them its wake-ups cross CPUs and
+        # meet the off-path nodes; not with the estimator: four chain processes need more
+        # than one CPU per period (docs/decisions/0007-cpu-placement.md)
         for node in CRITICAL_PATH:
             prio[node], cpu[node] = f"fifo:{fifo}", "all" if estimator else "first"
     elif pin_chain:
         # a lockstep step runs one chain node at a time: on one CPU its wake-ups need no
-        # cross-CPU IPI (one graph: RTF better in 11 of 11 alternating pairs, median +27 %;
-        # three graphs at once: 0.50 against 0.68, every chain on the same CPU; so not the
-        # default: docs/performance-sixth-pass.md). Not in real time: measured no better
+        # cross-CPU IPI; not the default, since several graphs on one host would share that
+        # CPU, and not in real time (docs/decisions/0007-cpu-placement.md)
         for node in CRITICAL_PATH:
             cpu[node] = "first"
     prio.update(_node_items("--priority", priority, nodes))

@@ -5,7 +5,7 @@ opens ``/dev/cpu_dma_latency`` and writes a signed 32-bit latency in microsecond
 CPU out of idle states that take longer to leave, for as long as the file stays open;
 closing it (or exiting) drops the request. 0 keeps idle CPUs polling instead of halting: in a
 virtual machine a halted vCPU is woken through the hypervisor, and a real-time chain that
-idles between periods pays that on every hop (measured in docs/performance.md). It is the
+idles between periods pays that on every hop (docs/decisions/0007-cpu-placement.md). It is the
 request cyclictest makes by default. The price is CPU time: idle CPUs spin.
 """
 

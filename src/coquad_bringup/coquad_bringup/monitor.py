@@ -41,8 +41,8 @@ class Monitor:
         self.last_state_wall = 0.0
         self.setpoint = None
         # The monitor only needs the newest state: keep-last-1 readers it takes from when it
-        # polls (poll()), so it does not wake at every step of the graph (it used to cost
-        # more CPU per step than any node).
+        # polls (poll()), so it does not wake at every step of the graph: an observer must not
+        # cost the graph CPU per step.
         self._state_sub = self.node.create_subscription(SystemState, topics.STATE,
                                                         self._on_state, qos.LATEST)
         self._posref_sub = self.node.create_subscription(

@@ -66,7 +66,7 @@ class Plan:
                 **goal}
 
     def truth_vehicle(self) -> dict:
-        """What the plant flies that the other nodes do not believe (issue 14):
+        """What the plant flies that the other nodes do not believe:
         ``{name: [believed, flown]}`` from the sim's effective parameters, {} if none."""
         from coquad_model.params import vehicle_from_parameters
         from coquad_sim.config import configs_from_parameters

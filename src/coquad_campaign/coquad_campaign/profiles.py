@@ -1,6 +1,6 @@
 """Named parameter profiles: the settings a documented result was flown with, in one place.
 
-``WIND_INTEGRAL`` is the integral form of docs/robustness.md (issue 14): the LQI Tracking LQR,
+``WIND_INTEGRAL`` is the integral form of docs/robustness.md: the LQI Tracking LQR,
 Paparazzi's horizontal integral in the guidance (bounded at 0.25 rad, added after the bank
 limit), a stiffer position loop (``kp`` 0.65 rad/m, ``kd`` 0.4 rad s/m: about 2.5 rad/s,
 damping 0.8; 0.8 and 0.5 reject the turbulence better but oscillate with 20 ms motor lag) and

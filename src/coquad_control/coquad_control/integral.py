@@ -1,4 +1,4 @@
-"""Integral action for the Tracking LQR: the discrete LQI design (not in the paper; issue 14).
+"""Integral action for the Tracking LQR: the discrete LQI design (not in the paper).
 
 The paper's TLQR (eq. 34) has no integral term, so a constant disturbance (a wind's drag, a
 payload heavier than believed, a CG off-centre) leaves a constant error. The LQI form (Young

@@ -27,7 +27,7 @@ PD (eq. 22-24): ``U2,3,4 = Kp (X_d - X) + Kd (X_dot_d - X_dot)`` is ``K_att`` wi
 i.e. ``K_alt = (-Kp_z, -Kd_z)``, plus the same
 hover and acceleration feed-forward (which the paper omits, errata 12).
 
-Integral action (not in the paper; issue 14): ``xi = int e dt`` of the three angle errors and
+Integral action (not in the paper): ``xi = int e dt`` of the three angle errors and
 the z error, ``U += -K_i xi`` (TLQR: the LQI gains of ``integral.py``; PD: ``pd.ki``, PID).
 Anti-windup by clamping (conditional integration; Astrom and Hagglund, "Advanced PID
 Control", ISA 2006, sec. 3.5): an integrator is not advanced when its contribution would leave
@@ -90,7 +90,7 @@ class PdGains:
 
     kp: tuple[float, float, float, float]
     kd: tuple[float, float, float, float]
-    #: integral gains (PID; issue 14), N m/(rad s) and N/(m s); zeros: eq. 22-24 as printed
+    #: integral gains (PID), N m/(rad s) and N/(m s); zeros: eq. 22-24 as printed
     ki: tuple[float, float, float, float] = (0.0, 0.0, 0.0, 0.0)
 
     def __post_init__(self) -> None:

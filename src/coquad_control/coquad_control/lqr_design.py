@@ -12,8 +12,9 @@ Gains: eq. 28-31 (continuous, ``lqr``) as the paper designs them, and the discre
 sampled controller needs (errata 17): ``dlqr`` on the zero-order-hold model at the control
 period ``dt`` with cost ``Q dt, R dt`` (the Riemann sum of eq. 29). Weights default to eq.
 35-38. The Riccati equations are scipy's solvers (python-control's ``lqr``/``dlqr`` without
-slycot call the same; the tests check against them): importing python-control takes 1.3 s
-(matplotlib, scipy.signal), paid at every controller start and launcher check.
+slycot call the same; the tests check against them): importing python-control (matplotlib,
+scipy.signal) would be paid at every controller start and launcher check
+(docs/decisions/0006-scipy-riccati.md).
 """
 
 from __future__ import annotations

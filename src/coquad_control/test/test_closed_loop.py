@@ -1,4 +1,4 @@
-"""Done-criterion of issue 6, without ROS: coquad_sim's plant + controller core + allocator.
+"""The attitude and altitude steps without ROS: coquad_sim's plant + controller core + allocator.
 
 From hover at 2 m, a step in roll, pitch, yaw and altitude reference for TLQR and PD; every
 step must be tracked without steady-state error. ``python test_closed_loop.py`` prints the

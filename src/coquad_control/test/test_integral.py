@@ -1,4 +1,4 @@
-"""LQI form of the TLQR and PID integral terms (integral.py, laws.py; issue 14)."""
+"""LQI form of the TLQR and PID integral terms (integral.py, laws.py)."""
 
 import numpy as np
 import pytest

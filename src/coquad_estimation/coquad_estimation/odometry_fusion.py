@@ -21,12 +21,12 @@ agents' CG estimates are fused as independent estimates of one quantity.
   ``RotorTransient`` of ``coquad_model.rotors`` from the speeds the previous command left them
   at, settled at the first), a Smith predictor (O. J. M. Smith, "Closer control of loops with
   dead time", Chem. Eng. Prog. 53(5), 1957). At constant rate instead, the central TLQR's roll
-  loop limit-cycles on that delay (--sensing odometry, 20 s set-point: rotors saturated 65 % of
-  the time against 0.2 %). Without commands (none known yet): constant body rate, ``R(t) = R_wb
-  Exp(w_b (t - s))``. The translation with them: ``p(t) = p + v (t - s) + dp``, ``v(t) = v +
-  dv``, ``dp`` and ``dv`` the same integration's, of the thrust along the carried attitude
-  and gravity (the external forces, drag and wind, are not known: zero); without commands
-  at constant velocity. ``var_p += var_v (t - s)^2``.
+  loop limit-cycles on that delay (src/coquad_estimation/README.md). Without commands (none
+  known yet): constant body rate, ``R(t) = R_wb Exp(w_b (t - s))``. The translation with
+  them: ``p(t) = p + v (t - s) + dp``, ``v(t) = v + dv``, ``dp`` and ``dv`` the same
+  integration's, of the thrust along the carried attitude and gravity (the external forces,
+  drag and wind, are not known: zero); without commands at constant velocity. ``var_p +=
+  var_v (t - s)^2``.
 - **Fusion** of the agents in use: position, velocity and rate by inverse-variance weighting
   per axis (the minimum-variance combination of independent unbiased estimates; Bar-Shalom,
   Li, Kirubarajan, "Estimation with Applications to Tracking and Navigation", 2001, §1.4);

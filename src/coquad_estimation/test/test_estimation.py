@@ -125,7 +125,7 @@ def test_point_position_jacobian_matches_finite_differences():
 
 
 def test_mocap_profile_accuracy_and_bias_estimate():
-    """Issue 15 target (offline): estimate vs truth RMS position <= 3 mm, attitude <= 0.3 deg."""
+    """The target (offline): estimate vs truth RMS position <= 3 mm, attitude <= 0.3 deg."""
     r = fly("mocap", steps=1250)
     t, e = r["truth"][250:], r["estimate"][250:]
     pos = rms(e[:, 0:3] - t[:, 0:3])
@@ -174,7 +174,7 @@ def test_delayed_measurements_are_fused_at_their_stamp():
 
 
 def test_outlier_is_rejected_and_counted():
-    """Issue 15: a 1 m outlier in one pose is rejected and counted; the estimate moves < 1 cm."""
+    """A 1 m outlier in one pose is rejected and counted; the estimate moves < 1 cm."""
     kw = {"sensing.mocap.outlier_agent": 1, "sensing.mocap.outlier_time_s": 0.8,
           "sensing.mocap.dropout_probability": 0.0}
     with_outlier = fly("mocap", steps=300, sensing=kw)

@@ -45,7 +45,7 @@ NODES = (
 )
 NODE_NAMES = tuple(n.name for n in NODES)
 #: sensing profiles (``--sensing``): ideal, the sim publishes the state; otherwise the sim
-#: publishes sensors and the truth, the estimator the state (issue 15)
+#: publishes sensors and the truth, the estimator the state
 SENSING_PROFILES = ("ideal", "mocap", "outdoor", "odometry")
 #: the estimator runs only when sensing is not ideal
 OPTIONAL_NODES = {"estimator": ("mocap", "outdoor", "odometry")}

@@ -39,7 +39,7 @@ def agent_frame(j: int) -> str:
     return f"agent_{j}"
 
 
-# -- sensing (issue 15: sensing profile mocap or outdoor) ------------------------------------
+# -- sensing (a sensing profile: mocap, outdoor or odometry) ------------------------------------
 GROUND_TRUTH = "coquad/ground_truth"        # coquad_interfaces/SystemState, NED (the sim's truth)
 SENSOR_STEP = "coquad/sensor_step"          # coquad_interfaces/SensorStep (lockstep manifest)
 

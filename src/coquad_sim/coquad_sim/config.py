@@ -85,7 +85,7 @@ SIM_PARAMETERS: tuple[ParameterSpec, ...] = (
 #: everything the sim node declares: the control rate, the vehicle, its own
 SIM_NODE_PARAMETERS: tuple[ParameterSpec, ...] = (CONTROL_RATE, *VEHICLE_PARAMETERS,
                                                   *SIM_PARAMETERS, *AIR_PARAMETERS)
-# the sensors (issue 15): coquad_sim.sensors.SENSOR_PARAMETERS, ``sensing.*``
+# the sensors: coquad_sim.sensors.SENSOR_PARAMETERS, ``sensing.*``
 from coquad_sim.sensor_params import SENSOR_PARAMETERS  # noqa: E402
 
 SIM_NODE_PARAMETERS = (*SIM_NODE_PARAMETERS, *SENSOR_PARAMETERS)

@@ -1,4 +1,4 @@
-"""The vehicle the plant flies when it is not the one the other nodes believe (issue 14).
+"""The vehicle the plant flies when it is not the one the other nodes believe.
 
 ``truth_vehicle(believed, air)`` applies the ``truth.*`` parameters (``air_config.py``) to the
 believed ``VehicleDescription``: payload mass scale and CG shift, agent mass and inertia scale,

@@ -1,4 +1,4 @@
-"""The ``sensing.*`` parameters of the sim (issue 15): schema and validated config. Pure.
+"""The ``sensing.*`` parameters of the sim: schema and validated config. Pure.
 
 The models they parametrise are ``coquad_sim.sensors``; every error message starts with the
 parameter name.

@@ -1,7 +1,7 @@
 """Simulated sensors of every agent: motion capture, IMU, GNSS, barometer, magnetometer, and
 the agent's own autopilot estimate (odometry). Pure.
 
-What hardware measures instead of the plant's true state (issue 15). Each agent carries its
+What hardware measures instead of the plant's true state. Each agent carries its
 own sensors at its mounting point on the structure (``VehicleModel.mass.agent_positions_m``,
 the lever arm ``r_j`` from the system CG, body FRD, and the relative yaw ``psi_j``): the agent
 frame is ``R_wa = R_wb Rz(psi_j)``, its origin at ``p_j = p + R_wb r_j``.

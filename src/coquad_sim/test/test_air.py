@@ -1,4 +1,4 @@
-"""Aerodynamics, wind (steady, Dryden, 1-cosine gust) and the truth vehicle (issue 14)."""
+"""Aerodynamics, wind (steady, Dryden, 1-cosine gust) and the truth vehicle."""
 
 from dataclasses import replace
 import math

@@ -38,7 +38,7 @@ class ContractDoc:
         return out
 
     def sensing_topics(self, n_agents: int, sensing: str) -> dict[str, dict]:
-        """The topics with a sensing profile (issue 15): the ``Topics`` table, its rows
+        """The topics with a sensing profile: the ``Topics`` table, its rows
         replaced and completed by those of ``Topics with sensing`` whose profiles cell names
         ``sensing``; ``ideal`` is the ``Topics`` table."""
         out = self.topics(n_agents)

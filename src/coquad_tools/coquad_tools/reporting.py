@@ -83,7 +83,7 @@ def render_markdown(m: dict, figure_paths: Sequence[Path]) -> str:
             ("exit", json.dumps(run.get("exit")) if run.get("exit") is not None else None),
             ("record truncated", run.get("truncated_record"))]
     out += ["## Run", "", _md_table(["", ""], [(k, _f(v)) for k, v in info]), ""]
-    if run.get("truth_vehicle"):           # issue 14: the plant flies another vehicle
+    if run.get("truth_vehicle"):           # the plant flies another vehicle
         out += ["## Model mismatch (the plant's vehicle vs the one the nodes believe)", "",
                 _md_table(["parameter", "believed", "flown"],
                           [(k, json.dumps(a), json.dumps(b))
