@@ -1,6 +1,12 @@
 """Central Tracking-LQR and PD controllers and the eq. 17 allocator."""
 
-#: the control laws the controller node offers (parameter ``controller``): Tracking LQR
-#: (eq. 34) and PD (eq. 22-24). Here, not in controller_core, so that importing the names
-#: does not load the LQR design libraries.
-CONTROLLERS = ("tlqr", "pd")
+from coquad_control import registry
+
+
+def __getattr__(name: str):
+    """``CONTROLLERS``: the control laws the controller node offers (parameter
+    ``controller``, the launcher's ``--controller``), read from ``registry`` when asked, so a
+    law registered since is in it; listing them loads no design library."""
+    if name == "CONTROLLERS":
+        return registry.names()
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")

@@ -1,8 +1,9 @@
-"""The controller core: law selection (TLQR or PD), validation, hold and failsafe. No ROS.
+"""The controller core: law selection by name, validation, hold and failsafe. No ROS.
 
 ``ControllerCore.update(t_s, x, ref)`` is the whole per-step work of the ``controller`` node:
 
-* nominal: ``U`` from the selected ``FeedbackLaw`` (``laws.py``);
+* nominal: ``U`` from the law ``controller`` names (``registry``; the protocol a law
+  implements is ``law.ControlLaw``: TLQR and PD are ``laws.FeedbackLaw``);
 * no reference yet (``ref is None``): zero thrust and zero moments (the vehicle stays down);
 * non-finite state or reference: hold the last good command for ``hold_timeout_s`` (sim
   time), then the failsafe. Failsafe: level attitude (``phi_d = theta_d = 0``), heading held at
@@ -23,23 +24,10 @@ import math
 
 import numpy as np
 
-from coquad_control import CONTROLLERS
-from coquad_control.integral import (
-    altitude_selector,
-    angle_selector,
-    design_tlqr_integral,
-    sampled_radius,
-)
-from coquad_control.laws import FeedbackLaw, PdGains, pd_law, tlqr_law
-from coquad_control.lqr_design import (
-    DesignError,
-    TlqrGains,
-    TlqrWeights,
-    altitude_model,
-    attitude_model,
-    design_tlqr,
-    sampled_closed_loop_radius,
-)
+from coquad_control import registry
+from coquad_control.law import ControlLaw
+from coquad_control.laws import PdGains
+from coquad_control.lqr_design import TlqrGains, TlqrWeights
 from coquad_model import layout as ly
 from coquad_model.model import VehicleModel
 from coquad_model.params import DEFAULT_CONTROL_RATE_HZ
@@ -56,7 +44,8 @@ class ControllerConfig:
     """Everything the controller core needs besides the vehicle (validated on construction).
 
     Attributes:
-        controller: ``"tlqr"`` (eq. 34) or ``"pd"`` (eq. 22-24).
+        controller: a registered law (``registry``): ``"tlqr"`` (eq. 34), ``"pd"`` (eq.
+            22-24), ...
         rate_hz: [Hz] control rate; the discrete design and the stability check use it.
         tlqr: weights and design choice of the Tracking LQR.
         pd: PD gains.
@@ -89,8 +78,8 @@ class ControllerConfig:
         if not (math.isfinite(self.integral_min_altitude_m)
                 and self.integral_min_altitude_m >= 0):
             raise ValueError("integral_min_altitude_m: must be >= 0")
-        if self.controller not in CONTROLLERS:
-            raise ValueError(f"controller: must be one of {CONTROLLERS}, got "
+        if self.controller not in registry.names():
+            raise ValueError(f"controller: must be one of {registry.names()}, got "
                              f"{self.controller!r}")
         if not (math.isfinite(self.rate_hz) and self.rate_hz > 0):
             raise ValueError(f"control_rate_hz: must be > 0, got {self.rate_hz}")
@@ -110,43 +99,12 @@ class ControllerConfig:
 
 
 def build_law(model: VehicleModel, config: ControllerConfig
-              ) -> tuple[FeedbackLaw, TlqrGains | None]:
-    """Design/assemble the selected law and prove its sampled loop stable, or raise.
-
-    Raises ``DesignError``/``ValueError`` with the parameter name and the reason: invalid
-    weights, unstabilisable pair, or a gain whose ZOH-sampled closed loop at
-    ``config.rate_hz`` on the vehicle's inertia and mass is not stable (errata 17).
-    """
-    inertia, mass = model.principal_inertia_kg_m2, model.mass.mass_kg
-    kwargs = dict(inertia_kg_m2=inertia, mass_kg=mass, gravity_m_s2=model.vehicle.gravity_m_s2,
-                  thrust_max_n=model.n_agents * model.vehicle.quad.thrust_max_n,
-                  accel_feedforward=config.accel_feedforward, min_tilt_cos=config.min_tilt_cos,
-                  dt_s=config.dt_s, integral_limits=config.integral_limits,
-                  integral_min_altitude_m=config.integral_min_altitude_m)
-    gains = None
-    if config.controller == "tlqr":
-        gains = (design_tlqr_integral(inertia, mass, config.dt_s, config.tlqr)
-                 if config.tlqr.integral else design_tlqr(inertia, mass, config.dt_s,
-                                                          config.tlqr))
-        law = tlqr_law(gains, **kwargs)
-        where = f"tlqr.design={config.tlqr.design}, tlqr.integral={config.tlqr.integral}"
-    else:
-        law = pd_law(config.pd, **kwargs)
-        where = "pd.kp/pd.kd/pd.ki"
-    if law.has_integral:     # the augmented loop (integral.py), exactly as the law runs it
-        k = law.k_int
-        rho_att = sampled_radius(*attitude_model(inertia), angle_selector(),
-                                 np.hstack([law.k_att, np.diag(k[:3])]), config.dt_s)
-        rho_alt = sampled_radius(*altitude_model(mass), altitude_selector(),
-                                 np.hstack([law.k_alt, [[k[3]]]]), config.dt_s)
-    else:
-        rho_att = sampled_closed_loop_radius(*attitude_model(inertia), law.k_att, config.dt_s)
-        rho_alt = sampled_closed_loop_radius(*altitude_model(mass), law.k_alt, config.dt_s)
-    if max(rho_att, rho_alt) >= 1.0:
-        raise DesignError(
-            f"{where}: the sampled closed loop at {config.rate_hz:g} Hz is unstable "
-            f"(eigenvalue magnitude {max(rho_att, rho_alt):.3g} >= 1; errata 17)")
-    return law, gains
+              ) -> tuple[ControlLaw, TlqrGains | None]:
+    """The law ``config.controller`` names, designed for ``model``, and its TLQR gains (None for
+    other laws); raises ``DesignError``/``ValueError`` with the parameter name and the reason
+    (the factory's: for TLQR and PD, ``linear_laws``)."""
+    law = registry.build(model, config)
+    return law, getattr(law, "gains", None)
 
 
 class ControllerCore:
@@ -175,10 +133,13 @@ class ControllerCore:
     def reconfigure(self, config: ControllerConfig) -> None:
         """Switch to ``config``; raises (and keeps the current law) if it is refused."""
         law, gains = build_law(self.model, config)
-        if law.has_integral and self.law.has_integral:
-            law.xi[:] = self.law.xi           # keep the integrators across a retune
+        law.take_state(self.law)              # e.g. keep the integrators across a retune
         self.law, self.gains, self.config = law, gains, config
         self._open_loop_thrust = config.failsafe_thrust_ratio * self.model.weight_n
+
+    def describe(self) -> str:
+        """One line for the log: the law and its gains."""
+        return self.law.describe()
 
     @property
     def degraded(self) -> bool:
@@ -199,7 +160,8 @@ class ControllerCore:
             self._bad_since = None
             return self.mode
         if state_ok and all(map(math.isfinite, ref)):
-            self.law.compute(x, ref, self.command, self.error)
+            out = self.law.step(t_s, self.config.dt_s, x, ref)
+            self.command[:], self.error[:] = out.command, out.error
             if all(math.isfinite(c) for c in self.command):
                 self._last_good[:] = self.command
                 self._have_good = True
@@ -228,7 +190,8 @@ class ControllerCore:
             r[2] = x[ly.EULER.start + 2]
             r[ly.REF_Z] = x[ly.POSITION.start + 2]
             r[ly.REF_Z_RATE] = self.config.failsafe_descent_rate_m_s
-            self.law.compute(x, r, self.command, self.error)
+            out = self.law.step(t_s, self.config.dt_s, x, r.tolist())
+            self.command[:], self.error[:] = out.command, out.error
             if all(math.isfinite(c) for c in self.command):
                 return self.mode
         self.command[:] = (self._open_loop_thrust, 0.0, 0.0, 0.0)
@@ -236,4 +199,4 @@ class ControllerCore:
 
     def _set_zero(self) -> None:
         self.command[:] = (0.0, 0.0, 0.0, 0.0)
-        self.law.reset_integral()
+        self.law.reset()

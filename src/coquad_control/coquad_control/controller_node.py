@@ -11,7 +11,6 @@ commands zero thrust at once.
 from __future__ import annotations
 
 from diagnostic_msgs.msg import DiagnosticArray
-import numpy as np
 from rcl_interfaces.msg import SetParametersResult
 from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
@@ -98,13 +97,7 @@ class ControllerNode(Node):
         return SetParametersResult(successful=True)
 
     def _describe(self) -> str:
-        c = self.core.config
-        if c.controller == "tlqr":
-            g = self.core.gains
-            return (f"controller tlqr ({c.tlqr.design}, {c.rate_hz:g} Hz): "
-                    f"K_att={np.round(g.attitude.k, 4).tolist()} "
-                    f"K_alt={np.round(g.altitude.k, 4).tolist()}")
-        return f"controller pd ({c.rate_hz:g} Hz): kp={list(c.pd.kp)} kd={list(c.pd.kd)}"
+        return self.core.describe()
 
     # --- step protocol (coquad_control.reference_matcher) ------------------------------
     @property

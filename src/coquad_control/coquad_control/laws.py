@@ -57,6 +57,9 @@ it has its own conditional integration at the bank clamp, ``coquad_guidance.refe
 
 The hot path uses plain floats (the gains are block-diagonal 2-vectors per axis: the models
 are decoupled and the weights diagonal, which ``FeedbackLaw`` checks once).
+
+``FeedbackLaw`` implements the control-law protocol (``law.ControlLaw``); its registered
+factories are ``linear_laws.build_tlqr`` and ``build_pd``.
 """
 
 from __future__ import annotations
@@ -66,6 +69,7 @@ import math
 
 import numpy as np
 
+from coquad_control.law import LawOutput
 from coquad_control.lqr_design import TlqrGains
 from coquad_model import layout as ly
 from coquad_model.rotations import wrap_angle
@@ -119,14 +123,19 @@ class FeedbackLaw:
         thrust_max_n: upper clip of ``U1`` (all rotors at maximum speed).
         accel_feedforward: add ``I * euler_accel_d``.
         min_tilt_cos: lower bound of ``cos(phi) cos(theta)`` in the tilt correction.
+        dt_s: [s] the control period the integrators advance by (the design's).
+        description: the line ``describe`` returns.
+
+    Attributes: ``gains`` (the designed ``TlqrGains`` of a TLQR, else None), ``k_att``,
+    ``k_alt``, ``k_int``, ``xi`` (the integrators: roll, pitch, yaw, z).
     """
 
     def __init__(self, k_att: np.ndarray, k_alt: np.ndarray, inertia_kg_m2: np.ndarray,
                  mass_kg: float, gravity_m_s2: float, thrust_max_n: float, *,
                  accel_feedforward: bool = True, min_tilt_cos: float = 0.5,
                  k_int_att=(0.0, 0.0, 0.0), k_int_alt: float = 0.0, dt_s: float = 0.004,
-                 integral_limits=(math.inf,) * 4, integral_min_altitude_m: float = 0.05
-                 ) -> None:
+                 integral_limits=(math.inf,) * 4, integral_min_altitude_m: float = 0.05,
+                 description: str = "feedback law") -> None:
         k_att, k_alt = np.asarray(k_att, float), np.asarray(k_alt, float)
         mask = np.zeros((3, 6), bool)
         for i in range(3):
@@ -152,9 +161,30 @@ class FeedbackLaw:
         self._int_lim = (lim[1], lim[2], lim[3], lim[0])       # reordered as k_int
         self._dt, self._zmin = float(dt_s), float(integral_min_altitude_m)
         self.xi = [0.0, 0.0, 0.0, 0.0]
+        self.gains: TlqrGains | None = None
+        self._description = description
 
     def reset_integral(self) -> None:
         self.xi[:] = (0.0, 0.0, 0.0, 0.0)
+
+    # --- the control-law protocol (law.ControlLaw) --------------------------------------
+    def step(self, t_s: float, dt_s: float, x, ref) -> LawOutput:
+        """``compute`` as values. The integrators advance by the designed ``dt_s`` of the
+        constructor (the core's period: the gains were designed for it)."""
+        u, e = [0.0, 0.0, 0.0, 0.0], [0.0] * 8
+        self.compute(x, ref, u, e)
+        return LawOutput(tuple(u), tuple(e))
+
+    def reset(self) -> None:
+        self.reset_integral()
+
+    def take_state(self, previous) -> None:
+        """Keep the integrators across a retune (both laws with integral terms)."""
+        if self.has_integral and isinstance(previous, FeedbackLaw) and previous.has_integral:
+            self.xi[:] = previous.xi
+
+    def describe(self) -> str:
+        return self._description
 
     def compute(self, x: np.ndarray, ref: np.ndarray, u_out: list, e_out: list) -> None:
         """Write ``(U1, U2, U3, U4)`` into ``u_out`` and the 8 errors into ``e_out``.
@@ -211,7 +241,9 @@ def tlqr_law(gains: TlqrGains, **kwargs) -> FeedbackLaw:
     if k_att.shape[1] == 9:
         kwargs = dict(kwargs, k_int_att=np.diag(k_att[:, 6:]), k_int_alt=float(k_alt[0, 2]))
         k_att, k_alt = k_att[:, :6], k_alt[:, :2]
-    return FeedbackLaw(k_att, k_alt, **kwargs)
+    law = FeedbackLaw(k_att, k_alt, **kwargs)
+    law.gains = gains
+    return law
 
 
 def pd_law(gains: PdGains, **kwargs) -> FeedbackLaw:
