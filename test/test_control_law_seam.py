@@ -45,7 +45,7 @@ def test_the_launcher_and_the_runner_take_a_registered_law(zero_law):
     flight = Flight(plan.node_parameters).run()
     assert isinstance(flight.controller.law, ZeroLaw)
     assert flight.controller.law.steps > 0                 # it flew every referenced step
-    assert flight.plant.true_state()[2] == pytest.approx(0.0, abs=1e-6)   # still on the ground
+    assert flight.sim.plant.true_state()[2] == pytest.approx(0.0, abs=1e-6)   # still on the ground
 
 
 def test_an_unregistered_law_is_refused_by_the_launcher():
