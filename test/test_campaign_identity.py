@@ -23,7 +23,6 @@ from coquad_tools.recording import read_run
 
 pytestmark = pytest.mark.graph
 DURATION_S = "3"
-ATTEMPTS = 3
 # a wind and gusts and state noise: the seeded generators must agree too; motors that lag
 # (the plant's rotor states, the allocator's yaw reaction compensation)
 EXTRA = ("--set", "sim:disturbance.force_ned_n=[0.4, -0.2, 0.0]",
@@ -54,14 +53,11 @@ def same(a, b, what: str) -> None:
 def test_runner_is_bit_identical_to_the_graph(controller, sensing, ros_domain, tmp_path):
     args = ["--controller", controller, "--duration", DURATION_S, "--sensing", sensing, *EXTRA]
     runner = read_run(fly(args, tmp_path / "runner")["directory"])
-    for attempt in range(ATTEMPTS):
-        r = launch(tmp_path / f"graph{attempt}", ros_domain, *args, "--no-report")
-        assert (r.out / "run.mcap").exists(), r.output
-        graph = read_run(r.out)
-        if protocol_kept(graph):
-            break
-    else:
-        pytest.fail(f"the graph broke the step protocol at its start in {ATTEMPTS} flights")
+    r = launch(tmp_path / "graph", ros_domain, *args, "--no-report")
+    assert (r.out / "run.mcap").exists(), r.output
+    graph = read_run(r.out)
+    assert protocol_kept(graph), "the graph broke the step protocol at its start"
+    assert protocol_kept(runner)
     same(graph.state, runner.state, "state")      # with sensing: the ground truth
     if sensing != "ideal":
         assert graph.estimate is not None and runner.estimate is not None
@@ -88,14 +84,10 @@ def test_two_concurrent_graph_cases_give_the_metrics_of_each_flown_alone(ros_dom
     keys = ("status", "final_horizontal_error_m", "final_altitude_error_m", "position_rms_m",
             "altitude_rms_m", "saturation_pct")
     alone = {r["id"]: r for r in execute.run(cases, tmp_path / "alone", workers=1)}
-    for attempt in range(ATTEMPTS):
-        out = tmp_path / f"graph{attempt}"
-        side = execute.run_graph(cases, out, 2, False, execute.Progress(len(cases), 0),
-                                 domains=ros_domain_pair)
-        if all(protocol_kept(read_run(r["directory"])) for r in side):
-            break
-    else:
-        pytest.fail(f"a graph broke the step protocol at its start in {ATTEMPTS} campaigns")
+    side = execute.run_graph(cases, tmp_path / "graph", 2, False,
+                             execute.Progress(len(cases), 0), domains=ros_domain_pair)
+    for r in side:
+        assert protocol_kept(read_run(r["directory"])), f"{r['id']}: the step protocol broke"
     assert {r.get("domain_id") for r in side} == set(ros_domain_pair)
     for r in side:
         assert [r[k] for k in keys] == [alone[r["id"]][k] for k in keys], r
