@@ -20,10 +20,11 @@ from coquad_model.schema import (
     shared,
     specs_of,
 )
+from coquad_model.sensing import ESTIMATED_PROFILES
 from coquad_model.sensor_figures import figure
 from coquad_model.validation import require
 
-PROFILES = ("mocap", "outdoor", "odometry")
+PROFILES = ESTIMATED_PROFILES
 STEP_SOURCES = ("manifest", "imu", "odometry", "timer")
 
 def _sensor(name: str, min_value: float, **changes: Any) -> Any:

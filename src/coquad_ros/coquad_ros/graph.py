@@ -9,6 +9,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+from coquad_model.sensing import ESTIMATED_PROFILES, SENSING_PROFILES
 from coquad_ros import topics
 
 
@@ -46,9 +47,8 @@ NODES = (
 NODE_NAMES = tuple(n.name for n in NODES)
 #: sensing profiles (``--sensing``): ideal, the sim publishes the state; otherwise the sim
 #: publishes sensors and the truth, the estimator the state
-SENSING_PROFILES = ("ideal", "mocap", "outdoor", "odometry")
 #: the estimator runs only when sensing is not ideal
-OPTIONAL_NODES = {"estimator": ("mocap", "outdoor", "odometry")}
+OPTIONAL_NODES = {"estimator": ESTIMATED_PROFILES}
 
 
 def nodes_for(sensing: str = "ideal") -> tuple[str, ...]:
@@ -57,15 +57,7 @@ def nodes_for(sensing: str = "ideal") -> tuple[str, ...]:
 
 
 def _sensing_specs(n_agents: int, sensing: str) -> tuple[TopicSpec, ...]:
-    if sensing == "odometry":
-        kinds = ((topics.agent_odometry, "nav_msgs/msg/Odometry"),)
-    else:
-        kinds = (((topics.agent_mocap, "geometry_msgs/msg/PoseStamped"),) if sensing == "mocap"
-                 else ((topics.agent_gnss_fix, "sensor_msgs/msg/NavSatFix"),
-                       (topics.agent_gnss_velocity, "geometry_msgs/msg/TwistStamped"),
-                       (topics.agent_baro, "sensor_msgs/msg/FluidPressure"),
-                       (topics.agent_mag, "sensor_msgs/msg/MagneticField")))
-        kinds += ((topics.agent_imu, "sensor_msgs/msg/Imu"),)
+    from coquad_ros.sensor_messages import sensor_topics
     fixed = (
         TopicSpec(topics.GROUND_TRUTH, "coquad_interfaces/msg/SystemState", "CONTROL",
                   ("sim",), ("recorder",)),
@@ -73,8 +65,8 @@ def _sensing_specs(n_agents: int, sensing: str) -> tuple[TopicSpec, ...]:
                   ("sim",), ("estimator", "recorder")),
     )
     return fixed + tuple(
-        TopicSpec(make(j), mtype, "CONTROL", ("sim",), ("estimator", "recorder"))
-        for make, mtype in kinds for j in range(1, n_agents + 1))
+        TopicSpec(t.name, t.channel.type_name, "CONTROL", ("sim",), ("estimator", "recorder"))
+        for t in sensor_topics(sensing, n_agents))
 
 
 def topic_specs(n_agents: int, sensing: str = "ideal") -> tuple[TopicSpec, ...]:

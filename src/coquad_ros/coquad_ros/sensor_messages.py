@@ -31,6 +31,7 @@ from coquad_model.rotations import (
     quat_ned_frd_to_enu_flu,
     rotation_from_quat,
 )
+from coquad_model.sensing import PROFILE_KINDS
 from coquad_ros import topics
 from coquad_ros.telemetry import fill_odometry_motion
 
@@ -244,10 +245,6 @@ KINDS: dict[str, tuple[Channel, ...]] = {
     "odometry": (Channel("odometry", topics.agent_odometry, Odometry, True,
                          fill_agent_odometry, odometry_data),),
 }
-#: the sensor kinds of each sensing profile, in the order the sim publishes them
-PROFILE_KINDS: dict[str, tuple[str, ...]] = {
-    "ideal": (), "mocap": ("mocap", "imu"), "outdoor": ("gnss", "baro", "mag", "imu"),
-    "odometry": ("odometry",)}
 
 
 @dataclass(frozen=True)

@@ -11,9 +11,9 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from coquad_model.schema import ParameterSpec, check_value
+from coquad_model.sensing import SENSING_PROFILES
 from coquad_model.sensor_figures import figure
 
-SENSING_PROFILES = ("ideal", "mocap", "outdoor", "odometry")
 P = "sensing."
 
 

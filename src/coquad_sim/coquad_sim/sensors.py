@@ -61,6 +61,7 @@ from coquad_model.geodesy import (
 )
 from coquad_model.model import VehicleModel
 from coquad_model.rotations import quat_from_matrix, rot_z, rotation_from_quat
+from coquad_model.sensing import PROFILE_KINDS
 from coquad_sim.sensor_params import (
     SENSING_PROFILES,
     SENSOR_PARAMETERS,
@@ -102,8 +103,6 @@ class Sample:
 
 
 KINDS = ("mocap", "imu", "gnss", "baro", "mag", "odometry")
-KINDS_OF = {"ideal": (), "mocap": ("mocap", "imu"), "outdoor": ("gnss", "baro", "mag", "imu"),
-            "odometry": ("odometry",)}
 #: the generators of these kinds come after the IMU biases' (so that adding a kind changed
 #: no other kind's noise)
 _LATE_KINDS = ("odometry",)
@@ -191,7 +190,7 @@ class SensorSuite:
                  ) -> None:
         self.model, self.config = model, config
         self.n = model.n_agents
-        self.kinds = KINDS_OF[config.profile]
+        self.kinds = PROFILE_KINDS[config.profile]
         self.control_rate_hz = control_rate_hz
         self.g_ned = np.array([0.0, 0.0, model.vehicle.gravity_m_s2])
         self.lever_m = np.array(model.mass.agent_positions_m, dtype=float)
