@@ -234,7 +234,7 @@
     # control_rate_hz comes from '/**'.
     # [s] period of the guidance status on /diagnostics (in state time)
     diagnostics_period_s: 1.0
-    # mission: setpoint | circle | waypoints
+    # mission: setpoint | circle | waypoints | figure8
     mission: "setpoint"
     # [m] take-off altitude above z = 0
     takeoff_altitude_m: 3.0
@@ -264,6 +264,17 @@
       ned_m: [10.0, 0.0, -3.0, 10.0, 10.0, -4.0, 0.0, 10.0, -4.0, 0.0, 0.0, -3.0]
       # [m] waypoints mission: distance at which the next waypoint becomes active
       switch_radius_m: 1.0
+    figure8:
+      # [m] figure-eight mission: crossing point (x, y) NED; (0, 0): the start
+      center_ned_m: [0.0, 0.0]
+      # [m] figure-eight mission: length (north)
+      length_m: 40.0
+      # [m] figure-eight mission: width (east)
+      width_m: 20.0
+      # [m/s] figure-eight mission: speed at the crossing (the highest)
+      peak_speed_m_s: 4.0
+      # [m/s^2] figure-eight mission: ramp of the crossing speed
+      accel_m_s2: 1.0
     flight_area:
       # [m] flight area centre (x, y) NED
       center_ned_m: [0.0, 0.0]

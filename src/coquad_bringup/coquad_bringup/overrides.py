@@ -161,7 +161,7 @@ def _choice(option: str, given, file_value, default, choices) -> str:
 def build_overrides(args: argparse.Namespace) -> Plan:
     """Check every input and make the plan of the run; raises ``UsageError``."""
     from coquad_control import CONTROLLERS
-    from coquad_guidance.missions import DEFAULT_DURATION_S, MISSIONS
+    from coquad_guidance.missions import DEFAULT_DURATION_S, DEFAULT_MISSION, MISSIONS
     from coquad_model.params import line_layout_parameters
     from coquad_sim.config import MODES
 
@@ -173,7 +173,7 @@ def build_overrides(args: argparse.Namespace) -> Plan:
                              "(the launcher sets this parameter from it)")
         schema.check_name(node, name, "--set")
     scenario = _choice("--scenario", args.scenario, values["guidance"].get("mission"),
-                       "setpoint", MISSIONS)
+                       DEFAULT_MISSION, MISSIONS)
     controller = _choice("--controller", args.controller,
                          values["controller"].get("controller"), CONTROLLERS[0], CONTROLLERS)
     mode = _choice("--mode", args.mode, values["sim"].get("mode"), MODES[0], MODES)

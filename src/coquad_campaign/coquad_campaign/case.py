@@ -15,6 +15,8 @@ import sys
 import time
 import traceback
 
+from coquad_guidance.missions.registry import summary_columns
+
 
 def plan_of(argv: list[str]):
     """(args, Plan) of launcher arguments; raises ``UsageError`` (or SystemExit from argparse,
@@ -72,7 +74,6 @@ def result_of(out: Path, m: dict, **extra) -> dict:
     ex, ey = ((sr.get(k) or {}).get("final_error_m") for k in ("x", "y"))
     alt = (sr.get("altitude") or {}).get("final_error_m")
     tr = m.get("tracking") or {}
-    c = m.get("circle") or {}
     return {"status": v["status"], "exit_code": v["exit_code"], "summary": v["summary"],
             "success": v["exit_code"] == 0,
             "final_horizontal_error_m": (math.hypot(ex, ey) if ex is not None and ey is not None
@@ -80,7 +81,7 @@ def result_of(out: Path, m: dict, **extra) -> dict:
             "final_altitude_error_m": abs(alt) if alt is not None else None,
             "position_rms_m": tr.get("position_error_norm_rms_m"),
             "altitude_rms_m": tr.get("z_error_rms_m"),
-            "circle_radial_rms_m": c.get("rms_radial_error_m"),
+            **{k: value(m) for k, value in summary_columns().items()},
             "saturation_pct": (m.get("saturation") or {}).get("any_pct"),
             "directory": str(out), **extra}
 

@@ -50,6 +50,7 @@ import numpy as np
 import yaml
 
 from coquad_campaign.profiles import set_args
+from coquad_guidance.missions.registry import DEFAULT_MISSION
 
 #: base keys -> launcher option
 OPTIONS = {"scenario": "--scenario", "controller": "--controller", "duration_s": "--duration",
@@ -262,4 +263,4 @@ def make_case(case_id: str, seed: int, base: dict, values: dict, rep: int = 0) -
             argv += [opt, str(options[k])]
     argv += set_args({k: sets[k] for k in sorted(sets)})
     return Case(case_id, seed, shown, argv, str(options.get("controller", "tlqr")),
-                str(options.get("scenario", "setpoint")), rep)
+                str(options.get("scenario", DEFAULT_MISSION)), rep)

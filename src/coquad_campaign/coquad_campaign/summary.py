@@ -13,9 +13,12 @@ from pathlib import Path
 import shlex
 import statistics
 
-#: numeric columns of summary.csv after the factors (result keys)
+from coquad_guidance.missions.registry import summary_columns
+
+#: numeric columns of summary.csv after the factors (result keys); the missions' own
+#: (``MissionSpec.summary``) before the saturation
 METRICS = ("final_horizontal_error_m", "final_altitude_error_m", "position_rms_m",
-           "altitude_rms_m", "circle_radial_rms_m", "saturation_pct")
+           "altitude_rms_m", *summary_columns(), "saturation_pct")
 WORST = 5
 
 

@@ -25,7 +25,7 @@ import numpy as np
 from coquad_guidance.att_ref import AttitudeRef, AttRefParams
 from coquad_guidance.checks import positive, require
 from coquad_guidance.h_ref import HorizontalRef, HRefParams
-from coquad_guidance.missions import POSITION, Mission, MissionParams
+from coquad_guidance.missions import POSITION, Mission, MissionParams, specs
 from coquad_guidance.reference_pd import PdGains, ReferencePD
 from coquad_guidance.v_ref import VerticalRef, VRefParams
 from coquad_model import layout as ly
@@ -49,8 +49,11 @@ class GuidanceConfig:
         self.h_ref.check_dt(dt)
         self.v_ref.check_dt(dt)
         self.att_ref.check_dt(dt)
-        require(self.mission.circle_speed_m_s <= self.h_ref.max_speed_m_s, "circle.speed_m_s",
-                f"must not exceed h_ref.max_speed_m_s = {self.h_ref.max_speed_m_s}")
+        for s in specs():       # every mission's, flown or not (the mission is fixed)
+            if s.peak_speed is not None:
+                name, speed = s.peak_speed(self.mission)
+                require(speed <= self.h_ref.max_speed_m_s, name,
+                        f"must not exceed h_ref.max_speed_m_s = {self.h_ref.max_speed_m_s}")
 
     @property
     def dt_s(self) -> float:

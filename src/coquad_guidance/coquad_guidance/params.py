@@ -18,7 +18,8 @@ from coquad_guidance.att_ref import AttRefParams
 from coquad_guidance.checks import GuidanceConfigError
 from coquad_guidance.guidance import GuidanceConfig
 from coquad_guidance.h_ref import HRefParams
-from coquad_guidance.missions import FlightArea, MissionParams
+from coquad_guidance.missions import MISSIONS, FlightArea, MissionParams, spec, specs
+from coquad_guidance.missions.registry import own_parameters
 from coquad_guidance.reference_pd import PdGains
 from coquad_guidance.v_ref import VRefParams
 from coquad_model.params import CONTROL_RATE, ParameterSpec
@@ -44,7 +45,7 @@ GUIDANCE_PARAMETERS: tuple[ParameterSpec, ...] = (
     P("diagnostics_period_s", 1.0,
       "[s] period of the guidance status on /diagnostics (in state time)"),
     # mission
-    P("mission", _M.mission, "mission: setpoint | circle | waypoints"),
+    P("mission", _M.mission, "mission: " + " | ".join(MISSIONS)),
     P("takeoff_altitude_m", _M.takeoff_altitude_m, "[m] take-off altitude above z = 0"),
     P("takeoff_tolerance_m", _M.takeoff_tolerance_m,
       "[m] take-off done when the measured altitude is this close"),
@@ -68,6 +69,7 @@ GUIDANCE_PARAMETERS: tuple[ParameterSpec, ...] = (
       "[m] waypoints mission: flat list of x, y, z NED triplets, flown in order"),
     P("waypoints.switch_radius_m", _M.waypoint_switch_radius_m,
       "[m] waypoints mission: distance at which the next waypoint becomes active"),
+    *own_parameters(),      # the parameters a mission module declares itself
     P("flight_area.center_ned_m", _l(_F.center_ned_m), "[m] flight area centre (x, y) NED"),
     P("flight_area.max_radius_m", _F.max_radius_m,
       "[m] goals farther than this from the centre are refused"),
@@ -141,7 +143,8 @@ def config_from_parameters(values: dict[str, Any]) -> GuidanceConfig:
             circle_speed_m_s=v["circle.speed_m_s"], circle_accel_m_s2=v["circle.accel_m_s2"],
             circle_clockwise=v["circle.clockwise"], circle_max_lead_m=v["circle.max_lead_m"],
             waypoints_ned_m=floats(v["waypoints.ned_m"]),
-            waypoint_switch_radius_m=v["waypoints.switch_radius_m"], area=area)
+            waypoint_switch_radius_m=v["waypoints.switch_radius_m"], area=area,
+            settings=tuple((s.name, s.settings(v)) for s in specs() if s.settings))
         return GuidanceConfig(
             control_rate_hz=v["control_rate_hz"],
             h_ref=HRefParams(**{k: v[f"h_ref.{k}"] for k in
@@ -163,17 +166,15 @@ def config_from_parameters(values: dict[str, Any]) -> GuidanceConfig:
 
 
 def mission_goal(values: dict[str, Any]) -> dict[str, Any]:
-    """Where the mission these guidance parameter values define flies to, for reports:
-    ``{"goal_ned_m": [x, y, z] or None, "circle": {"center_ned_m", "radius_m", "altitude_m"}
-    or None}`` (set-point and circle missions; NED, m). Missing names take the schema
-    defaults; names that are not the guidance's (``use_sim_time``, ``vehicle.*``) are ignored.
-    Raises ``GuidanceConfigError`` for invalid values, as the guidance node would."""
+    """What run.json says of the mission these guidance parameter values define, for the
+    analysis: ``{"goal_ned_m": [x, y, z] or None}`` plus what the mission's ``run_info`` adds
+    (the circle: ``"circle": {"center_ned_m", "radius_m", "altitude_m"}``; NED, m). Missing
+    names take the schema defaults; names that are not the guidance's (``use_sim_time``,
+    ``vehicle.*``) are ignored. Raises ``GuidanceConfigError`` for invalid values, as the
+    guidance node would."""
     m = config_from_parameters({k: v for k, v in values.items() if k in NAMES}).mission
-    alt = m.takeoff_altitude_m
-    info: dict[str, Any] = {"goal_ned_m": None, "circle": None}
-    if m.mission == "setpoint":
-        info["goal_ned_m"] = [*m.setpoint_xy_ned_m, -alt]
-    elif m.mission == "circle":
-        info["circle"] = {"center_ned_m": list(m.circle_center_ned_m),
-                          "radius_m": m.circle_radius_m, "altitude_m": alt}
+    info: dict[str, Any] = {"goal_ned_m": None}
+    run_info = spec(m.mission).run_info
+    if run_info is not None:
+        info.update(run_info(m))
     return info

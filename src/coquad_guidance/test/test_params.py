@@ -42,10 +42,10 @@ def test_mission_goal_uses_the_schema_defaults():
     assert set(DEFAULT_DURATION_S) == set(MISSIONS)
     d = MissionParams()
     info = mission_goal({})
-    assert info == {"goal_ned_m": [*d.setpoint_xy_ned_m, -d.takeoff_altitude_m], "circle": None}
+    assert info == {"goal_ned_m": [*d.setpoint_xy_ned_m, -d.takeoff_altitude_m]}
     info = mission_goal({"mission": "circle", "takeoff_altitude_m": 5.0, "use_sim_time": True,
                          "vehicle.gravity_m_s2": 9.81})
     assert info["goal_ned_m"] is None
     assert info["circle"] == {"center_ned_m": list(d.circle_center_ned_m),
                               "radius_m": d.circle_radius_m, "altitude_m": 5.0}
-    assert mission_goal({"mission": "waypoints"}) == {"goal_ned_m": None, "circle": None}
+    assert mission_goal({"mission": "waypoints"}) == {"goal_ned_m": None}

@@ -13,12 +13,16 @@ import math
 
 import numpy as np
 
+from coquad_guidance.missions.base import MissionRecord
+from coquad_guidance.missions.registry import MISSIONS, infer, spec, specs
+
 from . import metrics as mx
 from .recording import Flight
 from .verdict import Tolerances, judge
 
 _DEG = 180.0 / math.pi
-SCENARIOS = ("setpoint", "circle", "waypoints")
+#: the registered missions (coquad_guidance.missions.registry)
+SCENARIOS = MISSIONS
 
 
 @dataclass(frozen=True)
@@ -53,7 +57,7 @@ def _scenario(f: Flight, segments: list[dict], opts: Options) -> str:
     s = f.run.get("scenario")
     if s in SCENARIOS:
         return s
-    return "waypoints" if len(segments) > 1 else "setpoint"
+    return infer(segments)
 
 
 def _run_info(f: Flight) -> dict:
@@ -167,31 +171,17 @@ def _sim_diagnostics(f: Flight) -> dict:
             "rejected_total": int(sum(numeric)) if numeric else None}
 
 
-def _circle(f: Flight, opts: Options, warnings: list) -> dict | None:
+def mission_record(f: Flight, segments: list[dict], opts: Options) -> MissionRecord:
+    """The flight as the missions' analysis sees it (``coquad_guidance.missions.base``)."""
     st, pr = f.state, f.position_reference
-    if st is None or pr is None:
-        warnings.append("circle metrics need /coquad/state and /coquad/position_reference")
-        return None
-    ia, ib = mx.common_steps(st.step, pr.step)
-    if ia.size < 3:
-        warnings.append("circle: too few samples with both state and reference")
-        return None
-    ref = pr["position_ned_m"][ib]
-    circle = f.run.get("circle") or {}
-    if circle.get("center_ned_m") is not None and circle.get("radius_m") is not None:
-        center = np.asarray(circle["center_ned_m"], dtype=float)[:2]
-        radius = float(circle["radius_m"])
-        altitude = circle.get("altitude_m")
-        source = "run.json"
-    else:
-        half = ref[ref.shape[0] // 2:, :2]
-        center, radius = mx.fit_circle(half)
-        altitude = None
-        source = "fit of the reference path (second half)"
-    out = mx.circle_metrics(st.t_s[ia], st["position_ned_m"][ia], ref, center, radius,
-                            altitude, opts.join_radial_m, opts.on_circle_tol_m)
-    out["circle_source"] = source
-    return out
+    t = p = ref = None
+    if st is not None and pr is not None:
+        ia, ib = mx.common_steps(st.step, pr.step)
+        t, p, ref = st.t_s[ia], st["position_ned_m"][ia], pr["position_ned_m"][ib]
+    return MissionRecord(t_s=t, position_ned_m=p, reference_ned_m=ref,
+                         state_t_s=st.t_s if st is not None else None,
+                         state_position_ned_m=st["position_ned_m"] if st is not None else None,
+                         segments=segments, run=f.run or {}, options=opts)
 
 
 def _estimation(f: Flight) -> dict | None:
@@ -216,20 +206,30 @@ def _estimation(f: Flight) -> dict | None:
             "attitude_rms_deg": _stats3(e[ok], ("roll", "pitch", "yaw"), _DEG)}
 
 
+def _segments(f: Flight) -> list[dict]:
+    pr = f.position_reference
+    return mx.setpoint_segments(pr.t_s, pr["setpoint_ned_m"]) if pr is not None else []
+
+
+def record_of(f: Flight, opts: Options | None = None) -> MissionRecord:
+    """``mission_record`` with the flight's own set-point segments (for the figures)."""
+    return mission_record(f, _segments(f), opts or Options())
+
+
 def compute_metrics(f: Flight, opts: Options | None = None) -> dict:
     """The metrics dict of one run (JSON-serialisable)."""
     opts = opts or Options()
     warnings = list(f.warnings)
-    pr = f.position_reference
-    segments = mx.setpoint_segments(pr.t_s, pr["setpoint_ned_m"]) if pr is not None else []
+    segments = _segments(f)
     scenario = _scenario(f, segments, opts)
     dt = mx.control_period_s(f.state.t_s) if f.state is not None else None
     run = _run_info(f)
     run["scenario"] = scenario
     run["control_period_s"] = dt
     out: dict = {"run": run}
-    out["step_response"] = None if scenario == "circle" else _step_metrics(f, segments, opts,
-                                                                           warnings)
+    mission = spec(scenario)
+    out["step_response"] = (_step_metrics(f, segments, opts, warnings) if mission.step_response
+                            else None)
     out["tracking"] = _tracking(f, warnings)
     out["estimation"] = _estimation(f)
     agents, sat = _agents(f, dt)
@@ -256,12 +256,10 @@ def compute_metrics(f: Flight, opts: Options | None = None) -> dict:
                         "types": dict(sorted(f.types.items())),
                         "state_steps": gaps, "state_steps_missing": gaps["missing"],
                         "truncated": f.truncated}
-    out["circle"] = _circle(f, opts, warnings) if scenario == "circle" else None
-    if scenario == "waypoints" and f.state is not None and segments:
-        out["waypoints"] = mx.waypoint_arrivals(f.state.t_s, f.state["position_ned_m"],
-                                                segments, opts.arrival_radius_m)
-    else:
-        out["waypoints"] = None
+    rec = mission_record(f, segments, opts)
+    for s in specs():               # each mission's metrics under its name (None if not flown)
+        if s.analyse is not None:
+            out[s.name] = s.analyse(rec, warnings) if s is mission else None
     out["options"] = {k: getattr(opts, k) for k in ("band_frac", "band_min_m", "join_radial_m",
                                                     "on_circle_tol_m", "arrival_radius_m")}
     out["warnings"] = warnings
@@ -308,16 +306,9 @@ def headline(m: dict) -> list[tuple[str, str]]:
                  "n/a" if not att else " / ".join(_fmt(att[k]) for k in ("roll", "pitch", "yaw"))
                  + " deg"))
     rows.append(("altitude RMS error (z - z_d)", _fmt(tr.get("z_error_rms_m"), " m")))
-    circle = m.get("circle")
-    if circle:
-        rows.append(("circle joined at", _fmt(circle.get("joined_time_s"), " s")))
-        rows.append(("circle RMS radial error", _fmt(circle.get("rms_radial_error_m"), " m")))
-        rows.append(("circle RMS altitude error",
-                     _fmt(circle.get("rms_altitude_error_m"), " m")))
-    wps = m.get("waypoints")
-    if wps:
-        reached = sum(1 for w in wps if w["reached"])
-        rows.append(("waypoints reached", f"{reached}/{len(wps)}"))
+    for s in specs():
+        if s.headline is not None:
+            rows += [(name, _fmt(v, unit)) for name, v, unit in s.headline(m)]
     for j, a in (m.get("agents") or {}).items():
         rows.append((f"agent_{j} thrust peak / mean",
                      f"{_fmt(a['thrust_peak_n'])} / {_fmt(a['thrust_mean_n'])} N"))

@@ -277,6 +277,21 @@ def single_run_figures(directory: Path, f: Flight, bands: dict | None = None) ->
     return [p for p in made if p is not None]
 
 
+def mission_figures(directory: Path, figure_specs, rec, m: dict) -> list[Path]:
+    """The flown mission's own figures (``MissionSpec.figures``: one axes each, drawn by the
+    mission from its ``MissionRecord`` and metrics), written into ``directory``."""
+    made = []
+    for spec in figure_specs:
+        fig, ax = plt.subplots(figsize=(7, 7) if spec.equal_axes else (9, 3.5))
+        if not spec.draw(ax, rec, m):
+            plt.close(fig)
+            continue
+        if spec.equal_axes:
+            ax.set_aspect("equal", adjustable="datalim")
+        made.append(_finish(fig, ax, Path(directory) / spec.file_name, spec.title))
+    return made
+
+
 def compare_figures(out: Path, runs: Sequence[tuple[str, Flight]]) -> list[Path]:
     """Overlay figures of several runs in ``out``; returns the written paths."""
     out = Path(out)
@@ -295,4 +310,4 @@ def compare_figures(out: Path, runs: Sequence[tuple[str, Flight]]) -> list[Path]
     return [p for p in made if p is not None]
 
 
-__all__ = ["single_run_figures", "compare_figures", "Series"]
+__all__ = ["single_run_figures", "mission_figures", "compare_figures", "Series"]

@@ -1,4 +1,4 @@
-"""Flight metrics, pure numpy (no ROS, no matplotlib): every definition lives here.
+"""Flight metrics, pure numpy (no ROS, no matplotlib): the definitions every mission shares.
 
 Definitions (also written into every report.md):
 
@@ -22,14 +22,9 @@ Definitions (also written into every report.md):
   of the steps that have commands.
 * **Step gaps**: sorted distinct state steps; every missing integer between the first and the
   last is a missing step (a lockstep record has none); repeated steps are counted apart.
-* **Circle, joined**: the first time at which the reference is on the circle (its distance
-  from the centre within ``on_circle_tol_m`` of the radius, and its altitude within
-  ``on_circle_tol_m`` of the circle's) *and* the vehicle is within ``join_radial_m``
-  (default 1 m) of the circle radially and in altitude. RMS radial and altitude errors are
-  taken from that time to the end. (A start on the circle is not "joined" before take-off.)
-* **Waypoint arrival**: waypoint ``i`` is the ``i``-th distinct set-point of
-  PositionReference; it is reached at the first time after it became active at which the 3-D
-  distance of the CG to it is below ``arrival_radius_m`` (default 0.5 m).
+* The missions' own metrics (circle joined and radial error, waypoint arrival, distance to the
+  figure-eight's path) are defined in their modules (``coquad_guidance.missions``: each
+  ``MissionSpec``'s ``analyse`` and ``definition``).
 """
 
 from __future__ import annotations
@@ -38,11 +33,17 @@ import math
 
 import numpy as np
 
+# the missions' own metric functions and thresholds, kept importable from here
+from coquad_guidance.missions.circle import (  # noqa: F401
+    JOIN_RADIAL_M,
+    ON_CIRCLE_TOL_M,
+    circle_metrics,
+    fit_circle,
+)
+from coquad_guidance.missions.waypoints import ARRIVAL_RADIUS_M, waypoint_arrivals  # noqa: F401
+
 BAND_FRAC = 0.02
 BAND_MIN_M = 0.1
-JOIN_RADIAL_M = 1.0
-ON_CIRCLE_TOL_M = 0.1
-ARRIVAL_RADIUS_M = 0.5
 
 
 def rms(x) -> float | None:
@@ -175,52 +176,6 @@ def saturation(agent_steps: dict[int, np.ndarray], agent_saturated: dict[int, np
                             for j in agent_steps}}
 
 
-def circle_metrics(t_s, position_ned_m, reference_ned_m, center_ned_m, radius_m: float,
-                   altitude_m: float | None = None, join_radial_m: float = JOIN_RADIAL_M,
-                   on_circle_tol_m: float = ON_CIRCLE_TOL_M) -> dict:
-    """Radial and altitude errors on a horizontal circle (see "Circle, joined" above).
-
-    ``position_ned_m`` and ``reference_ned_m`` are (n, 3) at the same times ``t_s``. The
-    altitude error is altitude minus ``altitude_m`` (or minus the reference altitude when
-    ``altitude_m`` is None). Returns joined (bool), joined_time_s (from t_s[0]),
-    rms_radial_error_m, max_abs_radial_error_m, rms_altitude_error_m, mean_radius_m.
-    """
-    t_s = np.asarray(t_s, dtype=float)
-    p = np.asarray(position_ned_m, dtype=float).reshape(-1, 3)
-    r = np.asarray(reference_ned_m, dtype=float).reshape(-1, 3)
-    c = np.asarray(center_ned_m, dtype=float)[:2]
-    radial = np.hypot(p[:, 0] - c[0], p[:, 1] - c[1]) - radius_m
-    ref_radial = np.hypot(r[:, 0] - c[0], r[:, 1] - c[1]) - radius_m
-    alt_target = -r[:, 2] if altitude_m is None else np.full(t_s.size, float(altitude_m))
-    alt_err = -p[:, 2] - alt_target
-    ref_alt_err = -r[:, 2] - alt_target
-    ok = ((np.abs(ref_radial) <= on_circle_tol_m) & (np.abs(ref_alt_err) <= on_circle_tol_m)
-          & (np.abs(radial) < join_radial_m) & (np.abs(alt_err) < join_radial_m))
-    out = {"radius_m": float(radius_m), "center_ned_m": [float(c[0]), float(c[1])],
-           "altitude_m": None if altitude_m is None else float(altitude_m),
-           "join_radial_m": join_radial_m, "joined": bool(ok.any()), "joined_time_s": None,
-           "rms_radial_error_m": None, "max_abs_radial_error_m": None,
-           "rms_altitude_error_m": None, "mean_radius_m": None}
-    if not ok.any():
-        return out
-    i = int(np.flatnonzero(ok)[0])
-    out.update(joined_time_s=float(t_s[i] - t_s[0]),
-               rms_radial_error_m=rms(radial[i:]),
-               max_abs_radial_error_m=float(np.max(np.abs(radial[i:]))),
-               rms_altitude_error_m=rms(alt_err[i:]),
-               mean_radius_m=float(np.mean(radial[i:]) + radius_m))
-    return out
-
-
-def fit_circle(xy) -> tuple[np.ndarray, float]:
-    """Least-squares (Kasa) circle through (n, 2) points: (center, radius)."""
-    xy = np.asarray(xy, dtype=float)
-    A = np.column_stack([2 * xy[:, 0], 2 * xy[:, 1], np.ones(len(xy))])
-    b = np.sum(xy**2, axis=1)
-    (cx, cy, k), *_ = np.linalg.lstsq(A, b, rcond=None)
-    return np.array([cx, cy]), float(np.sqrt(max(k + cx**2 + cy**2, 0.0)))
-
-
 def setpoint_segments(t_s, setpoints_ned_m, tol_m: float = 1e-6) -> list[dict]:
     """Split a set-point sequence into segments of constant set-point.
 
@@ -235,36 +190,6 @@ def setpoint_segments(t_s, setpoints_ned_m, tol_m: float = 1e-6) -> list[dict]:
     ends = np.concatenate([change, [sp.shape[0]]])
     return [{"setpoint_ned_m": [float(v) for v in sp[s]], "start_index": int(s),
              "end_index": int(e), "t_start_s": float(t_s[s])} for s, e in zip(starts, ends)]
-
-
-def waypoint_arrivals(t_s, position_ned_m, segments: list[dict],
-                      arrival_radius_m: float = ARRIVAL_RADIUS_M) -> list[dict]:
-    """Arrival at each waypoint (see "Waypoint arrival" above).
-
-    ``t_s`` and ``position_ned_m`` (n, 3) are the CG samples; each segment (from
-    setpoint_segments on the same time base) gives a waypoint and its activation time. The
-    search runs from the activation to the end of the record (a vehicle may reach a waypoint
-    only after the guidance moved on). Returns per waypoint: index, setpoint_ned_m,
-    active_at_s, reached, arrival_s (sim time), time_to_arrive_s, min_distance_m.
-    """
-    t_s = np.asarray(t_s, dtype=float)
-    p = np.asarray(position_ned_m, dtype=float).reshape(-1, 3)
-    out = []
-    for i, seg in enumerate(segments):
-        wp = np.asarray(seg["setpoint_ned_m"], dtype=float)
-        after = t_s >= seg["t_start_s"]
-        dist = np.linalg.norm(p[after] - wp, axis=1)
-        ts = t_s[after]
-        hit = np.flatnonzero(dist < arrival_radius_m)
-        row = {"index": i + 1, "setpoint_ned_m": seg["setpoint_ned_m"],
-               "active_at_s": seg["t_start_s"], "reached": bool(hit.size),
-               "arrival_s": None, "time_to_arrive_s": None,
-               "min_distance_m": float(dist.min()) if dist.size else None}
-        if hit.size:
-            row["arrival_s"] = float(ts[hit[0]])
-            row["time_to_arrive_s"] = float(ts[hit[0]] - seg["t_start_s"])
-        out.append(row)
-    return out
 
 
 def summary_stats(x) -> dict:

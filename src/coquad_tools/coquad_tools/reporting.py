@@ -7,8 +7,11 @@ import json
 import math
 from pathlib import Path
 
+from coquad_guidance.missions.base import fmt, md_table
+from coquad_guidance.missions.registry import REGISTRY, specs
+
 from . import figures
-from .analysis import Options, compute_metrics, headline, settling_bands
+from .analysis import Options, compute_metrics, headline, record_of, settling_bands
 from .recording import Flight, read_run
 
 DEFINITIONS = """\
@@ -25,11 +28,9 @@ DEFINITIONS = """\
   **Attitude / altitude RMS**: from `/coquad/tracking_error` (controller's `X - X_d`).
 - **Saturation time**: steps in which any agent's command has `saturated` set, times the
   control period (median state stamp interval); % of the steps with commands.
-- **Circle joined**: first time at which the reference is within {on_circle_tol_m:g} m of the
-  circle (radially and in altitude) and the vehicle within {join_radial_m:g} m of it (radial
-  error `|p_xy - c| - R` and altitude error); RMS radial and altitude errors from then on.
-- **Waypoint arrival**: first time after a set-point becomes active at which the CG is within
-  {arrival_radius_m:g} m (3-D) of it.
+"""
+#: the last definition, after the missions' own (``MissionSpec.definition``)
+_STEPS_MISSING = """\
 - **State steps missing**: integers missing between the first and the last recorded state
   `step` (a lockstep record has none).
 """
@@ -37,9 +38,7 @@ DEFINITIONS = """\
 
 
 def _md_table(header: Sequence[str], rows: Sequence[Sequence[str]]) -> str:
-    lines = ["| " + " | ".join(header) + " |", "|" + "|".join("---" for _ in header) + "|"]
-    lines += ["| " + " | ".join(str(c) for c in r) + " |" for r in rows]
-    return "\n".join(lines)
+    return "\n".join(md_table(header, rows))
 
 
 def metrics_table(m: dict) -> str:
@@ -47,12 +46,7 @@ def metrics_table(m: dict) -> str:
     return _md_table(["metric", "value"], headline(m))
 
 
-def _f(v, digits=4):
-    if v is None:
-        return "n/a"
-    if isinstance(v, float):
-        return f"{v:.{digits}g}"
-    return str(v)
+_f = fmt
 
 
 def verdict_markdown(v: dict) -> list[str]:
@@ -137,25 +131,9 @@ def render_markdown(m: dict, figure_paths: Sequence[Path]) -> str:
                      " / ".join(_f(att[k]) for k in ("roll", "pitch", "yaw"))),
                     ("steps compared / degraded (no position)",
                      f"{e['steps']} / {e['degraded_steps']}")]), ""]
-    if m.get("circle"):
-        c = m["circle"]
-        out += ["## Circle", "", _md_table(["", ""], [
-            ("circle (from)", c["circle_source"]),
-            ("centre NED [m] / radius [m] / altitude [m]",
-             f"{[round(v, 3) for v in c['center_ned_m']]} / {_f(c['radius_m'])} / "
-             f"{_f(c['altitude_m'])}"),
-            ("joined", _f(c["joined"])), ("joined at [s after start]", _f(c["joined_time_s"])),
-            ("RMS radial error [m]", _f(c["rms_radial_error_m"])),
-            ("max abs radial error [m]", _f(c["max_abs_radial_error_m"])),
-            ("RMS altitude error [m]", _f(c["rms_altitude_error_m"])),
-            ("mean radius [m]", _f(c["mean_radius_m"]))]), ""]
-    if m.get("waypoints"):
-        out += ["## Waypoints", "", _md_table(
-            ["#", "set-point NED [m]", "active at [s]", "reached", "arrival [s]",
-             "time to arrive [s]", "min distance [m]"],
-            [[w["index"], [round(v, 3) for v in w["setpoint_ned_m"]], _f(w["active_at_s"]),
-              _f(w["reached"]), _f(w["arrival_s"]), _f(w["time_to_arrive_s"]),
-              _f(w["min_distance_m"])] for w in m["waypoints"]]), ""]
+    for mission in specs():
+        if mission.report is not None:
+            out += mission.report(m)
     if m["agents"]:
         rows = [[f"agent_{j}", a["commands"], _f(a["thrust_peak_n"]), _f(a["thrust_mean_n"]),
                  _f(a["thrust_min_n"]), " / ".join(_f(v) for v in a["moment_peak_abs_nm"]),
@@ -195,7 +173,8 @@ def render_markdown(m: dict, figure_paths: Sequence[Path]) -> str:
     if m["warnings"]:
         out += ["## Warnings", ""] + [f"- {w}" for w in m["warnings"]] + [""]
     o = m["options"]
-    out += ["## Definitions", "", DEFINITIONS.format(
+    text = DEFINITIONS + "".join(s.definition for s in specs()) + _STEPS_MISSING
+    out += ["## Definitions", "", text.format(
         band_frac_pct=100 * o["band_frac"], band_min_m=o["band_min_m"],
         on_circle_tol_m=o["on_circle_tol_m"], join_radial_m=o["join_radial_m"],
         arrival_radius_m=o["arrival_radius_m"])]
@@ -239,7 +218,12 @@ def report_run(directory: str | Path, opts: Options | None = None, make_figures:
     directory = Path(directory)
     f = flight or read_run(directory)
     m = compute_metrics(f, opts)
-    figs = figures.single_run_figures(f.directory, f, settling_bands(m)) if make_figures else []
+    figs = []
+    if make_figures:
+        figs = figures.single_run_figures(f.directory, f, settling_bands(m))
+        mission = REGISTRY.get(m["run"]["scenario"])
+        if mission is not None and mission.figures:
+            figs += figures.mission_figures(f.directory, mission.figures, record_of(f, opts), m)
     m["figures"] = [str(p) for p in figs]
     write_json(f.directory / "metrics.json", m)
     (f.directory / "report.md").write_text(render_markdown(m, figs), encoding="utf-8")

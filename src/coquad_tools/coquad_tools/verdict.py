@@ -20,10 +20,12 @@ launcher's.
 
 from __future__ import annotations
 
-from dataclasses import asdict, dataclass
+from dataclasses import asdict, field, make_dataclass
 import math
 
 import numpy as np
+
+from coquad_guidance.missions.registry import REGISTRY, tolerance_defaults
 
 from .recording import Flight
 
@@ -36,58 +38,26 @@ _LAUNCHER_REASONS = {2: "not_connected", 3: "node_died", 4: "interrupted"}
 _STEP_SERIES = ("reference", "position_reference", "system_command", "tracking_error")
 
 
-@dataclass(frozen=True)
-class Tolerances:
-    """What "within tolerance" means for each mission (SI units)."""
-
-    final_horizontal_error_m: float = 0.10   # set-point, waypoints: at the last state
-    final_altitude_error_m: float = 0.05
-    circle_radial_rms_m: float = 0.20        # circle, after it joined
-    circle_altitude_rms_m: float = 0.05
-
-    def __post_init__(self):
-        for name, v in asdict(self).items():
-            if not (isinstance(v, (int, float)) and math.isfinite(v) and v >= 0):
-                raise ValueError(f"tolerance {name} must be a finite number >= 0, got {v!r}")
+def _check_tolerances(self) -> None:
+    for name, v in asdict(self).items():
+        if not (isinstance(v, (int, float)) and math.isfinite(v) and v >= 0):
+            raise ValueError(f"tolerance {name} must be a finite number >= 0, got {v!r}")
 
 
-def _limit(findings: list, metric: str, value, limit: float, unit: str) -> None:
-    if value is None:
-        findings.append({"kind": "out_of_tolerance", "metric": metric, "value": None,
-                         "limit": limit, "unit": unit, "text": f"{metric}: not measured"})
-    elif value > limit:
-        findings.append({"kind": "out_of_tolerance", "metric": metric, "value": value,
-                         "limit": limit, "unit": unit,
-                         "text": f"{metric} {value:.3g} {unit} > {limit:g} {unit}"})
+#: What "within tolerance" means for each mission (SI units): one field per tolerance the
+#: registered missions declare (``MissionSpec.tolerances``), with its default.
+Tolerances = make_dataclass(
+    "Tolerances", [(name, float, field(default=v)) for name, v in tolerance_defaults().items()],
+    frozen=True, module=__name__, namespace={"__post_init__": _check_tolerances,
+                            "__doc__": "What \"within tolerance\" means for each mission (SI)."})
 
 
-def _tolerance_findings(m: dict, tol: Tolerances) -> list[dict]:
-    out: list[dict] = []
-    scenario = m["run"].get("scenario")
-    if scenario == "circle":
-        c = m.get("circle") or {}
-        if not c.get("joined"):
-            out.append({"kind": "out_of_tolerance", "metric": "circle joined", "value": None,
-                        "limit": None, "unit": "", "text": "never joined the circle"})
-        else:
-            _limit(out, "circle RMS radial error", c.get("rms_radial_error_m"),
-                   tol.circle_radial_rms_m, "m")
-            _limit(out, "circle RMS altitude error", c.get("rms_altitude_error_m"),
-                   tol.circle_altitude_rms_m, "m")
-    elif m.get("step_response") is not None:
-        sr = m["step_response"]
-        ex, ey = ((sr.get(k) or {}).get("final_error_m") for k in ("x", "y"))
-        horizontal = math.hypot(ex, ey) if ex is not None and ey is not None else None
-        alt = (sr.get("altitude") or {}).get("final_error_m")
-        _limit(out, "final horizontal error", horizontal, tol.final_horizontal_error_m, "m")
-        _limit(out, "final altitude error", None if alt is None else abs(alt),
-               tol.final_altitude_error_m, "m")
-        missed = [w["index"] for w in (m.get("waypoints") or []) if not w["reached"]]
-        if missed:
-            out.append({"kind": "out_of_tolerance", "metric": "waypoints reached",
-                        "value": missed, "limit": None, "unit": "",
-                        "text": f"waypoints not reached: {missed}"})
-    return out
+def _tolerance_findings(m: dict, tol) -> tuple[list[dict], bool]:
+    """The flown mission's findings, and whether it had what its tolerances judge."""
+    mission = REGISTRY.get(m["run"].get("scenario"))
+    if mission is None or mission.judge is None:
+        return [], False
+    return mission.judge(m, tol)
 
 
 def _missing_steps(expected: np.ndarray, got: np.ndarray) -> int:
@@ -213,14 +183,13 @@ def judge(f: Flight, m: dict, tol: Tolerances | None = None) -> dict:
         findings.append({"kind": reason, "text": exit_info.get("reason", reason)})
     findings += _data_findings(f, m)
     findings += _failsafe_findings(f)
-    findings += _tolerance_findings(m, tol)
+    mission_findings, judged = _tolerance_findings(m, tol)
+    findings += mission_findings
     findings += _realtime_notes(f, m)
     kinds = {x["kind"] for x in findings}
     status = next((k for k in SEVERITY if k in kinds), "flown")
     code = SEVERITY.get(status, FLOWN_CODE)
     if status == "flown":
-        judged = m["run"].get("scenario") == "circle" and m.get("circle") or \
-            m.get("step_response") is not None
         summary = ("mission flown within its tolerances" if judged else
                    "flown; no set-point or circle in the record, so no mission tolerance")
         summary += "".join(f"; {x['text']}" for x in findings if x["kind"] == "realtime")
