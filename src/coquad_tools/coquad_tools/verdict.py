@@ -48,8 +48,9 @@ def _check_tolerances(self) -> None:
 #: registered missions declare (``MissionSpec.tolerances``), with its default.
 Tolerances = make_dataclass(
     "Tolerances", [(name, float, field(default=v)) for name, v in tolerance_defaults().items()],
-    frozen=True, module=__name__, namespace={"__post_init__": _check_tolerances,
+    frozen=True, namespace={"__post_init__": _check_tolerances,
                             "__doc__": "What \"within tolerance\" means for each mission (SI)."})
+Tolerances.__module__ = __name__     # pickled with the analysis options (process pools)
 
 
 def _tolerance_findings(m: dict, tol) -> tuple[list[dict], bool]:
