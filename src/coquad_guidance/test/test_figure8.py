@@ -74,6 +74,15 @@ def test_distance_to_the_path():
     off = np.column_stack([x, y])[far] + 0.3 * n[far]
     assert path_distance_m(off, s) == pytest.approx(np.full(far.sum(), 0.3), abs=1e-6)
     assert path_distance_m([[25.0, 0.0]], s)[0] == pytest.approx(5.0, abs=1e-6)  # beyond an end
+    # near the crossing: the nearest point may be on the other branch than the nearest sample
+    rng = np.random.default_rng(3)
+    pts = rng.uniform(-1.0, 1.0, (400, 2))
+    dense = np.linspace(0.0, 2.0 * math.pi, 400_000, endpoint=False)
+    (cx, cy), _, _ = s.point(dense)
+    brute = np.array([np.min(np.hypot(cx - a, cy - b)) for a, b in pts])
+    got = path_distance_m(pts, s)
+    assert np.all(got <= brute + 1e-12)        # a point of the curve: never beyond the samples'
+    assert got == pytest.approx(brute, abs=5e-5)   # and within their spacing (0.3 mm)
 
 
 def test_settings_are_validated_by_name():

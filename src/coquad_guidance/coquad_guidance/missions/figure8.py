@@ -177,23 +177,33 @@ def path_distance_m(xy, s: Figure8Settings, grid: int = 2048, newton_steps: int 
                     ) -> np.ndarray:
     """[m] Horizontal distance of each (x, y) NED row of ``xy`` to the path: the nearest of
     ``grid`` samples of the curve, refined by Newton steps on ``d/dtheta |p - f(theta)|^2 = 0``
-    (``g = -(p - f).f'``, ``g' = |f'|^2 - (p - f).f''``)."""
+    (``g = -(p - f).f'``, ``g' = |f'|^2 - (p - f).f''``). Near the crossing the nearest sample
+    may lie on the other branch than the nearest point: the nearest sample at least an eighth
+    of the curve away is refined too, and the nearer of the two results kept."""
     xy = np.asarray(xy, dtype=float).reshape(-1, 2)
     th_grid = np.linspace(0.0, 2.0 * math.pi, grid, endpoint=False)
     (gx, gy), _, _ = s.point(th_grid)
-    theta = np.empty(len(xy))
+    starts = np.empty((2, len(xy)))
     for i in range(0, len(xy), 4096):       # chunks: memory grid x 4096
         p = xy[i:i + 4096]
         d2 = (p[:, :1] - gx) ** 2 + (p[:, 1:] - gy) ** 2
-        theta[i:i + 4096] = th_grid[np.argmin(d2, axis=1)]
-    for _ in range(newton_steps):
-        (fx, fy), (dx, dy), (ddx, ddy) = s.point(theta)
-        ex, ey = xy[:, 0] - fx, xy[:, 1] - fy
-        g = -(ex * dx + ey * dy)
-        gp = dx * dx + dy * dy - (ex * ddx + ey * ddy)
-        theta = theta - np.where(gp > 1e-9, g / np.where(gp > 1e-9, gp, 1.0), 0.0)
-    (fx, fy), _, _ = s.point(theta)
-    return np.hypot(xy[:, 0] - fx, xy[:, 1] - fy)
+        first = np.argmin(d2, axis=1)
+        apart = np.abs((np.arange(grid)[None, :] - first[:, None] + grid // 2) % grid
+                       - grid // 2) < grid // 8
+        d2[apart] = np.inf
+        starts[0, i:i + 4096] = th_grid[first]
+        starts[1, i:i + 4096] = th_grid[np.argmin(d2, axis=1)]
+    best = np.full(len(xy), np.inf)
+    for theta in starts:
+        for _ in range(newton_steps):
+            (fx, fy), (dx, dy), (ddx, ddy) = s.point(theta)
+            ex, ey = xy[:, 0] - fx, xy[:, 1] - fy
+            g = -(ex * dx + ey * dy)
+            gp = dx * dx + dy * dy - (ex * ddx + ey * ddy)
+            theta = theta - np.where(gp > 1e-9, g / np.where(gp > 1e-9, gp, 1.0), 0.0)
+        (fx, fy), _, _ = s.point(theta)
+        best = np.minimum(best, np.hypot(xy[:, 0] - fx, xy[:, 1] - fy))
+    return best
 
 
 def _path(run: dict) -> tuple[Figure8Settings, float] | None:
