@@ -34,7 +34,8 @@ _STEPS_MISSING = """\
 - **State steps missing**: integers missing between the first and the last recorded state
   `step` (a lockstep record has none).
 """
-# (the definitions live in coquad_tools.metrics; this text is their summary for the reader)
+# (the definitions live in coquad_tools.metrics and in each mission's module; this text is
+# their summary for the reader)
 
 
 def _md_table(header: Sequence[str], rows: Sequence[Sequence[str]]) -> str:
