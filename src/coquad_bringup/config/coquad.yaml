@@ -246,7 +246,7 @@
     # coquad_guidance (src/coquad_guidance/README.md).
     # [s] period of the guidance status on /diagnostics (in state time)
     diagnostics_period_s: 1.0
-    # mission: setpoint | circle | waypoints
+    # mission: setpoint | circle | waypoints | figure8
     mission: "setpoint"
     # [m] take-off altitude above z = 0
     takeoff_altitude_m: 3.0
@@ -275,6 +275,16 @@
     waypoints.ned_m: [10.0, 0.0, -3.0, 10.0, 10.0, -4.0, 0.0, 10.0, -4.0, 0.0, 0.0, -3.0]
     # [m] waypoints mission: distance at which the next waypoint becomes active
     waypoints.switch_radius_m: 1.0
+    # [m] figure-eight mission: crossing point (x, y) NED; (0, 0): the start
+    figure8.center_ned_m: [0.0, 0.0]
+    # [m] figure-eight mission: length (north)
+    figure8.length_m: 40.0
+    # [m] figure-eight mission: width (east)
+    figure8.width_m: 20.0
+    # [m/s] figure-eight mission: speed at the crossing (the highest)
+    figure8.peak_speed_m_s: 4.0
+    # [m/s^2] figure-eight mission: ramp of the crossing speed
+    figure8.accel_m_s2: 1.0
     # [m] flight area centre (x, y) NED
     flight_area.center_ned_m: [0.0, 0.0]
     # [m] goals farther than this from the centre are refused
