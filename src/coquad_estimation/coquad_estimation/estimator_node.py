@@ -46,7 +46,7 @@ from coquad_model.params import vehicle_from_parameters
 from coquad_ros import qos, topics
 from coquad_ros.conversions import fill_state
 from coquad_ros.diagnostics import status_message
-from coquad_ros.node_main import log_events, run_node
+from coquad_ros.node_main import configure_or_destroy, log_events, run_node
 from coquad_ros.parameters import declare_specs
 from coquad_ros.sensor_messages import sensor_topics, stamp_ns
 from coquad_ros.step_clock import StepClock
@@ -57,11 +57,7 @@ class EstimatorNode(Node):
 
     def __init__(self, **kwargs) -> None:
         super().__init__("estimator", **kwargs)
-        try:
-            self._configure()
-        except Exception:
-            self.destroy_node()
-            raise
+        configure_or_destroy(self, self._configure)
 
     def _configure(self) -> None:
         values = declare_specs(self, ESTIMATOR_NODE_PARAMETERS)

@@ -139,18 +139,8 @@ class Guidance:
         a[ly.REF_Z] = v.z_m
         a[ly.REF_Z_RATE] = v.zd_m_s
         a[ly.REF_Z_ACCEL] = v.zdd_m_s2
-        p = self.position    # POSREF_POSITION, _VELOCITY, _ACCEL, _SETPOINT (x, y, z), _YAW
-        p[0] = h.x_m
-        p[1] = h.y_m
-        p[2] = v.z_m
-        p[3] = h.vx_m_s
-        p[4] = h.vy_m_s
-        p[5] = v.zd_m_s
-        p[6] = h.ax_m_s2
-        p[7] = h.ay_m_s2
-        p[8] = v.zdd_m_s2
-        p[9] = cmd.x_sp_m
-        p[10] = cmd.y_sp_m
-        p[11] = cmd.z_sp_m
-        p[12] = cmd.psi_sp_rad
-        return a, p
+        # POSREF_POSITION, _VELOCITY, _ACCEL, _SETPOINT (x, y, z), _YAW
+        self.position[:] = (h.x_m, h.y_m, v.z_m, h.vx_m_s, h.vy_m_s, v.zd_m_s, h.ax_m_s2,
+                            h.ay_m_s2, v.zdd_m_s2, cmd.x_sp_m, cmd.y_sp_m, cmd.z_sp_m,
+                            cmd.psi_sp_rad)
+        return a, self.position

@@ -13,7 +13,7 @@ from coquad_model.vehicle import VehicleConfigError
 from coquad_ros.executors import make_executor
 
 # make_executor: kept here for existing importers
-__all__ = ["log_events", "make_executor", "run_node"]
+__all__ = ["configure_or_destroy", "log_events", "make_executor", "run_node"]
 
 
 def run_node(make_node: Callable[[], Node], args: list[str] | None = None) -> int:
@@ -51,3 +51,13 @@ def log_events(logger, events, throttle_s: float | None = None) -> None:
     kw = {} if throttle_s is None else {"throttle_duration_sec": throttle_s}
     for e in events:
         getattr(logger, e.level)(e.text, **kw)
+
+
+def configure_or_destroy(node: Node, configure: Callable[[], None]) -> None:
+    """Run a node's ``configure`` (declarations, publishers, ...); if it raises, destroy the
+    half-built node before re-raising, so that a refused configuration leaks no entity."""
+    try:
+        configure()
+    except Exception:
+        node.destroy_node()
+        raise

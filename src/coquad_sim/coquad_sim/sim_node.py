@@ -25,7 +25,7 @@ from coquad_interfaces.srv import NodeEvent
 from coquad_ros import qos, telemetry, topics
 from coquad_ros.conversions import fill_state
 from coquad_ros.diagnostics import status_message
-from coquad_ros.node_main import log_events, run_node
+from coquad_ros.node_main import configure_or_destroy, log_events, run_node
 from coquad_ros.parameters import declare_specs
 from coquad_ros.sensor_messages import fill_manifest, new_manifest, sample_messages
 from coquad_sim.config import SIM_DYNAMIC_PARAMETERS, SIM_NODE_PARAMETERS
@@ -48,11 +48,7 @@ class SimNode(Node):
 
     def __init__(self, **kwargs) -> None:
         super().__init__("sim", **kwargs)
-        try:
-            self._configure()
-        except Exception:
-            self.destroy_node()
-            raise
+        configure_or_destroy(self, self._configure)
 
     def _configure(self) -> None:
         if self.get_parameter("use_sim_time").value:
