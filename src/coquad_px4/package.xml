@@ -18,7 +18,8 @@
   <exec_depend>nav_msgs</exec_depend>
   <exec_depend>std_srvs</exec_depend>
   <exec_depend>rosgraph_msgs</exec_depend>
-  <exec_depend>coquad_testing</exec_depend>  <!-- px4_standin (tests): RigidBody -->
+  <!-- px4_standin (a test stand-in) imports coquad_testing, not declared here: coquad_testing
+       depends on coquad_bringup, which depends on this package (a cycle colcon refuses) -->
   <exec_depend>python3-numpy</exec_depend>
   <test_depend>python3-pytest</test_depend>
 
