@@ -95,6 +95,22 @@ def test_failsafe_interval_from_the_sims_statuses(tmp_path):
     assert f["engagements"] == {"agent_1": 1} and "agent_1" in f["text"]
 
 
+def test_commands_missing_inside_the_failsafe_are_the_failsafe_not_lost_data(tmp_path):
+    """A stalled allocator: no agent command for 3-6 s, the sim's failsafe over exactly that
+    span. The headline is the failsafe (exit 7), the unanswered steps counted in it; a step
+    missing outside the interval is still lost data."""
+    stalled = {(j, k) for j in (1, 2) for k in range(150, 300)}
+    v = flight(tmp_path / "stall", drop_cmd=stalled, failsafe=(3.0, 6.0))
+    assert v["status"] == "failsafe" and v["exit_code"] == 7
+    assert not [f for f in v["findings"] if f["kind"] == "data_lost"]
+    (f,) = [f for f in v["findings"] if f["kind"] == "failsafe"]
+    assert f["unanswered_steps"] == {"agent_1/cmd": 150, "agent_2/cmd": 150}
+    v = flight(tmp_path / "lost", drop_cmd=stalled | {(1, 400)}, failsafe=(3.0, 6.0))
+    assert v["status"] == "data_lost" and v["exit_code"] == 8
+    assert {f["topic"]: f["missing"] for f in v["findings"] if f["kind"] == "data_lost"} \
+        == {"agent_1/cmd": 1}
+
+
 def test_the_controllers_failsafe_on_a_degraded_state(tmp_path):
     v = flight(tmp_path, degraded=(6.0, 20.0))
     assert v["status"] == "failsafe" and v["exit_code"] == 7

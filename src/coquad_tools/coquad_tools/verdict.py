@@ -5,7 +5,9 @@ Findings, each from the record or from how the launcher ended the run (run.json 
 - ``node_died``, ``interrupted``, ``not_connected``: the launcher's reason;
 - ``data_lost``: per-step messages missing from the record (a state step without its
   reference, command or agent commands; odometry or /clock short of the states), or a
-  record that ends before the flight's duration;
+  record that ends before the flight's duration. A step inside one of the sim's failsafe
+  intervals that lacks a message of the command path is the failsafe (nobody produced the
+  command the sim replaced), not lost data: it is counted in the failsafe finding;
 - ``failsafe``: the sim's watchdog engaged an agent's failsafe (intervals from the sim's
   diagnostics, ``failsafe_engaged`` and ``agent_j.watchdog``), or the controller left its
   law for its hold or failsafe command on a non-finite state or reference (the estimator's
@@ -65,7 +67,18 @@ def _missing_steps(expected: np.ndarray, got: np.ndarray) -> int:
     return int(np.setdiff1d(expected, got, assume_unique=False).size)
 
 
-def _data_findings(f: Flight, m: dict) -> list[dict]:
+def _in_intervals(t_s: np.ndarray, intervals: list[list[float]], slack_s: float) -> np.ndarray:
+    """Which times lie in one of ``intervals`` (each widened by ``slack_s``)."""
+    inside = np.zeros(t_s.shape, dtype=bool)
+    for a, b in intervals:
+        inside |= (t_s >= a - slack_s) & (t_s <= b + slack_s)
+    return inside
+
+
+def _data_findings(f: Flight, m: dict, failsafe_s: list[list[float]],
+                   excused: dict[str, int]) -> list[dict]:
+    """Lost data; the command-path steps missing inside ``failsafe_s`` (the sim's failsafe
+    intervals) go to ``excused`` (topic -> steps) instead."""
     out: list[dict] = []
     st = f.state
     if st is None or len(st) == 0:
@@ -78,12 +91,21 @@ def _data_findings(f: Flight, m: dict) -> list[dict]:
     last = int(st.step[-1])
     series = {name: getattr(f, name) for name in _STEP_SERIES}
     series.update({f"agent_{j}/cmd": a for j, a in f.agents.items()})
+    dt = m["run"].get("control_period_s") or 0.0
     for name, s in series.items():
         if s is None or len(s) == 0:
             continue
         # answers to the final state may still be in flight when the graph stops
         expected = st.step[(st.step >= s.step[0]) & (st.step < last)]
-        n = _missing_steps(expected, s.step)
+        if failsafe_s:
+            missing = ~np.isin(expected, s.step)
+            times = st.t_s[np.searchsorted(st.step, expected[missing])]
+            covered = int(np.count_nonzero(_in_intervals(times, failsafe_s, 0.5 * dt)))
+            if covered:
+                excused[name] = covered
+            n = int(np.count_nonzero(missing)) - covered
+        else:
+            n = _missing_steps(expected, s.step)
         if n:
             out.append({"kind": "data_lost", "topic": name, "missing": n,
                         "text": f"{name}: {n} steps missing"})
@@ -142,15 +164,17 @@ def _spans(intervals: list[list[float]]) -> str:
     return ", ".join(f"{a:.2f}-{b:.2f} s" for a, b in intervals)
 
 
-def _failsafe_findings(f: Flight) -> list[dict]:
+def _failsafe_findings(f: Flight, intervals, counts, excused: dict[str, int]) -> list[dict]:
     out = []
-    intervals, counts = failsafe_intervals(f)
     if intervals or counts:
+        unsent = ("; steps the command path did not answer, replaced by the failsafe: "
+                  + ", ".join(f"{t} {n}" for t, n in sorted(excused.items()))) if excused else ""
         out.append({"kind": "failsafe", "source": "sim", "intervals_s": intervals,
                     "duration_s": sum(b - a for a, b in intervals), "engagements": counts,
+                    "unanswered_steps": dict(sorted(excused.items())),
                     "text": f"failsafe engaged {sum(counts.values()) or len(intervals)} "
                             f"time(s): {_spans(intervals) or 'between two statuses'} "
-                            f"({', '.join(sorted(counts)) or 'agents unknown'})"})
+                            f"({', '.join(sorted(counts)) or 'agents unknown'}){unsent}"})
     ctrl = controller_failsafe_intervals(f)
     if ctrl:
         out.append({"kind": "failsafe", "source": "controller", "intervals_s": ctrl,
@@ -182,8 +206,10 @@ def judge(f: Flight, m: dict, tol: Tolerances | None = None) -> dict:
     reason = _LAUNCHER_REASONS.get(exit_info.get("code"))
     if reason:
         findings.append({"kind": reason, "text": exit_info.get("reason", reason)})
-    findings += _data_findings(f, m)
-    findings += _failsafe_findings(f)
+    intervals, counts = failsafe_intervals(f)
+    excused: dict[str, int] = {}
+    findings += _data_findings(f, m, intervals, excused)
+    findings += _failsafe_findings(f, intervals, counts, excused)
     mission_findings, judged = _tolerance_findings(m, tol)
     findings += mission_findings
     findings += _realtime_notes(f, m)
