@@ -82,7 +82,7 @@ class Flight:
         """The sim's status message at step ``k`` (the step rate since ``diag_step``)."""
         n, now = self.n_agents, time.monotonic()
         rate = (k - diag_step) / max(now - wall, 1e-9)
-        facts = SimFacts(run_state, rate, 0, 0, 0, (), (), StepBarrier(n), RealtimeArrivals(n))
+        facts = SimFacts(run_state, rate, 0, 0, 0, 0, (), (), StepBarrier(n), RealtimeArrivals(n))
         return status_message(self.sim.status(facts), self.sim.stamp_ns(k)), now
 
     def run(self, sink=None) -> Flight:

@@ -12,12 +12,30 @@ from dataclasses import dataclass
 from coquad_model.sensing import ESTIMATED_PROFILES, SENSING_PROFILES
 from coquad_ros import topics
 
+#: what a node's death means to the flight (``NodeSpec.on_death``), read by the sim (its
+#: ``coquad/node_event`` service) and the launcher (bringup README, "When a node dies"):
+#: the plant is gone: nothing flies on, the run ends at once (no death grace)
+END_RUN = "end_run"
+#: the command path is dead (a node between the state and the agents' commands): the sim
+#: flies every agent's failsafe, stepping at real time, until the launcher says the node is
+#: back (respawned); commands that still arrive meanwhile come from a path without it and are
+#: not applied
+FAILSAFE = "failsafe"
+#: nothing in flight waits for it: the sim flies on (unrecorded, for the recorder)
+FLY_ON = "fly_on"
+ON_DEATH = (END_RUN, FAILSAFE, FLY_ON)
+
 
 @dataclass(frozen=True)
 class NodeSpec:
     name: str
     package: str
     executable: str
+    on_death: str               # one of ON_DEATH
+
+    def __post_init__(self) -> None:
+        if self.on_death not in ON_DEATH:
+            raise ValueError(f"{self.name}: on_death must be one of {ON_DEATH}")
 
 
 @dataclass(frozen=True)
@@ -37,14 +55,21 @@ class ServiceSpec:
 
 
 NODES = (
-    NodeSpec("sim", "coquad_sim", "sim"),
-    NodeSpec("guidance", "coquad_guidance", "guidance"),
-    NodeSpec("controller", "coquad_control", "controller"),
-    NodeSpec("allocator", "coquad_control", "allocator"),
-    NodeSpec("recorder", "coquad_tools", "recorder"),
-    NodeSpec("estimator", "coquad_estimation", "estimator"),
+    NodeSpec("sim", "coquad_sim", "sim", END_RUN),
+    # guidance: the controller would fly on to its last reference, unseen by anyone
+    NodeSpec("guidance", "coquad_guidance", "guidance", FAILSAFE),
+    NodeSpec("controller", "coquad_control", "controller", FAILSAFE),
+    NodeSpec("allocator", "coquad_control", "allocator", FAILSAFE),
+    NodeSpec("recorder", "coquad_tools", "recorder", FLY_ON),
+    # estimator: the state source (coquad/state) is gone
+    NodeSpec("estimator", "coquad_estimation", "estimator", FAILSAFE),
 )
 NODE_NAMES = tuple(n.name for n in NODES)
+
+
+def on_death(name: str) -> str | None:
+    """What the death of node ``name`` means (``ON_DEATH``), None for a node not planned."""
+    return next((n.on_death for n in NODES if n.name == name), None)
 #: sensing profiles (``--sensing``): ideal, the sim publishes the state; otherwise the sim
 #: publishes sensors and the truth, the estimator the state
 #: the estimator runs only when sensing is not ideal

@@ -49,5 +49,13 @@ def log_events(logger, events, throttle_s: float | None = None) -> None:
     """Log a core's ``coquad_ros.status.Event`` values at their levels (at most one line per
     ``throttle_s`` for each event's call site and level, when given)."""
     kw = {} if throttle_s is None else {"throttle_duration_sec": throttle_s}
+    # one call site per level: rclpy refuses a call site whose severity changes between calls
     for e in events:
-        getattr(logger, e.level)(e.text, **kw)
+        if e.level == "error":
+            logger.error(e.text, **kw)
+        elif e.level == "warning":
+            logger.warning(e.text, **kw)
+        elif e.level == "info":
+            logger.info(e.text, **kw)
+        else:
+            logger.debug(e.text, **kw)

@@ -61,13 +61,15 @@ class SimStep:
 class SimFacts:
     """What the sim's status says that only its driver knows: the run state (``idle``,
     ``running``, ``finished``), the step rate it measured [Hz], commands received before the
-    start, the recorder's back-pressure (waits, newest recorded step), the nodes it was told
-    are dead, the foreign writers it found, and the per-agent lockstep and real-time arrival
-    counters (``StepBarrier``, ``RealtimeArrivals``)."""
+    start and while a node whose death is the failsafe was dead (not applied), the
+    recorder's back-pressure (waits, newest recorded step), the nodes it was told are dead,
+    the foreign writers it found, and the per-agent lockstep and real-time arrival counters
+    (``StepBarrier``, ``RealtimeArrivals``)."""
 
     run_state: str
     step_rate_hz: float
     commands_before_start: int
+    commands_while_dead: int
     record_waits: int
     recorded_step: int
     dead_nodes: tuple[str, ...]
@@ -213,6 +215,7 @@ class SimCore:
             ("failsafe", wd.failsafe),
             ("failsafe_engaged", bool(engaged)),
             ("commands_before_start", facts.commands_before_start),
+            ("commands_while_dead", facts.commands_while_dead),
             ("record_waits", facts.record_waits),
             ("recorded_step", facts.recorded_step),
             ("dead_nodes", ",".join(sorted(facts.dead_nodes))),

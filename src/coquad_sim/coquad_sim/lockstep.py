@@ -44,11 +44,16 @@ class StepBarrier:
     def offer(self, j: int, step: int) -> Arrival:
         """Register agent ``j``'s command answering ``step``."""
         if self.lost[j] and step >= self.step - 1:
-            # back (it answers the current or the previous state): awaited again from the
-            # next step; for the current one it was counted already
+            # back (it answers the current or the previous state)
             self.lost[j] = False
             if step == self.step:
-                return Arrival.ACCEPTED
+                return Arrival.ACCEPTED         # counted already (at begin)
+            # the previous state: its answer to the current one is awaited now, and accepted
+            # (counted as arrived at begin, it would be a duplicate that completes nothing)
+            self._arrived[j] = False
+            self._count -= 1
+            self.stale[j] += 1
+            return Arrival.STALE
         if step == self.step:
             if self._arrived[j]:
                 self.duplicate[j] += 1

@@ -25,6 +25,7 @@ from coquad_interfaces.srv import NodeEvent
 from coquad_ros import qos, telemetry, topics
 from coquad_ros.conversions import fill_state
 from coquad_ros.diagnostics import status_message
+from coquad_ros.graph import FAILSAFE, on_death
 from coquad_ros.node_main import log_events, run_node
 from coquad_ros.parameters import declare_specs
 from coquad_ros.sensor_messages import fill_manifest, new_manifest, sample_messages
@@ -36,8 +37,6 @@ from coquad_sim.lockstep import Arrival, LostPacer, RealtimeArrivals, RecordGate
 #: parameters that may change at run time (the schema's dynamic ones; validated in the
 #: on-set-parameters callback through NodeConfig)
 RUNTIME_PARAMETERS = SIM_DYNAMIC_PARAMETERS
-#: nodes on the command path: when one is dead, lockstep stops waiting for the agents
-COMMAND_PATH = ("guidance", "controller", "allocator")
 
 
 class SimNode(Node):
@@ -71,7 +70,8 @@ class SimNode(Node):
         self._diag_step = self._ignored_idle = 0
         self._step_timer = None
         self._held: tuple[int, ...] | None = None     # the step waiting for the recorder
-        self._dead: set[str] = set()
+        self._dead: set[str] = set()      # dead nodes whose death is the failsafe
+        self._ignored_dead = 0             # commands not applied while one is dead
         self._conflicts: list[str] = []
 
         pub = self.create_publisher
@@ -165,10 +165,12 @@ class SimNode(Node):
         if not self._running:
             self._ignored_idle += 1
             return
+        if self._dead:
+            # a path without the dead node (a controller on its last reference, on the last
+            # state): its commands are not the mission's
+            self._ignored_dead += 1
+            return
         if self.lockstep:
-            if self._dead:      # commands flow again: the command path is back
-                self.get_logger().info(f"commands back from {', '.join(sorted(self._dead))}")
-                self._dead.clear()
             if self.barrier.offer(j, msg.step) is not Arrival.ACCEPTED:
                 return
             now = self.core.sim_time_s
@@ -245,20 +247,22 @@ class SimNode(Node):
             self._advance(held)
 
     def _on_node_event(self, request, response):
+        """The launcher's word on a node's death or respawn; what a death means is the node's
+        ``on_death`` (coquad_ros.graph)."""
         node, event = request.node, request.event
-        if node not in ("sim", "recorder", *COMMAND_PATH) or event not in ("died", "respawned"):
+        meaning = on_death(node)
+        if meaning is None or event not in ("died", "respawned"):
             response.accepted = False
             response.message = f"unknown node or event: {node!r} {event!r}"
             return response
         response.accepted = True
         if event == "respawned":
             self._dead.discard(node)
-            response.message = f"{node} back: its agents rejoin when they answer"
-        elif node in COMMAND_PATH:
+            response.message = f"{node} back: the agents rejoin when they answer"
+        elif meaning == FAILSAFE:
             self._dead.add(node)
             response.message = (f"{node} dead: failsafe '{self.core.config.failsafe}' for "
-                                "every agent until commands come back; stepping on in real "
-                                "time")
+                                "every agent until it is respawned; stepping on in real time")
             self._on_check()        # at once, not at the next check
         else:
             response.message = f"{node} dead: nothing to wait for"
@@ -311,8 +315,8 @@ class SimNode(Node):
         self._diag_step, self._diag_wall = step, now
         facts = SimFacts(
             "finished" if self._finished else "running" if self._running else "idle", rate,
-            self._ignored_idle, self.gate.waits, self.gate.recorded, tuple(self._dead),
-            tuple(self._conflicts), self.barrier, self.arrivals)
+            self._ignored_idle, self._ignored_dead, self.gate.waits, self.gate.recorded,
+            tuple(self._dead), tuple(self._conflicts), self.barrier, self.arrivals)
         self._diag_pub.publish(status_message(self.core.status(facts),
                                               self.core.stamp_ns(step)))
 

@@ -27,3 +27,20 @@ def test_lost_pacer_steps_at_real_time_from_the_loss():
     assert p.steps_due(100.5, 1025) == 100
     p.reset()
     assert p.steps_due(200.0, 1125) == 0                # a new loss, a new count
+
+
+def test_a_lost_agent_answering_the_previous_state_is_awaited_for_the_current_one():
+    """Back after a loss, an agent's answers to the previous and the current state arrive
+    after the sim stepped on: the current one is accepted and completes the step (counted
+    as a duplicate, nobody would step on until the lockstep timeout)."""
+    from coquad_sim.lockstep import Arrival, StepBarrier
+    b = StepBarrier(2)
+    b.begin(0)
+    assert b.time_out() == (0, 1)
+    b.begin(5)                       # stepped on at real time: every agent lost
+    assert b.complete
+    assert b.offer(0, 4) is Arrival.STALE and b.offer(1, 4) is Arrival.STALE
+    assert not b.complete and b.lost == [False, False]
+    assert b.offer(0, 5) is Arrival.ACCEPTED and not b.complete
+    assert b.offer(1, 5) is Arrival.ACCEPTED and b.complete
+    assert b.duplicate == [0, 0]

@@ -274,3 +274,54 @@ def test_start_waits_until_the_recorder_has_every_per_step_topic(ros_context):
         ex.remove_node(recorder)
         recorder.destroy_node()
         teardown(sim, agents, ex)
+
+
+def _node_event(ex, agents, node, event):
+    from coquad_interfaces.srv import NodeEvent
+    client = agents.node.create_client(NodeEvent, topics.NODE_EVENT)
+    spin_until(ex, client.service_is_ready, "coquad/node_event")
+    fut = client.call_async(NodeEvent.Request(node=node, event=event))
+    spin_until(ex, fut.done, "coquad/node_event response")
+    agents.node.destroy_client(client)
+    return fut.result()
+
+
+@pytest.mark.parametrize("node", [n.name for n in __import__("coquad_ros.graph").graph.NODES
+                                  if n.on_death == "failsafe"])
+def test_a_dead_command_path_node_is_the_failsafe_until_it_is_back(ros_context, node):
+    """Each node whose death is the failsafe (coquad_ros.graph.NODES on_death): told it died,
+    the sim flies every agent's failsafe at real time, and the commands that still come (a
+    controller on its last reference or state) are not applied, until it is respawned."""
+    sim, agents, ex = make(ros_context)
+    try:
+        call_start(ex, agents)
+        spin_until(ex, lambda: sim.step >= 10, "ten steps")
+        r = _node_event(ex, agents, node, "died")
+        assert r.accepted, r.message
+        k0, t0 = sim.step, time.monotonic()
+        spin_until(ex, lambda: time.monotonic() - t0 > 1.0, "1 s of wall time")
+        steps, wall = sim.step - k0, time.monotonic() - t0
+        assert all(sim.core.watchdog.engaged), "the failsafe for every agent"
+        # real time (250 Hz): the failsafe lasts in sim time what the death lasts on the wall
+        assert 0.5 * 250 * wall < steps < 1.5 * 250 * wall, (steps, wall)
+        assert sim.core.watchdog.engagements == [1, 1]
+        r = _node_event(ex, agents, node, "respawned")
+        assert r.accepted, r.message
+        spin_until(ex, lambda: not any(sim.core.watchdog.engaged), "the failsafe released")
+    finally:
+        teardown(sim, agents, ex)
+
+
+def test_other_deaths_fly_on_and_unknown_nodes_are_refused(ros_context):
+    sim, agents, ex = make(ros_context)
+    try:
+        call_start(ex, agents)
+        spin_until(ex, lambda: sim.step >= 10, "ten steps")
+        r = _node_event(ex, agents, "recorder", "died")
+        assert r.accepted and "nothing to wait for" in r.message
+        spin_until(ex, lambda: sim.step >= 60, "lockstep on after the recorder's death")
+        assert not any(sim.core.watchdog.engaged)
+        r = _node_event(ex, agents, "evil", "died")
+        assert not r.accepted and "unknown node" in r.message
+    finally:
+        teardown(sim, agents, ex)
