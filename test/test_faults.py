@@ -228,3 +228,34 @@ def test_bad_parameter_refused_at_start(ros_domain, tmp_path, node, name, value)
     n = subprocess.run(cmd, capture_output=True, text=True, timeout=60)
     assert n.returncode == 2 and "[FATAL]" in n.stderr and name.split(".")[-1] in n.stderr, \
         n.stderr
+
+
+@pytest.mark.parametrize("node, sensing", [("guidance", "ideal"), ("controller", "ideal"),
+                                           ("allocator", "ideal"), ("estimator", "mocap")])
+def test_a_dead_command_path_node_is_flown_in_failsafe_for_the_death_grace(
+        ros_domain, tmp_path, node, sensing):
+    """kill -9 of a node whose death is the failsafe (coquad_ros.graph NODES on_death): the sim
+    flies every agent's failsafe at real time for the launcher's whole death grace (3 s), no
+    freeze, no commands of the broken path applied; exit 3 with the failsafe in the verdict."""
+    from coquad_ros.graph import FAILSAFE, on_death
+    assert on_death(node) == FAILSAFE
+    out = tmp_path / "run"
+    w = WatchedLauncher(start_launcher(out, ros_domain, "--duration", "30", *SHORT_MISSION,
+                                       "--sensing", sensing, "--death-grace", "3",
+                                       "--no-report", quiet=False))
+    try:
+        pids = w.child_pids()
+        w.wait_for_line(r"t = +([2-9]|\d\d+)\.\d s", 150.0, "a progress line after 2 s")
+        os.kill(pids[node], signal.SIGKILL)
+        code = w.wait(120.0, f"exit after the {node} was killed")
+    finally:
+        w.stop()
+    assert code == EXIT_NODE_DIED, w.output
+    assert f"{node} dead: failsafe" in w.output, w.output
+    import json
+    verdict = json.loads((out / "metrics.json").read_text())["verdict"]
+    assert verdict["status"] == "node_died", verdict
+    (f,) = [f for f in verdict["findings"] if f["kind"] == "failsafe" and f["source"] == "sim"]
+    print(f"\n{node}: {f['text']}")
+    # the grace's 3 s of wall flown at real time (a loaded machine steps a little slower)
+    assert f["duration_s"] > 1.5, f

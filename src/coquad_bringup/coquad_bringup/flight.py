@@ -27,6 +27,7 @@ from coquad_bringup.exits import (
 from coquad_bringup.monitor import Monitor, progress_line
 from coquad_bringup.overrides import UsageError, build_overrides
 from coquad_bringup.supervisor import Child, node_command, stop_children, wait_for_exit
+from coquad_ros.graph import END_RUN, on_death
 
 PROGRESS_PERIOD_S = 2.0
 POLL_S = 0.1                        # flight loop: children and the newest state
@@ -137,7 +138,7 @@ def fly(args: argparse.Namespace) -> int:
         c = died.child
         code, reason = EXIT_NODE_DIED, f"node {c.name} died (exit code {c.poll()})"
         say(f"{reason}; its log: {c.log_path}\n{c.tail()}")
-        if died.in_flight and args.death_grace > 0:
+        if died.in_flight and args.death_grace > 0 and on_death(c.name) != END_RUN:
             # stopping everything at once would hide what the failsafes do
             say(f"keeping the other nodes {args.death_grace:g} s for their failsafes")
             grace_end = time.monotonic() + args.death_grace
@@ -239,6 +240,8 @@ def _fly(args, plan, monitor: Monitor, children: list[Child], interrupted: dict,
             say(f"{c.name} died (exit code {c.poll()}) at t = {monitor.sim_time_s():.2f} s: "
                 f"respawning it ({c.respawns + 1}/{args.max_respawns})")
             c.respawn()
+            # the sim flies the failsafe until told: the respawned node's answers rejoin then
+            monitor.tell_sim(c.name, "respawned")
         if time.monotonic() - max(monitor.last_state_wall, wall0) > args.stall_timeout:
             # e.g. the sim of another host has stopped or is gone
             say(f"no state for {args.stall_timeout:g} s at t = {monitor.sim_time_s():.2f} s")
