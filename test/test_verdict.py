@@ -30,7 +30,7 @@ def _sim_status(t_ns: int, engaged: bool) -> DiagnosticArray:
 
 
 def flight(tmp_path, final_error_m=0.0, drop_cmd=(), failsafe=None, exit_code=0,
-           duration_s=N * DT_NS * 1e-9, degraded=None):
+           duration_s=N * DT_NS * 1e-9, degraded=None, sensing=None):
     """A set-point flight reaching GOAL + final_error_m in x; ``failsafe``: (t0, t1) [s] of
     the sim's; ``degraded``: (t0, t1) [s] the controller answered degraded (tracking error)."""
     rec = SyntheticRecord()
@@ -58,6 +58,8 @@ def flight(tmp_path, final_error_m=0.0, drop_cmd=(), failsafe=None, exit_code=0,
             rec.add("/diagnostics", t, _sim_status(t, failsafe[0] <= t * 1e-9 < failsafe[1]))
     run = {"scenario": "setpoint", "duration_s": duration_s, "goal_ned_m": list(GOAL),
            "exit": {"code": exit_code, "reason": "test"}}
+    if sensing:
+        run["sensing"] = sensing
     d = rec.write(tmp_path / "run", run)
     return compute_metrics(read_run(d))["verdict"]
 
@@ -183,3 +185,15 @@ def test_real_time_drops_are_counted_in_the_verdict(tmp_path):
     v = compute_metrics(read_run(path))["verdict"]
     assert v["status"] == "flown" and v["exit_code"] == 0
     assert "4 late and 2 missing agent commands" in v["summary"]
+
+
+@pytest.mark.parametrize("sensing, error_m, code", [
+    ("outdoor", 0.2, 0), ("outdoor", 0.6, 6), ("mocap", 0.2, 6), (None, 0.2, 6)])
+def test_the_tolerances_are_the_sensing_profiles(tmp_path, sensing, error_m, code):
+    """GNSS flights are judged to what GNSS allows (coquad_model.sensing POSITION_ACCURACY_M),
+    mocap and ideal ones to the missions' own tolerances."""
+    v = flight(tmp_path, final_error_m=error_m, sensing=sensing)
+    assert v["exit_code"] == code, v["summary"]
+    assert v["sensing"] == (sensing or "ideal")
+    horizontal = 0.5 if sensing == "outdoor" else 0.10
+    assert v["tolerances"]["final_horizontal_error_m"] == pytest.approx(horizontal)

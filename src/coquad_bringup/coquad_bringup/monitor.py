@@ -32,6 +32,7 @@ class Monitor:
         self.executor.add_node(self.node)
         self.ns = args.namespace
         self._args = args
+        self.args = args
         self.expected: list[tuple[str, int, int]] | None = None   # expect() sets it
         # services only of the nodes this launcher starts: a stand-in node need not offer them
         self.services = [resolve(s.name, self.ns) for s in SERVICES
@@ -239,5 +240,7 @@ def progress_line(monitor: Monitor, wall0: float, sim_t0: float) -> str:
            f"{-pos[2]:5.2f} m"
     if monitor.setpoint is not None:
         sp = monitor.setpoint
-        line += f"  |error| {math.dist(pos, sp):6.2f} m"
+        # with sensing, coquad/state is the estimate: the verdict judges the true position
+        which = "estimated" if getattr(monitor.args, "sensing", "ideal") != "ideal" else "true"
+        line += f"  |error| ({which}) {math.dist(pos, sp):6.2f} m"
     return line

@@ -58,6 +58,7 @@ class Plan:
                 "params_file": str(args.params), "overrides": self.sections,
                 "without": args.without, "only": args.only, "namespace": args.namespace,
                 "respawn": args.respawn,
+                "sensing": getattr(args, "sensing", "ideal"),
                 "truth_vehicle": self.truth_vehicle(),
                 # the verdict's count of the odometry (a driver's may come at any rate)
                 "odometry_decimation": self.node_parameters["sim"].get(

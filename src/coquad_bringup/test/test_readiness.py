@@ -26,3 +26,19 @@ def test_distributed_waits_for_the_recorder_of_another_host():
     # a node this host runs is waited for even if named in --without by mistake
     assert expected_endpoints(cmd, HOST_B | {"recorder"}, True, frozenset({"recorder"})) == (
         1, len(cmd.subscribers))
+
+
+def test_the_progress_line_says_which_error_it_shows():
+    """With sensing, coquad/state is the estimate: the console says so (the verdict is on the
+    true position)."""
+    import argparse
+
+    from coquad_bringup.monitor import progress_line
+
+    ns = argparse.Namespace
+    state = ns(step=10, position_ned_m=[3.0, 4.0, -2.0],
+               header=ns(stamp=ns(sec=1, nanosec=0)))
+    for sensing, which in (("outdoor", "estimated"), ("mocap", "estimated"), ("ideal", "true")):
+        mon = argparse.Namespace(args=argparse.Namespace(sensing=sensing), last_state=state,
+                                 setpoint=[0.0, 0.0, -2.0], sim_time_s=lambda: 1.0)
+        assert f"|error| ({which})   5.00 m" in progress_line(mon, 0.0, 0.0)

@@ -72,7 +72,8 @@ def _run_info(f: Flight) -> dict:
             "real_time_factor": run.get("real_time_factor"),
             "exit": run.get("exit"), "params_file": run.get("params_file"),
             "truncated_record": f.truncated, "truth_vehicle": run.get("truth_vehicle") or {},
-            "odometry_decimation": run.get("odometry_decimation")}
+            "odometry_decimation": run.get("odometry_decimation"),
+            "sensing": run.get("sensing")}
 
 
 def _step_metrics(f: Flight, segments: list[dict], opts: Options, warnings: list) -> dict | None:

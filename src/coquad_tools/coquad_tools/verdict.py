@@ -12,7 +12,8 @@ Findings, each from the record or from how the launcher ended the run (run.json 
   diagnostics, ``failsafe_engaged`` and ``agent_j.watchdog``), or the controller left its
   law for its hold or failsafe command on a non-finite state or reference (the estimator's
   degraded state: intervals from ``coquad/tracking_error`` ``degraded``);
-- ``out_of_tolerance``: a mission metric outside its tolerance (``Tolerances``);
+- ``out_of_tolerance``: a mission metric outside its tolerance (``Tolerances``, at least the
+  sensing profile's position accuracy: ``for_sensing``);
 - ``realtime`` (a note, no status of its own): the late and missing commands of a real-time
   run, which the sim replaced by the previous command.
 
@@ -22,12 +23,13 @@ launcher's.
 
 from __future__ import annotations
 
-from dataclasses import asdict, field, make_dataclass
+from dataclasses import asdict, field, make_dataclass, replace
 import math
 
 import numpy as np
 
 from coquad_guidance.missions.registry import REGISTRY, tolerance_defaults
+from coquad_model.sensing import POSITION_ACCURACY_M
 
 from .recording import Flight
 
@@ -53,6 +55,18 @@ Tolerances = make_dataclass(
     frozen=True, namespace={"__post_init__": _check_tolerances,
                             "__doc__": "What \"within tolerance\" means for each mission (SI)."})
 Tolerances.__module__ = __name__     # pickled with the analysis options (process pools)
+
+
+def for_sensing(tol, sensing: str | None):
+    """The tolerances a flight under sensing profile ``sensing`` is judged by: each position
+    tolerance [m] at least the profile's accuracy (``POSITION_ACCURACY_M``: altitude for the
+    altitude tolerances, horizontal for the others); ``tol`` itself for the other profiles."""
+    accuracy = POSITION_ACCURACY_M.get(sensing or "ideal")
+    if accuracy is None:
+        return tol
+    horizontal, altitude = accuracy
+    return replace(tol, **{name: max(v, altitude if "altitude" in name else horizontal)
+                           for name, v in asdict(tol).items() if name.endswith("_m")})
 
 
 def _tolerance_findings(m: dict, tol) -> tuple[list[dict], bool]:
@@ -200,7 +214,8 @@ def _realtime_notes(f: Flight, m: dict) -> list[dict]:
 
 def judge(f: Flight, m: dict, tol: Tolerances | None = None) -> dict:
     """The verdict dict of one run (metrics.json ``verdict``)."""
-    tol = tol or Tolerances()
+    sensing = m["run"].get("sensing") or "ideal"
+    tol = for_sensing(tol or Tolerances(), sensing)
     findings: list[dict] = []
     exit_info = m["run"].get("exit") or {}
     reason = _LAUNCHER_REASONS.get(exit_info.get("code"))
@@ -224,4 +239,4 @@ def judge(f: Flight, m: dict, tol: Tolerances | None = None) -> dict:
         summary = f"{status.replace('_', ' ')}: " + "; ".join(
             x["text"] for x in findings if x["kind"] == status)
     return {"status": status, "exit_code": code, "summary": summary, "findings": findings,
-            "tolerances": asdict(tol)}
+            "tolerances": asdict(tol), "sensing": sensing}
