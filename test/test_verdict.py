@@ -30,7 +30,8 @@ def _sim_status(t_ns: int, engaged: bool) -> DiagnosticArray:
 
 
 def flight(tmp_path, final_error_m=0.0, drop_cmd=(), failsafe=None, exit_code=0,
-           duration_s=N * DT_NS * 1e-9, degraded=None, sensing=None):
+           duration_s=N * DT_NS * 1e-9, degraded=None, sensing=None, setpoint=None,
+           planned=GOAL, metrics=False):
     """A set-point flight reaching GOAL + final_error_m in x; ``failsafe``: (t0, t1) [s] of
     the sim's; ``degraded``: (t0, t1) [s] the controller answered degraded (tracking error)."""
     rec = SyntheticRecord()
@@ -43,7 +44,8 @@ def flight(tmp_path, final_error_m=0.0, drop_cmd=(), failsafe=None, exit_code=0,
         rec.add("/coquad/state", t, s)
         p = PositionReference(step=k)
         stamp(p, t)
-        p.position_ned_m, p.setpoint_ned_m = list(s.position_ned_m), list(GOAL)
+        p.position_ned_m = list(s.position_ned_m)
+        p.setpoint_ned_m = list(setpoint(k) if setpoint else GOAL)
         rec.add("/coquad/position_reference", t, p)
         for j in (1, 2):
             if (j, k) not in drop_cmd:
@@ -56,12 +58,13 @@ def flight(tmp_path, final_error_m=0.0, drop_cmd=(), failsafe=None, exit_code=0,
             rec.add("/coquad/tracking_error", t, e)
         if failsafe and k % 50 == 0:
             rec.add("/diagnostics", t, _sim_status(t, failsafe[0] <= t * 1e-9 < failsafe[1]))
-    run = {"scenario": "setpoint", "duration_s": duration_s, "goal_ned_m": list(GOAL),
+    run = {"scenario": "setpoint", "duration_s": duration_s, "goal_ned_m": list(planned),
            "exit": {"code": exit_code, "reason": "test"}}
     if sensing:
         run["sensing"] = sensing
     d = rec.write(tmp_path / "run", run)
-    return compute_metrics(read_run(d))["verdict"]
+    m = compute_metrics(read_run(d))
+    return m if metrics else m["verdict"]
 
 
 def test_flown_within_tolerance(tmp_path):
@@ -197,3 +200,25 @@ def test_the_tolerances_are_the_sensing_profiles(tmp_path, sensing, error_m, cod
     assert v["sensing"] == (sensing or "ideal")
     horizontal = 0.5 if sensing == "outdoor" else 0.10
     assert v["tolerances"]["final_horizontal_error_m"] == pytest.approx(horizontal)
+
+
+def test_goals_set_in_flight_are_judged_named_and_listed(tmp_path):
+    """A flood of goals set in flight (0.1 m apart, every other step from 2 s), ending at the
+    goal the vehicle reaches: judged against that last set-point, the verdict says it is not
+    run.json's goal, and the report lists the set-points."""
+    from coquad_tools.reporting import render_markdown
+
+    def setpoint(k):
+        return (GOAL[0] - 0.1 * max(0, (300 - k) // 2), 0.0, GOAL[2]) if k >= 100 else \
+            (50.0, 50.0, -3.0)
+    m = flight(tmp_path, setpoint=setpoint, planned=(50.0, 50.0, -3.0), metrics=True)
+    v = m["verdict"]
+    assert (v["status"], v["exit_code"]) == ("flown", 0)
+    (g,) = [f for f in v["findings"] if f["kind"] == "goals"]
+    assert g["final_ned_m"] == list(GOAL) and g["planned_ned_m"] == [50.0, 50.0, -3.0]
+    assert g["setpoint_changes"] == 101 == len(m["setpoints"]) - 1
+    assert "not run.json's goal" in v["summary"]
+    md = render_markdown(m, [])
+    assert "## Set-points flown" in md and "102 set-point(s), 101 change(s)" in md
+    assert "10.000, 0.000, -3.000" in md          # the last one is shown
+    assert flight(tmp_path / "same")["findings"] == []

@@ -231,6 +231,9 @@ def compute_metrics(f: Flight, opts: Options | None = None) -> dict:
     mission = spec(scenario)
     out["step_response"] = (_step_metrics(f, segments, opts, warnings) if mission.step_response
                             else None)
+    # the set-points the guidance actually flew (its accepted goals among them), in order
+    out["setpoints"] = [{"t_start_s": x["t_start_s"], "setpoint_ned_m": x["setpoint_ned_m"]}
+                        for x in segments]
     out["tracking"] = _tracking(f, warnings)
     out["estimation"] = _estimation(f)
     agents, sat = _agents(f, dt)

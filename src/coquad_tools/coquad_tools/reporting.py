@@ -65,6 +65,25 @@ def verdict_markdown(v: dict) -> list[str]:
     return out
 
 
+#: set-point rows listed in report.md (the first ones and the last one; all in metrics.json)
+SETPOINT_ROWS = 20
+
+
+def setpoints_markdown(setpoints: list[dict]) -> list[str]:
+    """The set-points the guidance flew (take-off, the mission's, goals set in flight)."""
+    if not setpoints:
+        return []
+    shown = setpoints if len(setpoints) <= SETPOINT_ROWS else \
+        setpoints[:SETPOINT_ROWS - 1] + setpoints[-1:]
+    rows = [(f"{x['t_start_s']:.3f}", ", ".join(f"{v:.3f}" for v in x["setpoint_ned_m"]))
+            for x in shown]
+    out = ["## Set-points flown", "", f"{len(setpoints)} set-point(s), "
+           f"{len(setpoints) - 1} change(s)"
+           + (f"; the first {SETPOINT_ROWS - 1} and the last shown (all in metrics.json "
+              "`setpoints`)" if len(setpoints) > SETPOINT_ROWS else "") + ".", ""]
+    return out + [_md_table(["from t [s]", "set-point NED [m]"], rows), ""]
+
+
 def render_markdown(m: dict, figure_paths: Sequence[Path]) -> str:
     run = m["run"]
     out = [f"# coquad flight report: {run['directory']}", ""]
@@ -84,6 +103,7 @@ def render_markdown(m: dict, figure_paths: Sequence[Path]) -> str:
                           [(k, json.dumps(a), json.dumps(b))
                            for k, (a, b) in run["truth_vehicle"].items()]), ""]
     out += verdict_markdown(m["verdict"])
+    out += setpoints_markdown(m.get("setpoints") or [])
     out += ["## Summary", "", metrics_table(m), ""]
     sr = m.get("step_response")
     if sr:

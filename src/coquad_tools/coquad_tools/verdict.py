@@ -15,7 +15,10 @@ Findings, each from the record or from how the launcher ended the run (run.json 
 - ``out_of_tolerance``: a mission metric outside its tolerance (``Tolerances``, at least the
   sensing profile's position accuracy: ``for_sensing``);
 - ``realtime`` (a note, no status of its own): the late and missing commands of a real-time
-  run, which the sim replaced by the previous command.
+  run, which the sim replaced by the previous command;
+- ``goals`` (a note): the set-point the mission was judged against is not the goal of
+  run.json (goals set in flight: ``coquad/set_goal``, ``coquad/goal``); the metrics'
+  ``setpoints`` list every one the guidance flew.
 
 The status is the most severe finding (the order of ``SEVERITY``); its exit code is the
 launcher's.
@@ -212,6 +215,24 @@ def _realtime_notes(f: Flight, m: dict) -> list[dict]:
                      "held the previous command)"}]
 
 
+def _goal_notes(f: Flight, m: dict) -> list[dict]:
+    """The mission is judged against the set-points of the record (the guidance's
+    ``setpoint_ned_m``), which goals set in flight change: say so when run.json's differs."""
+    planned, sr = (f.run or {}).get("goal_ned_m"), m.get("step_response")
+    if planned is None or not sr or sr.get("setpoint_source") != "position_reference":
+        return []
+    final = sr["setpoint_ned_m"]
+    if math.dist(final, planned) < 1e-6:
+        return []
+    changes = max(0, len(m.get("setpoints") or ()) - 1)
+    return [{"kind": "goals", "planned_ned_m": list(planned), "final_ned_m": final,
+             "setpoint_changes": changes,
+             "text": f"judged against the last set-point flown, NED "
+                     f"({', '.join(f'{v:.2f}' for v in final)}) m from t = {sr['t0_s']:.2f} s, "
+                     f"not run.json's goal ({', '.join(f'{v:.2f}' for v in planned)}); "
+                     f"{changes} set-point changes"}]
+
+
 def judge(f: Flight, m: dict, tol: Tolerances | None = None) -> dict:
     """The verdict dict of one run (metrics.json ``verdict``)."""
     sensing = m["run"].get("sensing") or "ideal"
@@ -228,13 +249,15 @@ def judge(f: Flight, m: dict, tol: Tolerances | None = None) -> dict:
     mission_findings, judged = _tolerance_findings(m, tol)
     findings += mission_findings
     findings += _realtime_notes(f, m)
+    findings += _goal_notes(f, m)
     kinds = {x["kind"] for x in findings}
     status = next((k for k in SEVERITY if k in kinds), "flown")
     code = SEVERITY.get(status, FLOWN_CODE)
     if status == "flown":
         summary = ("mission flown within its tolerances" if judged else
                    "flown; no set-point or circle in the record, so no mission tolerance")
-        summary += "".join(f"; {x['text']}" for x in findings if x["kind"] == "realtime")
+        summary += "".join(f"; {x['text']}" for x in findings
+                           if x["kind"] in ("realtime", "goals"))
     else:
         summary = f"{status.replace('_', ' ')}: " + "; ".join(
             x["text"] for x in findings if x["kind"] == status)
