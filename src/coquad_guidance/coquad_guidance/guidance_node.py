@@ -33,6 +33,10 @@ from coquad_ros.step_clock import StepClock
 
 #: [s] at most one goal log line per this (the counters in /diagnostics count all)
 _LOG_THROTTLE_S = 1.0
+#: [s] of state time: a goal sooner than this after the last accepted one is refused (rate
+#: limited; the caller may send it again): a flood of goals would otherwise re-plan the
+#: mission at every call, and each call costs the state callback's executor
+GOAL_MIN_INTERVAL_S = 0.1
 
 class GuidanceNode(Node):
     """The guidance node. ``**kwargs`` go to ``rclpy.node.Node`` (context, overrides...)."""
@@ -54,6 +58,9 @@ class GuidanceNode(Node):
         self._step_gaps = 0
         self._goals_accepted = 0
         self._goals_refused = 0
+        self._goals_rate_limited = 0
+        self._state_time_s = 0.0
+        self._last_goal_s: float | None = None
         self._last_refusal = ""
         self._cb_ns_total = 0
         self._cb_ns_max = 0
@@ -79,7 +86,8 @@ class GuidanceNode(Node):
         t0 = time.perf_counter_ns()
         stamp = msg.header.stamp
         self._step_clock.tick(stamp)
-        att, pos = self.guidance.update(state_to_list(msg), stamp.sec + 1e-9 * stamp.nanosec)
+        self._state_time_s = stamp.sec + 1e-9 * stamp.nanosec
+        att, pos = self.guidance.update(state_to_list(msg), self._state_time_s)
         step = msg.step
         ref = self._ref
         ref.header.stamp = stamp
@@ -102,8 +110,14 @@ class GuidanceNode(Node):
 
     # -- goals ----------------------------------------------------------------------------
     def _goal(self, x: float, y: float, z: float, yaw: float, source: str) -> tuple[bool, str]:
+        last = self._last_goal_s
+        if last is not None and self._state_time_s - last < GOAL_MIN_INTERVAL_S:
+            self._goals_rate_limited += 1
+            return False, (f"rate limited: one goal per {GOAL_MIN_INTERVAL_S:g} s of flight "
+                           f"time (the last at t = {last:.3f} s); send it again later")
         ok, reason = self.guidance.set_goal(x, y, z, yaw)
         if ok:
+            self._last_goal_s = self._state_time_s
             self._goals_accepted += 1
             self.get_logger().info(f"goal from {source} accepted: NED ({x:.2f}, {y:.2f}, "
                                    f"{z:.2f}) m, yaw {yaw:.3f} rad (phase {self.guidance.phase}"
@@ -166,6 +180,7 @@ class GuidanceNode(Node):
             "step_gaps": str(self._step_gaps),
             "goals_accepted": str(self._goals_accepted),
             "goals_refused": str(self._goals_refused),
+            "goals_rate_limited": str(self._goals_rate_limited),
             "last_refusal": self._last_refusal,
             "callback_mean_us": f"{self._cb_ns_total / n / 1e3:.1f}",
             "callback_max_us": f"{self._cb_ns_max / 1e3:.1f}",

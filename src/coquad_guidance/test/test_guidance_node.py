@@ -83,6 +83,13 @@ def test_reference_answers_the_state_and_goals_are_validated(graph):
     res = call(10.0, -5.0, -4.0, 0.5)
     assert res.accepted and res.reason == ""
     assert (node.guidance.phase, node.guidance.mission.cmd.x_sp_m) == ("goal", 10.0)
+    # a flood: the next goal within GOAL_MIN_INTERVAL_S of state time is refused, not flown
+    res = call(30.0, 0.0, -3.0)
+    assert not res.accepted and res.reason.startswith("rate limited")
+    assert node.guidance.mission.cmd.x_sp_m == 10.0
+    msg.step, msg.header.stamp.sec = 43, 13           # 1 s later: goals welcome again
+    state_pub.publish(msg)
+    spin_until(ex, lambda: prefs[-1].step == 43, "the reference of step 43")
 
     # topic: ENU map (x east, y north, z up) -> NED
     g = PointStamped()
