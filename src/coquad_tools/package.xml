@@ -16,6 +16,7 @@
   <exec_depend>python3-mcap-ros2-support</exec_depend>
   <exec_depend>coquad_interfaces</exec_depend>
   <exec_depend>coquad_guidance</exec_depend>
+  <exec_depend>coquad_model</exec_depend>
   <test_depend>nav_msgs</test_depend>
   <test_depend>python3-pytest</test_depend>
 
