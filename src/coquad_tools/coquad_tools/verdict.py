@@ -5,14 +5,20 @@ Findings, each from the record or from how the launcher ended the run (run.json 
 - ``node_died``, ``interrupted``, ``not_connected``: the launcher's reason;
 - ``data_lost``: per-step messages missing from the record (a state step without its
   reference, command or agent commands; odometry or /clock short of the states), or a
-  record that ends before the flight's duration;
+  record that ends before the flight's duration. A step inside one of the sim's failsafe
+  intervals that lacks a message of the command path is the failsafe (nobody produced the
+  command the sim replaced), not lost data: it is counted in the failsafe finding;
 - ``failsafe``: the sim's watchdog engaged an agent's failsafe (intervals from the sim's
   diagnostics, ``failsafe_engaged`` and ``agent_j.watchdog``), or the controller left its
   law for its hold or failsafe command on a non-finite state or reference (the estimator's
   degraded state: intervals from ``coquad/tracking_error`` ``degraded``);
-- ``out_of_tolerance``: a mission metric outside its tolerance (``Tolerances``);
+- ``out_of_tolerance``: a mission metric outside its tolerance (``Tolerances``, at least the
+  sensing profile's position accuracy: ``for_sensing``);
 - ``realtime`` (a note, no status of its own): the late and missing commands of a real-time
-  run, which the sim replaced by the previous command.
+  run, which the sim replaced by the previous command;
+- ``goals`` (a note): the set-point the mission was judged against is not the goal of
+  run.json (goals set in flight: ``coquad/set_goal``, ``coquad/goal``); the metrics'
+  ``setpoints`` list every one the guidance flew.
 
 The status is the most severe finding (the order of ``SEVERITY``); its exit code is the
 launcher's.
@@ -20,12 +26,13 @@ launcher's.
 
 from __future__ import annotations
 
-from dataclasses import asdict, field, make_dataclass
+from dataclasses import asdict, field, make_dataclass, replace
 import math
 
 import numpy as np
 
 from coquad_guidance.missions.registry import REGISTRY, tolerance_defaults
+from coquad_model.sensing import POSITION_ACCURACY_M
 
 from .recording import Flight
 
@@ -53,6 +60,18 @@ Tolerances = make_dataclass(
 Tolerances.__module__ = __name__     # pickled with the analysis options (process pools)
 
 
+def for_sensing(tol, sensing: str | None):
+    """The tolerances a flight under sensing profile ``sensing`` is judged by: each position
+    tolerance [m] at least the profile's accuracy (``POSITION_ACCURACY_M``: altitude for the
+    altitude tolerances, horizontal for the others); ``tol`` itself for the other profiles."""
+    accuracy = POSITION_ACCURACY_M.get(sensing or "ideal")
+    if accuracy is None:
+        return tol
+    horizontal, altitude = accuracy
+    return replace(tol, **{name: max(v, altitude if "altitude" in name else horizontal)
+                           for name, v in asdict(tol).items() if name.endswith("_m")})
+
+
 def _tolerance_findings(m: dict, tol) -> tuple[list[dict], bool]:
     """The flown mission's findings, and whether it had what its tolerances judge."""
     mission = REGISTRY.get(m["run"].get("scenario"))
@@ -65,7 +84,18 @@ def _missing_steps(expected: np.ndarray, got: np.ndarray) -> int:
     return int(np.setdiff1d(expected, got, assume_unique=False).size)
 
 
-def _data_findings(f: Flight, m: dict) -> list[dict]:
+def _in_intervals(t_s: np.ndarray, intervals: list[list[float]], slack_s: float) -> np.ndarray:
+    """Which times lie in one of ``intervals`` (each widened by ``slack_s``)."""
+    inside = np.zeros(t_s.shape, dtype=bool)
+    for a, b in intervals:
+        inside |= (t_s >= a - slack_s) & (t_s <= b + slack_s)
+    return inside
+
+
+def _data_findings(f: Flight, m: dict, failsafe_s: list[list[float]],
+                   excused: dict[str, int]) -> list[dict]:
+    """Lost data; the command-path steps missing inside ``failsafe_s`` (the sim's failsafe
+    intervals) go to ``excused`` (topic -> steps) instead."""
     out: list[dict] = []
     st = f.state
     if st is None or len(st) == 0:
@@ -78,12 +108,21 @@ def _data_findings(f: Flight, m: dict) -> list[dict]:
     last = int(st.step[-1])
     series = {name: getattr(f, name) for name in _STEP_SERIES}
     series.update({f"agent_{j}/cmd": a for j, a in f.agents.items()})
+    dt = m["run"].get("control_period_s") or 0.0
     for name, s in series.items():
         if s is None or len(s) == 0:
             continue
         # answers to the final state may still be in flight when the graph stops
         expected = st.step[(st.step >= s.step[0]) & (st.step < last)]
-        n = _missing_steps(expected, s.step)
+        if failsafe_s:
+            missing = ~np.isin(expected, s.step)
+            times = st.t_s[np.searchsorted(st.step, expected[missing])]
+            covered = int(np.count_nonzero(_in_intervals(times, failsafe_s, 0.5 * dt)))
+            if covered:
+                excused[name] = covered
+            n = int(np.count_nonzero(missing)) - covered
+        else:
+            n = _missing_steps(expected, s.step)
         if n:
             out.append({"kind": "data_lost", "topic": name, "missing": n,
                         "text": f"{name}: {n} steps missing"})
@@ -142,15 +181,17 @@ def _spans(intervals: list[list[float]]) -> str:
     return ", ".join(f"{a:.2f}-{b:.2f} s" for a, b in intervals)
 
 
-def _failsafe_findings(f: Flight) -> list[dict]:
+def _failsafe_findings(f: Flight, intervals, counts, excused: dict[str, int]) -> list[dict]:
     out = []
-    intervals, counts = failsafe_intervals(f)
     if intervals or counts:
+        unsent = ("; steps the command path did not answer, replaced by the failsafe: "
+                  + ", ".join(f"{t} {n}" for t, n in sorted(excused.items()))) if excused else ""
         out.append({"kind": "failsafe", "source": "sim", "intervals_s": intervals,
                     "duration_s": sum(b - a for a, b in intervals), "engagements": counts,
+                    "unanswered_steps": dict(sorted(excused.items())),
                     "text": f"failsafe engaged {sum(counts.values()) or len(intervals)} "
                             f"time(s): {_spans(intervals) or 'between two statuses'} "
-                            f"({', '.join(sorted(counts)) or 'agents unknown'})"})
+                            f"({', '.join(sorted(counts)) or 'agents unknown'}){unsent}"})
     ctrl = controller_failsafe_intervals(f)
     if ctrl:
         out.append({"kind": "failsafe", "source": "controller", "intervals_s": ctrl,
@@ -174,28 +215,51 @@ def _realtime_notes(f: Flight, m: dict) -> list[dict]:
                      "held the previous command)"}]
 
 
+def _goal_notes(f: Flight, m: dict) -> list[dict]:
+    """The mission is judged against the set-points of the record (the guidance's
+    ``setpoint_ned_m``), which goals set in flight change: say so when run.json's differs."""
+    planned, sr = (f.run or {}).get("goal_ned_m"), m.get("step_response")
+    if planned is None or not sr or sr.get("setpoint_source") != "position_reference":
+        return []
+    final = sr["setpoint_ned_m"]
+    if math.dist(final, planned) < 1e-6:
+        return []
+    changes = max(0, len(m.get("setpoints") or ()) - 1)
+    return [{"kind": "goals", "planned_ned_m": list(planned), "final_ned_m": final,
+             "setpoint_changes": changes,
+             "text": f"judged against the last set-point flown, NED "
+                     f"({', '.join(f'{v:.2f}' for v in final)}) m from t = {sr['t0_s']:.2f} s, "
+                     f"not run.json's goal ({', '.join(f'{v:.2f}' for v in planned)}); "
+                     f"{changes} set-point changes"}]
+
+
 def judge(f: Flight, m: dict, tol: Tolerances | None = None) -> dict:
     """The verdict dict of one run (metrics.json ``verdict``)."""
-    tol = tol or Tolerances()
+    sensing = m["run"].get("sensing") or "ideal"
+    tol = for_sensing(tol or Tolerances(), sensing)
     findings: list[dict] = []
     exit_info = m["run"].get("exit") or {}
     reason = _LAUNCHER_REASONS.get(exit_info.get("code"))
     if reason:
         findings.append({"kind": reason, "text": exit_info.get("reason", reason)})
-    findings += _data_findings(f, m)
-    findings += _failsafe_findings(f)
+    intervals, counts = failsafe_intervals(f)
+    excused: dict[str, int] = {}
+    findings += _data_findings(f, m, intervals, excused)
+    findings += _failsafe_findings(f, intervals, counts, excused)
     mission_findings, judged = _tolerance_findings(m, tol)
     findings += mission_findings
     findings += _realtime_notes(f, m)
+    findings += _goal_notes(f, m)
     kinds = {x["kind"] for x in findings}
     status = next((k for k in SEVERITY if k in kinds), "flown")
     code = SEVERITY.get(status, FLOWN_CODE)
     if status == "flown":
         summary = ("mission flown within its tolerances" if judged else
                    "flown; no set-point or circle in the record, so no mission tolerance")
-        summary += "".join(f"; {x['text']}" for x in findings if x["kind"] == "realtime")
+        summary += "".join(f"; {x['text']}" for x in findings
+                           if x["kind"] in ("realtime", "goals"))
     else:
         summary = f"{status.replace('_', ' ')}: " + "; ".join(
             x["text"] for x in findings if x["kind"] == status)
     return {"status": status, "exit_code": code, "summary": summary, "findings": findings,
-            "tolerances": asdict(tol)}
+            "tolerances": asdict(tol), "sensing": sensing}
