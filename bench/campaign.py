@@ -31,7 +31,7 @@ def runner_rtf(seconds: float, sink: bool):
     from coquad_campaign.case import plan_of
     from coquad_campaign.record import Record
     from coquad_campaign.runner import Flight
-    _, plan = plan_of(["--duration", str(seconds)])
+    plan = plan_of(["--duration", str(seconds)])
 
     def run() -> float:
         f = Flight(plan.node_parameters)

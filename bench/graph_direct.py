@@ -4,7 +4,7 @@
 The launcher (``python -m coquad_bringup``) watches the flight through a node that reads the
 newest ``coquad/state`` and ``coquad/position_reference`` every 0.1 s: on 2 cores, a process
 that competes with the graph (``graph_rtf.py`` measures its CPU). This script starts the same
-node processes with the launcher's own ``parse_args``, ``build_overrides``, ``node_command``
+node processes with the launcher's own ``parse_args``, ``planning.plan``, ``node_command``
 and ``Child`` (scheduling: ``--priority``, ``--cpus``), with ``sim:autostart=true`` instead of
 the start service, and subscribes to nothing. The RTF is the sim's: simulated duration over
 the wall time between its ``start:`` and ``finished:`` log lines (rcutils stamps them with the
@@ -24,10 +24,8 @@ import time
 
 import common
 
-from coquad_bringup import cli, overrides, supervisor
+from coquad_bringup import cli, planning, supervisor
 
-# the launcher's start order
-START_ORDER = ("sim", "allocator", "controller", "guidance", "recorder")
 _STAMP = re.compile(r"\[(\d+\.\d+)\] \[sim\]: (start|finished)")
 
 
@@ -37,21 +35,20 @@ def run_direct(n: int, duration_s: float, domain_id: int, out: Path, extra=(),
     args = cli.parse_args(["--duration", str(duration_s), "--agents", str(n), "--out", str(out),
                            "--set", "sim:autostart=true", *extra])
     params = out / "launch_params.yaml"
-    plan = overrides.build_overrides(args)
+    plan = planning.plan(args)
     params.write_text(plan.overrides_yaml)
-    args.placement = cli.placements(args, plan.mode)
     env = common.env_for(domain_id)
     (out / "record_counts.json").unlink(missing_ok=True)
     sampler = common.Sampler(0.2).start()
     children = []
     stamps: dict[str, float] = {}
     try:
-        for name in START_ORDER:
+        for name in plan.nodes:         # the launcher's start order
             children.append(supervisor.Child(
                 name, supervisor.node_command(name, args, params, out), env,
-                out / f"{name}.log", args.placement[name]))
+                out / f"{name}.log", plan.placement[name]))
             sampler.pids[name] = children[-1].proc.pid
-        sim_log = children[0].log_path
+        sim_log = next(c.log_path for c in children if c.name == "sim")
         deadline = time.monotonic() + timeout_s
         while "finished" not in stamps and time.monotonic() < deadline:
             time.sleep(0.2)

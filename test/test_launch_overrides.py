@@ -9,13 +9,12 @@ import sys
 import pytest
 import yaml
 
-from coquad_bringup import cli
-from coquad_bringup.overrides import build_overrides
-from coquad_bringup.schema import UsageError
+from coquad_bringup import cli, planning
+from coquad_bringup.planning import LaunchRequest, UsageError
 
 
 def plan(*argv: str):
-    return build_overrides(cli.parse_args(list(argv)))
+    return planning.plan(cli.parse_args(list(argv)))
 
 
 def sets(*items: str) -> dict:
@@ -72,7 +71,7 @@ def test_options_and_the_parameters_file_say_what_flies(tmp_path):
     p = plan("--params", str(params))
     assert (p.controller, p.scenario, p.duration_s) == ("pd", "circle", 110.0)
     assert p.node_parameters["controller"]["controller"] == "pd"
-    assert p.run_info(cli.parse_args(["--params", str(params)]))["controller"] == "pd"
+    assert p.run_info()["controller"] == "pd"
     assert plan("--params", str(params), "--controller", "tlqr").controller == "tlqr"
 
 
@@ -162,3 +161,46 @@ def test_the_mode_tells_the_estimator_whether_the_plant_waits():
     assert plan("--mode", "realtime").node_parameters["estimator"]["lockstep"] is False
     with pytest.raises(UsageError, match="use --mode"):
         plan("--set", "estimator:lockstep=false")
+
+
+def test_a_request_in_code_plans_as_the_same_options_do(tmp_path):
+    """The planning API: a LaunchRequest -> the plan the command line makes of its options."""
+    argv = ["--scenario", "circle", "--controller", "pd", "--agents", "3", "--sensing", "mocap",
+            "--set", "sim:seed=7", "--domain-id", "17", "--out", str(tmp_path)]
+    by_cli = plan(*argv)
+    by_code = planning.plan(LaunchRequest(scenario="circle", controller="pd", agents=3,
+                                          sensing="mocap", sets=("sim:seed=7",), domain_id=17,
+                                          out=tmp_path))
+    assert by_code.overrides_yaml == by_cli.overrides_yaml
+    assert by_code.node_parameters == by_cli.node_parameters
+    assert by_code.run_info() == by_cli.run_info()
+    assert by_code.nodes == ("recorder", "sim", "estimator", "allocator", "controller",
+                             "guidance")
+    assert set(by_code.placement) >= set(by_code.nodes)
+    assert by_code.environment["ROS_DOMAIN_ID"] == "17"
+    assert by_code.node_parameters["sim"]["sensing.profile"] == "mocap"
+    assert "estimator" not in planning.plan(LaunchRequest(out=tmp_path)).nodes
+
+
+@pytest.mark.parametrize(("argv", "says"), [
+    (["--duration", "-2"], "--duration -2"),
+    (["--scenario", "loop"], "invalid choice: 'loop'"),
+    (["--agents", "two"], "invalid int value: 'two'"),
+    (["--bogus"], "unrecognized arguments: --bogus"),
+    (["--set", "sim:sensing.profile=mocap"], "use --sensing"),
+])
+def test_launcher_arguments_refused_as_an_exception(argv, says):
+    """Code holding launcher arguments (a campaign's case) gets a UsageError, no exit."""
+    with pytest.raises(UsageError) as info:
+        cli.request_from_argv(argv)
+    assert says in str(info.value) and "\n" not in str(info.value)
+
+
+def test_a_request_is_checked_as_the_command_line_is(tmp_path):
+    for request, says in ((LaunchRequest(without=("planner",)), "unknown node 'planner'"),
+                          (LaunchRequest(settle_s=-1.0), "--settle -1"),
+                          (LaunchRequest(params=tmp_path / "none.yaml"), "no such file"),
+                          (LaunchRequest(sensing="radar"), "--sensing 'radar'")):
+        with pytest.raises(UsageError, match=None) as info:
+            planning.plan(request)
+        assert says in str(info.value), request

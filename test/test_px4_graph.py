@@ -26,11 +26,11 @@ import numpy as np
 import pytest
 
 from coquad_interfaces.msg import SystemState
-from coquad_px4.px4_standin import Px4StandInPlant
 from coquad_ros import qos, topics
 from coquad_ros.conversions import state_to_list
 from coquad_testing.graph_run import start_launcher
 from coquad_testing.launch_watch import WatchedLauncher, report_metrics
+from coquad_testing.px4_standin import Px4StandInPlant
 from coquad_testing.standins import default_model, spin_in_thread
 
 pytestmark = pytest.mark.graph

@@ -10,7 +10,7 @@ import pytest
 
 from coquad_px4 import offboard as ob
 from coquad_px4.offboard import OffboardSequencer, Phase, SequencerConfig
-from coquad_px4.standin_commander import StandInCommander
+from coquad_testing.px4_commander import StandInCommander
 
 
 def test_constants_are_px4_msgs_v1_15():

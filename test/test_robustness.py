@@ -44,8 +44,8 @@ class Sink:
 
 
 def fly(*argv, duration=45):
-    _, plan = plan_of(["--scenario", "setpoint", "--duration", str(duration), *argv,
-                       "--out", "unused"])
+    plan = plan_of(["--scenario", "setpoint", "--duration", str(duration), *argv,
+                    "--out", "unused"])
     sink = Sink()
     f = Flight(plan.node_parameters).run(sink)
     p = np.array(sink.p)

@@ -14,7 +14,7 @@ import sys
 
 import pytest
 
-from coquad_bringup import cli, cpu_latency
+from coquad_bringup import cli, cpu_latency, placement
 from coquad_bringup.cpu_latency import CpuLatency
 from coquad_bringup.scheduling import Placement, parse_cpus, parse_priority
 
@@ -69,7 +69,7 @@ def test_cpu_outside_the_allowed_set_refused():
 
 
 def test_defaults_put_the_recorder_out_of_the_way():
-    p = cli.parse_placements([], [], NODES)
+    p = placement.parse_placements([], [], NODES)
     mine = os.getpriority(os.PRIO_PROCESS, 0)
     assert p["recorder"] == Placement(nice=10, cpus=frozenset({max(ALLOWED)}))
     for node in ("sim", "guidance", "controller", "allocator"):
@@ -78,7 +78,7 @@ def test_defaults_put_the_recorder_out_of_the_way():
 
 def test_overrides_and_back_to_the_launchers_own():
     mine = os.getpriority(os.PRIO_PROCESS, 0)
-    p = cli.parse_placements(
+    p = placement.parse_placements(
         ["controller=nice:15", "guidance=nice:12", "recorder=default"],
         ["recorder=all", "sim=last"], NODES)
     assert p["controller"] == Placement(nice=15, cpus=ALLOWED)
@@ -88,14 +88,14 @@ def test_overrides_and_back_to_the_launchers_own():
 
 
 def test_fifo_preset_puts_the_critical_path_on_one_cpu():
-    p = cli.parse_placements(["allocator=fifo:60"], ["controller=all"], NODES, 50)
+    p = placement.parse_placements(["allocator=fifo:60"], ["controller=all"], NODES, 50)
     first = frozenset({min(ALLOWED)})
     assert p["sim"] == Placement(fifo=50, cpus=first)
     assert p["controller"] == Placement(fifo=50, cpus=ALLOWED)
     assert p["allocator"] == Placement(fifo=60, cpus=first)
     assert p["recorder"] == Placement(nice=10, cpus=frozenset({max(ALLOWED)}))
     # with the estimator on the chain: FIFO on every CPU
-    p = cli.parse_placements([], ["sim=first"], (*NODES, "estimator"), 50, estimator=True)
+    p = placement.parse_placements([], ["sim=first"], (*NODES, "estimator"), 50, estimator=True)
     for node in ("estimator", "controller", "allocator"):
         assert p[node] == Placement(fifo=50, cpus=ALLOWED)
     assert p["sim"] == Placement(fifo=50, cpus=first)         # --cpus wins
@@ -103,28 +103,28 @@ def test_fifo_preset_puts_the_critical_path_on_one_cpu():
 
 def test_pin_chain_puts_the_chain_on_one_cpu_unless_told_otherwise():
     first = frozenset({min(ALLOWED)})
-    p = cli.parse_placements([], ["allocator=all"], (*NODES, "estimator"), pin_chain=True)
+    p = placement.parse_placements([], ["allocator=all"], (*NODES, "estimator"), pin_chain=True)
     for node in ("sim", "estimator", "controller"):
         assert p[node].cpus == first
     assert p["allocator"].cpus == ALLOWED            # --cpus wins
     assert p["guidance"].cpus == ALLOWED             # off the chain
     assert p["recorder"].cpus == frozenset({max(ALLOWED)})
-    assert cli.parse_placements([], [], NODES, 50, pin_chain=True)["sim"].fifo == 50
+    assert placement.parse_placements([], [], NODES, 50, pin_chain=True)["sim"].fifo == 50
 
 
 def test_the_launcher_places_by_the_mode_the_params_file_gives(tmp_path):
     args = cli.parse_args(["--out", str(tmp_path), "--pin-chain"])
     assert args.mode is None                         # from --params: resolved later
-    assert cli.placements(args, "lockstep")["controller"].cpus == {min(ALLOWED)}
-    assert cli.placements(args, "realtime")["controller"].cpus == ALLOWED
+    assert placement.placements(args, "lockstep")["controller"].cpus == {min(ALLOWED)}
+    assert placement.placements(args, "realtime")["controller"].cpus == ALLOWED
     unpinned = cli.parse_args(["--out", str(tmp_path)])
-    assert cli.placements(unpinned, "lockstep")["controller"].cpus == ALLOWED
+    assert placement.placements(unpinned, "lockstep")["controller"].cpus == ALLOWED
 
 
 def test_the_real_time_set_up_spreads_a_chain_with_the_estimator(tmp_path):
     for sensing, cpus in (("ideal", {min(ALLOWED)}), ("odometry", ALLOWED)):
         args = cli.parse_args(["--out", str(tmp_path), "--fifo", "50", "--sensing", sensing])
-        assert cli.placements(args, "realtime")["controller"].cpus == cpus, sensing
+        assert placement.placements(args, "realtime")["controller"].cpus == cpus, sensing
 
 
 @pytest.mark.parametrize(("prio", "cpus", "says"), [
@@ -135,7 +135,7 @@ def test_the_real_time_set_up_spreads_a_chain_with_the_estimator(tmp_path):
 ])
 def test_bad_option_names_node_and_value(prio, cpus, says):
     with pytest.raises(ValueError, match=says):
-        cli.parse_placements(prio, cpus, NODES)
+        placement.parse_placements(prio, cpus, NODES)
 
 
 def test_launcher_exits_with_usage_error():

@@ -14,6 +14,8 @@
   <exec_depend>coquad_model</exec_depend>
   <exec_depend>coquad_ros</exec_depend>
   <exec_depend>coquad_bringup</exec_depend>
+  <exec_depend>coquad_px4</exec_depend>
+  <exec_depend>px4_msgs</exec_depend>
   <exec_depend>python3-numpy</exec_depend>
   <exec_depend>diagnostic_msgs</exec_depend>
   <exec_depend>python3-mcap</exec_depend>

@@ -1,39 +1,75 @@
-"""The launcher's command line: options, their checks, per-node OS scheduling."""
+"""The launcher's command line: its options -> a ``planning.LaunchRequest``, checked.
+
+``parse_args`` is the command line's (a usage error: one line, exit 1); ``request_from_argv``
+the same for code that holds launcher arguments (a campaign's case): it raises ``UsageError``.
+"""
 
 from __future__ import annotations
 
 import argparse
-import math
-import os
 from pathlib import Path
 
-from coquad_bringup import cpu_latency, scheduling, sensing
-from coquad_bringup.config import default_params_file
+from coquad_bringup import sensing
 from coquad_bringup.exits import EXIT_USAGE
+from coquad_bringup.placement import DEFAULT_CPUS, DEFAULT_PRIORITY, defaults_text
+from coquad_bringup.planning import DEFAULTS, LaunchRequest, UsageError, check_request
 
-# the recorder only listens: it yields to the others and stays on one CPU. Guidance has one
-# step of slack only (docs/interfaces.md, "The step protocol"): lowering it too measured no
-# faster and made its first reference late (docs/performance.md, fourth pass)
-DEFAULT_PRIORITY = {"recorder": "nice:10"}
-DEFAULT_CPUS = {"recorder": "last"}
-#: the step's chain: state -> (estimate ->) command -> agent commands -> next state
-CRITICAL_PATH = ("sim", "estimator", "controller", "allocator")
 DESCRIPTION = "Launch the coquad graph: every node its own process, a flight record, a report."
 
 
 class _Parser(argparse.ArgumentParser):
-    """Usage errors in one line, exit code 1 (the launcher's 2 means 'graph not connected')."""
+    """Usage errors in one line, exit code 1 (the launcher's 2 means 'graph not connected');
+    ``raising``: a ``UsageError`` instead."""
+
+    def __init__(self, *args, raising: bool = False, **kwargs):
+        super().__init__(*args, **kwargs)
+        self.raising = raising
 
     def error(self, message: str):
+        if self.raising:
+            raise UsageError(message)
         self.exit(EXIT_USAGE, f"{self.prog}: {message}\n")
 
 
-def parse_args(argv: list[str]) -> argparse.Namespace:
+def parse_args(argv: list[str]) -> LaunchRequest:
+    """The request of the command line's arguments; a usage error exits (code 1)."""
+    p = _parser()
+    request = _request(p.parse_args(argv))
+    try:
+        check_request(request)
+    except UsageError as exc:
+        p.error(str(exc))
+    return request
+
+
+def request_from_argv(argv: list[str]) -> LaunchRequest:
+    """The request of launcher arguments, checked as ``parse_args`` checks them; raises
+    ``UsageError`` with the command line's message (``--help`` still prints and exits)."""
+    request = _request(_parser(raising=True).parse_args(list(argv)))
+    check_request(request)
+    return request
+
+
+def _request(a: argparse.Namespace) -> LaunchRequest:
+    return LaunchRequest(
+        scenario=a.scenario, controller=a.controller, mode=a.mode, duration_s=a.duration,
+        agents=a.agents, params=a.params, sets=tuple(a.set), sensing=a.sensing, out=a.out,
+        domain_id=a.domain_id, namespace=a.namespace, without=tuple(a.without),
+        only=tuple(a.only), respawn=tuple(a.respawn), max_respawns=a.max_respawns,
+        connect_timeout_s=a.connect_timeout, settle_s=a.settle, death_grace_s=a.death_grace,
+        stall_timeout_s=a.stall_timeout, census_wait_s=a.census_wait, figures=not a.no_report,
+        compare=a.compare, quiet=a.quiet, priority=tuple(getattr(a, "priority", ())),
+        cpus=tuple(getattr(a, "cpus", ())), pin_chain=a.pin_chain, fifo=a.fifo,
+        cpu_latency_us=a.cpu_latency)
+
+
+def _parser(raising: bool = False) -> _Parser:
     from coquad_control import CONTROLLERS
     from coquad_guidance.missions import DEFAULT_DURATION_S, MISSIONS
     from coquad_sim.config import MODES
 
-    p = _Parser(prog="coquad_launch", description=DESCRIPTION,
+    d = DEFAULTS
+    p = _Parser(prog="coquad_launch", description=DESCRIPTION, raising=raising,
                 formatter_class=argparse.ArgumentDefaultsHelpFormatter)
     p.add_argument("--scenario", choices=MISSIONS, default=None,
                    help="mission (default: the guidance's 'mission' in --params, else "
@@ -46,8 +82,8 @@ def parse_args(argv: list[str]) -> argparse.Namespace:
     p.add_argument("--duration", type=float, default=None,
                    help="simulated seconds to fly (default per mission: " + ", ".join(
                        f"{m} {s:g} s" for m, s in DEFAULT_DURATION_S.items()) + ")")
-    p.add_argument("--out", type=Path, default=Path("runs") / "latest", help="run directory")
-    p.add_argument("--params", type=Path, default=default_params_file(),
+    p.add_argument("--out", type=Path, default=d["out"], help="run directory")
+    p.add_argument("--params", type=Path, default=d["params"],
                    help="ROS 2 parameters YAML for all nodes")
     p.add_argument("--agents", type=int, default=None,
                    help="number of agents, evenly spaced along the beam (default: from --params)")
@@ -59,17 +95,17 @@ def parse_args(argv: list[str]) -> argparse.Namespace:
                    help="start only these nodes (distributed runs); repeatable")
     p.add_argument("--set", action="append", default=[], metavar="NODE:NAME=VALUE",
                    help="override one parameter of one node (or '**'), e.g. sim:failsafe=hold")
-    p.add_argument("--connect-timeout", type=float, default=60.0,
+    p.add_argument("--connect-timeout", type=float, default=d["connect_timeout_s"],
                    help="wall seconds to wait for the graph to connect")
-    p.add_argument("--settle", type=float, default=1.0,
+    p.add_argument("--settle", type=float, default=d["settle_s"],
                    help="wall seconds the graph must stay connected before the start: DDS "
                         "matches endpoints shortly after discovery, and a message sent "
                         "before matching is lost")
-    p.add_argument("--death-grace", type=float, default=3.0,
+    p.add_argument("--death-grace", type=float, default=d["death_grace_s"],
                    help="wall seconds the other nodes keep running after a node dies in "
                         "flight, so that the sim's watchdog and failsafe act (and are "
                         "recorded) before the graph is stopped")
-    p.add_argument("--stall-timeout", type=float, default=30.0,
+    p.add_argument("--stall-timeout", type=float, default=d["stall_timeout_s"],
                    help="wall seconds without a state in flight before the launcher gives up "
                         "(exit 2)")
     p.add_argument("--no-report", action="store_true",
@@ -77,9 +113,9 @@ def parse_args(argv: list[str]) -> argparse.Namespace:
     p.add_argument("--respawn", action="append", default=[], metavar="NODE",
                    help="start NODE again if it dies in flight (the lockstep loop resumes, "
                         "the failsafe interval is in the verdict); repeatable")
-    p.add_argument("--max-respawns", type=int, default=3,
+    p.add_argument("--max-respawns", type=int, default=d["max_respawns"],
                    help="respawns of one node before its death ends the run")
-    p.add_argument("--census-wait", type=float, default=1.0,
+    p.add_argument("--census-wait", type=float, default=d["census_wait_s"],
                    help="wall seconds of discovery before anything starts, to find another "
                         "graph's nodes on the same domain and namespace (counted from the "
                         "launcher's start: the input checks run meanwhile)")
@@ -90,12 +126,12 @@ def parse_args(argv: list[str]) -> argparse.Namespace:
                    metavar="NODE=nice:N|fifo:P|default",
                    help="OS priority of one node's process: absolute niceness N (-20..19) or "
                         "SCHED_FIFO priority P (1..99, needs CAP_SYS_NICE); repeatable. "
-                        "Default: " + _defaults_text(DEFAULT_PRIORITY)
+                        "Default: " + defaults_text(DEFAULT_PRIORITY)
                         + ", the others the launcher's")
     p.add_argument("--cpus", action="append", default=argparse.SUPPRESS,
                    metavar="NODE=LIST|first|last|all",
                    help="CPUs one node's process may run on (a taskset -c list, 'first', "
-                        "'last' or 'all'); repeatable. Default: " + _defaults_text(DEFAULT_CPUS)
+                        "'last' or 'all'); repeatable. Default: " + defaults_text(DEFAULT_CPUS)
                         + ", the others all the launcher's: the recorder yields to and stays "
                         "out of the way of the graph on a machine with few cores")
     p.add_argument("--pin-chain", action="store_true",
@@ -114,106 +150,4 @@ def parse_args(argv: list[str]) -> argparse.Namespace:
                         "waking a node costs no exit to the hypervisor; part of the real-time "
                         "set-up (needs root)")
     sensing.add_option(p)
-    args = p.parse_args(argv)
-    sensing.apply(args, p.error)
-    from coquad_ros.graph import NODE_NAMES
-    for name in args.without + args.only + args.respawn:
-        if name not in NODE_NAMES:
-            p.error(f"unknown node {name!r}; nodes are {', '.join(NODE_NAMES)}")
-    if args.namespace:
-        from rclpy.validate_namespace import validate_namespace
-        try:
-            validate_namespace("/" + args.namespace.strip("/"))
-        except Exception as exc:  # noqa: BLE001 - rclpy's InvalidNamespaceException
-            p.error(f"--namespace {args.namespace!r}: {str(exc).splitlines()[0]}")
-    try:
-        args.placement = placements(args, args.mode)   # again once the mode is known
-    except ValueError as exc:
-        p.error(str(exc))
-    if args.cpu_latency is not None:
-        why = "must be >= 0" if args.cpu_latency < 0 else cpu_latency.check_allowed()
-        if why:
-            p.error(f"--cpu-latency {args.cpu_latency}: {why}")
-    if args.agents is not None and args.agents < 2:
-        p.error("--agents must be >= 2")
-    if args.duration is not None and not (math.isfinite(args.duration) and args.duration > 0):
-        p.error(f"--duration {args.duration:g}: must be a finite number of seconds > 0")
-    if args.domain_id is not None and not 0 <= args.domain_id <= 232:
-        p.error(f"--domain-id {args.domain_id}: must be in 0..232")
-    for name in ("connect_timeout", "settle", "death_grace", "stall_timeout", "census_wait"):
-        v = getattr(args, name)
-        if not (math.isfinite(v) and v >= 0):
-            p.error(f"--{name.replace('_', '-')} {v:g}: must be a finite number >= 0")
-    if not args.params.is_file():
-        p.error(f"--params: no such file {args.params}")
-    return args
-
-
-def _defaults_text(defaults: dict) -> str:
-    return ", ".join(f"{k}={v}" for k, v in defaults.items())
-
-
-def _node_items(option: str, items: list[str], nodes) -> dict:
-    specs = {}
-    for item in items:
-        node, sep, spec = item.partition("=")
-        if not sep or node not in nodes:
-            raise ValueError(f"{option} {item!r}: expected NODE=VALUE, NODE one of "
-                             f"{', '.join(nodes)}")
-        specs[node] = spec
-    return specs
-
-
-def placements(args: argparse.Namespace, mode: str | None) -> dict:
-    """The children's scheduling for a run in ``mode`` (None: not known yet, as if real time);
-    ``--pin-chain`` counts in lockstep only."""
-    from coquad_bringup.monitor import Monitor
-    from coquad_ros.graph import NODE_NAMES
-    return parse_placements(getattr(args, "priority", []), getattr(args, "cpus", []),
-                            NODE_NAMES, args.fifo,
-                            pin_chain=mode == "lockstep" and getattr(args, "pin_chain", False),
-                            estimator="estimator" in Monitor.started(args))
-
-
-def parse_placements(priority: list[str], cpus: list[str], nodes,
-                     fifo: int | None = None, pin_chain: bool = False,
-                     estimator: bool = False) -> dict:
-    """--priority, --cpus and --fifo over their defaults -> {node: scheduling.Placement},
-    every field set (a child inherits nothing, whatever the launcher's own scheduling).
-    ``pin_chain`` (--pin-chain, lockstep): the chain on the first CPU unless --fifo places
-    it. ``estimator``: the estimator is on the chain (--fifo then leaves it every CPU)."""
-    mine = scheduling.Placement(nice=os.getpriority(os.PRIO_PROCESS, 0),
-                                cpus=frozenset(os.sched_getaffinity(0)))
-    prio, cpu = dict(DEFAULT_PRIORITY), dict(DEFAULT_CPUS)
-    if fifo is not None:
-        # measured (docs/performance.md): one CPU for the whole chain beats FIFO spread over
-        # all of them, where the chain's wake-ups cross CPUs and meet the off-path nodes; not
-        # with the estimator: four chain processes take about 3.5 ms of CPU per 4 ms period at
-        # 250 Hz (one CPU: 59 and 75 % of the commands late; spread: 6 and 14 %,
-        # src/coquad_estimation/README.md)
-        for node in CRITICAL_PATH:
-            prio[node], cpu[node] = f"fifo:{fifo}", "all" if estimator else "first"
-    elif pin_chain:
-        # a lockstep step runs one chain node at a time: on one CPU its wake-ups need no
-        # cross-CPU IPI (one graph: RTF better in 11 of 11 alternating pairs, median +27 %;
-        # three graphs at once: 0.50 against 0.68, every chain on the same CPU; so not the
-        # default: docs/performance-sixth-pass.md). Not in real time: measured no better
-        for node in CRITICAL_PATH:
-            cpu[node] = "first"
-    prio.update(_node_items("--priority", priority, nodes))
-    cpu.update(_node_items("--cpus", cpus, nodes))
-    result = {}
-    for node in nodes:
-        p = mine
-        try:
-            if prio.get(node, "default") != "default":
-                p = scheduling.parse_priority(prio[node], p)
-            if cpu.get(node, "all") != "all":
-                p = scheduling.parse_cpus(cpu[node], p)
-        except ValueError as exc:
-            raise ValueError(f"{node}: {exc}") from None
-        refused = scheduling.check_allowed(p)
-        if refused:
-            raise ValueError(f"{node}: {refused}")
-        result[node] = p
-    return result
+    return p

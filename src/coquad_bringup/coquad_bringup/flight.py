@@ -7,14 +7,14 @@ made readable, run.json written and the report judged: the verdict is the exit c
 
 from __future__ import annotations
 
-import argparse
+from dataclasses import replace
 import os
 from pathlib import Path
 import signal
 import sys
 import time
 
-from coquad_bringup import census, cli, config, rundir
+from coquad_bringup import census, config, planning, rundir
 from coquad_bringup.cpu_latency import CpuLatency
 from coquad_bringup.exits import (
     EXIT_CONNECT,
@@ -25,7 +25,7 @@ from coquad_bringup.exits import (
     EXIT_USAGE,
 )
 from coquad_bringup.monitor import Monitor, progress_line
-from coquad_bringup.overrides import UsageError, build_overrides
+from coquad_bringup.planning import LaunchRequest, UsageError
 from coquad_bringup.supervisor import Child, node_command, stop_children, wait_for_exit
 
 PROGRESS_PERIOD_S = 2.0
@@ -33,9 +33,6 @@ POLL_S = 0.1                        # flight loop: children and the newest state
 WAIT_REPORT_PERIOD_S = 5.0
 CENSUS_PERIOD_S = 1.0               # in flight: look for a second graph this often
 RECORD_WAIT_S = 30.0                # at the end: for the recorder to write the last state
-#: the recorder first: the sim refuses to start while a recorder it sees lacks a per-step topic,
-#: and a recorder it does not see yet (started later) would miss the first steps
-START_ORDER = ("recorder", "sim", "estimator", "allocator", "controller", "guidance")
 
 
 class LaunchAbortedError(Exception):
@@ -54,25 +51,14 @@ def say(text: str) -> None:
     print(f"[coquad_launch] {text}", flush=True)
 
 
-def _environment(args) -> tuple[dict, int | None]:
-    config.middleware_environment(os.environ)   # the children and the launcher's own node
-    env = dict(os.environ)
-    if args.domain_id is not None:
-        env["ROS_DOMAIN_ID"] = str(args.domain_id)
-    env.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
-    env["PYTHONUNBUFFERED"] = "1"
-    # a node killed by a fault in native code (rmw, numpy) leaves its Python stacks in its log
-    env.setdefault("PYTHONFAULTHANDLER", "1")
-    return env, (int(env["ROS_DOMAIN_ID"]) if env.get("ROS_DOMAIN_ID") else None)
-
-
-def fly(args: argparse.Namespace) -> int:
-    out = args.out.resolve()
-    env, domain = _environment(args)
+def fly(request: LaunchRequest) -> int:
+    out = request.out.resolve()
+    config.middleware_environment(os.environ)   # the launcher's own node as its children
+    domain = planning.domain_of(planning.environment(request, os.environ))
     # the launcher's node first: the census's discovery runs while the inputs are checked
-    monitor = Monitor(args, domain)
+    monitor = Monitor(request, domain)
     try:
-        plan = build_overrides(args)
+        plan = planning.plan(request, os.environ)
         rundir.prepare(out)
     except UsageError as exc:
         monitor.close()
@@ -82,9 +68,7 @@ def fly(args: argparse.Namespace) -> int:
         monitor.close()
         return rundir.fail(exc)
     monitor.expect(plan.n_agents)
-    args.placement = cli.placements(args, plan.mode)
-    started = Monitor.started(args)
-    names = [n for n in START_ORDER if n in started]
+    started, names = request.started(), plan.nodes
     say(f"{plan.scenario} / {plan.controller} / {plan.mode}, {plan.n_agents} agents, "
         f"{plan.duration_s:g} s simulated -> {out}")
     interrupted = {"flag": False}
@@ -94,14 +78,14 @@ def fly(args: argparse.Namespace) -> int:
 
     old = {s: signal.signal(s, on_signal) for s in (signal.SIGINT, signal.SIGTERM)}
     children: list[Child] = []
-    latency = CpuLatency(getattr(args, "cpu_latency", None))
+    latency = CpuLatency(request.cpu_latency_us)
     code, reason = EXIT_OK, "mission flown"
     wall0, sim_t0 = time.monotonic(), 0.0
     flew = False
     try:
-        nodes = monitor.discover(args.census_wait - monitor.age_s())
-        found = census.before_start(nodes, args.namespace, Monitor.elsewhere(args),
-                                    bool(args.only))
+        nodes = monitor.discover(request.census_wait_s - monitor.age_s())
+        found = census.before_start(nodes, request.namespace, request.elsewhere(),
+                                    bool(request.only))
         if found:
             print(f"[coquad_launch] {census.refusal(found, domain)}", file=sys.stderr,
                   flush=True)
@@ -121,26 +105,26 @@ def fly(args: argparse.Namespace) -> int:
             say(f"CPU latency request: {latency.us} us ({latency.device}) while the graph runs")
         flew = True
         for name in names:
-            children.append(Child(name, node_command(name, args, out / "launch_params.yaml",
-                                                     out), env, out / "logs" / f"{name}.log",
-                                  args.placement[name]))
+            children.append(Child(name, node_command(name, request, out / "launch_params.yaml",
+                                                     out), plan.environment,
+                                  out / "logs" / f"{name}.log", plan.placement[name]))
         say("started " + ", ".join(f"{c.name} (pid {c.proc.pid})" for c in children))
-        say("scheduling: " + "; ".join(f"{n} {args.placement[n]}" for n in names))
-        _connect(args, monitor, children, interrupted, wall0)
-        _start(args, monitor, started)
+        say("scheduling: " + "; ".join(f"{n} {plan.placement[n]}" for n in names))
+        _connect(request, monitor, children, interrupted, wall0)
+        _start(request, monitor, started)
         wall0 = time.monotonic()
         sim_t0 = monitor.sim_time_s()
-        _fly(args, plan, monitor, children, interrupted, wall0, sim_t0)
+        _fly(request, plan, monitor, children, interrupted, wall0, sim_t0)
     except LaunchAbortedError as f:
         code, reason = f.code, f.reason
     except NodeDiedError as died:
         c = died.child
         code, reason = EXIT_NODE_DIED, f"node {c.name} died (exit code {c.poll()})"
         say(f"{reason}; its log: {c.log_path}\n{c.tail()}")
-        if died.in_flight and args.death_grace > 0:
+        if died.in_flight and request.death_grace_s > 0:
             # stopping everything at once would hide what the failsafes do
-            say(f"keeping the other nodes {args.death_grace:g} s for their failsafes")
-            grace_end = time.monotonic() + args.death_grace
+            say(f"keeping the other nodes {request.death_grace_s:g} s for their failsafes")
+            grace_end = time.monotonic() + request.death_grace_s
             while time.monotonic() < grace_end and not interrupted["flag"] and any(
                     x.poll() is None for x in children):
                 _say_failsafes(monitor)
@@ -165,19 +149,19 @@ def fly(args: argparse.Namespace) -> int:
     if "recorder" in started:
         rundir.check_record(out, say)
     try:
-        rundir.write_run_json(out, plan.run_info(args), wall, rtf, code, reason)
+        rundir.write_run_json(out, plan.run_info(), wall, rtf, code, reason)
     except rundir.RunDirError as exc:
         return rundir.fail(exc)
     if "recorder" not in started or not (out / "run.mcap").exists():
         return code
-    verdict_code = rundir.report(out, figures=not args.no_report, say=say)
+    verdict_code = rundir.report(out, figures=request.figures, say=say)
     return code if code != EXIT_OK else verdict_code
 
 
-def _connect(args, monitor: Monitor, children: list[Child], interrupted: dict,
+def _connect(request, monitor: Monitor, children: list[Child], interrupted: dict,
              wall0: float) -> None:
     """Wait until the graph is connected, stays so for ``--settle`` s, and is ours alone."""
-    deadline = time.monotonic() + args.connect_timeout
+    deadline = time.monotonic() + request.connect_timeout_s
     next_report = time.monotonic() + WAIT_REPORT_PERIOD_S
     settled_at = None
     while True:
@@ -185,29 +169,29 @@ def _connect(args, monitor: Monitor, children: list[Child], interrupted: dict,
         if missing:
             settled_at = None
         elif settled_at is None:
-            settled_at = time.monotonic() + args.settle
+            settled_at = time.monotonic() + request.settle_s
         elif time.monotonic() >= settled_at:
             break
         if interrupted["flag"]:
             raise KeyboardInterrupt
-        _check_alone(args, monitor, children)
+        _check_alone(request, monitor, children)
         if (c := _dead(children)) is not None:
             raise NodeDiedError(c)
         if time.monotonic() > deadline:
             lines = "".join(f"\n    {m}" for m in missing)
-            say(f"graph not connected after {args.connect_timeout:.0f} s; missing:{lines}")
+            say(f"graph not connected after {request.connect_timeout_s:.0f} s; missing:{lines}")
             raise LaunchAbortedError(EXIT_CONNECT, "graph never connected")
         if missing and time.monotonic() > next_report:
             say("waiting for: " + "; ".join(missing[:6])
                 + (f" (+{len(missing) - 6} more)" if len(missing) > 6 else ""))
             next_report = time.monotonic() + WAIT_REPORT_PERIOD_S
         monitor.spin_once(0.05)
-    _check_alone(args, monitor, children)
+    _check_alone(request, monitor, children)
     say(f"graph connected in {time.monotonic() - wall0:.1f} s")
 
 
-def _check_alone(args, monitor: Monitor, children: list[Child]) -> None:
-    twice = census.duplicates(monitor.nodes(), args.namespace, bool(args.only),
+def _check_alone(request, monitor: Monitor, children: list[Child]) -> None:
+    twice = census.duplicates(monitor.nodes(), request.namespace, bool(request.only),
                               {c.name: c.respawns for c in children if c.respawns})
     if twice:
         say(f"another graph shares this domain and namespace: {', '.join(twice)}; pick "
@@ -215,9 +199,9 @@ def _check_alone(args, monitor: Monitor, children: list[Child]) -> None:
         raise LaunchAbortedError(EXIT_USAGE, "another graph on the domain")
 
 
-def _start(args, monitor: Monitor, started: set[str]) -> None:
+def _start(request, monitor: Monitor, started: set[str]) -> None:
     # a sim elsewhere (another host) is started too; a stand-in plant may have no service
-    ok, message = monitor.call_start(args.connect_timeout if "sim" in started else 2.0)
+    ok, message = monitor.call_start(request.connect_timeout_s if "sim" in started else 2.0)
     if not ok and "sim" in started and message.startswith("already running"):
         say("the sim was already started (by the launcher of another host)")
     elif not ok and "sim" in started:
@@ -225,7 +209,7 @@ def _start(args, monitor: Monitor, started: set[str]) -> None:
         raise LaunchAbortedError(EXIT_CONNECT, f"start refused: {message}")
 
 
-def _fly(args, plan, monitor: Monitor, children: list[Child], interrupted: dict,
+def _fly(request, plan, monitor: Monitor, children: list[Child], interrupted: dict,
          wall0: float, sim_t0: float) -> None:
     next_progress = time.monotonic() + PROGRESS_PERIOD_S
     next_census = time.monotonic() + CENSUS_PERIOD_S
@@ -234,32 +218,32 @@ def _fly(args, plan, monitor: Monitor, children: list[Child], interrupted: dict,
             raise KeyboardInterrupt
         if (c := _dead(children)) is not None:
             monitor.tell_sim(c.name, "died")
-            if c.name not in args.respawn or c.respawns >= args.max_respawns:
+            if c.name not in request.respawn or c.respawns >= request.max_respawns:
                 raise NodeDiedError(c, in_flight=True)
             say(f"{c.name} died (exit code {c.poll()}) at t = {monitor.sim_time_s():.2f} s: "
-                f"respawning it ({c.respawns + 1}/{args.max_respawns})")
+                f"respawning it ({c.respawns + 1}/{request.max_respawns})")
             c.respawn()
-        if time.monotonic() - max(monitor.last_state_wall, wall0) > args.stall_timeout:
+        if time.monotonic() - max(monitor.last_state_wall, wall0) > request.stall_timeout_s:
             # e.g. the sim of another host has stopped or is gone
-            say(f"no state for {args.stall_timeout:g} s at t = {monitor.sim_time_s():.2f} s")
+            say(f"no state for {request.stall_timeout_s:g} s at t = {monitor.sim_time_s():.2f} s")
             raise LaunchAbortedError(EXIT_CONNECT, "the graph stopped (no state)")
         if time.monotonic() > next_census:
-            _check_alone(args, monitor, children)
+            _check_alone(request, monitor, children)
             next_census = time.monotonic() + CENSUS_PERIOD_S
         wait_for_exit(children, POLL_S)
         monitor.poll()
         _say_failsafes(monitor)
         for answer in monitor.event_answers():
             say(f"sim: {answer}")
-        if not args.quiet and time.monotonic() > next_progress:
+        if not request.quiet and time.monotonic() > next_progress:
             say(progress_line(monitor, wall0, sim_t0))
             next_progress = time.monotonic() + PROGRESS_PERIOD_S
-    if not args.quiet:
+    if not request.quiet:
         say(progress_line(monitor, wall0, sim_t0))
     # the recorder may run on another host (--only): its nodes' last messages are still on
     # their way to it, so this launcher too waits before it stops them
-    records = "recorder" in Monitor.started(args) or (
-        args.only and "recorder" not in args.without)
+    records = "recorder" in request.started() or (
+        request.only and "recorder" not in request.without)
     if records and not monitor.wait_recorded(monitor.state_step(), RECORD_WAIT_S):
         say(f"the recorder has not reported the last state (step {monitor.state_step()}) "
             f"within {RECORD_WAIT_S:g} s; stopping anyway")
@@ -274,14 +258,13 @@ def _dead(children: list[Child]) -> Child | None:
     return next((c for c in children if c.poll() is not None), None)
 
 
-def compare(args: argparse.Namespace) -> int:
+def compare(request: LaunchRequest) -> int:
     """Fly the mission with TLQR and PD into ``--out``/tlqr and /pd, then overlay them."""
     import subprocess
-    base: Path = args.out
+    base: Path = request.out
     dirs, codes = [], []
     for ctrl in ("tlqr", "pd"):
-        sub = argparse.Namespace(**vars(args))
-        sub.controller, sub.out, sub.compare = ctrl, base / ctrl, False
+        sub = replace(request, controller=ctrl, out=base / ctrl, compare=False)
         codes.append(fly(sub))
         if not (sub.out / "metrics.json").exists():
             return codes[-1]

@@ -24,8 +24,8 @@ from coquad_bringup.flight import compare, fly
 
 
 def main(argv: list[str] | None = None) -> int:
-    args = parse_args(sys.argv[1:] if argv is None else argv)
-    return compare(args) if args.compare else fly(args)
+    request = parse_args(sys.argv[1:] if argv is None else argv)
+    return compare(request) if request.compare else fly(request)
 
 
 if __name__ == "__main__":

@@ -2,17 +2,20 @@
 
 from __future__ import annotations
 
-import argparse
 import math
 import time
+from typing import TYPE_CHECKING
 
 from coquad_bringup.readiness import expected_endpoints
+
+if TYPE_CHECKING:
+    from coquad_bringup.planning import LaunchRequest
 
 
 class Monitor:
     """The launcher's own rclpy node: graph checks, start, progress, end of mission."""
 
-    def __init__(self, args: argparse.Namespace, domain_id: int | None):
+    def __init__(self, args: LaunchRequest, domain_id: int | None):
         import rclpy
         from rclpy.context import Context
         from rclpy.executors import SingleThreadedExecutor
@@ -35,7 +38,7 @@ class Monitor:
         self.expected: list[tuple[str, int, int]] | None = None   # expect() sets it
         # services only of the nodes this launcher starts: a stand-in node need not offer them
         self.services = [resolve(s.name, self.ns) for s in SERVICES
-                         if s.server in self.started(args)]
+                         if s.server in args.started()]
         self.last_state = None
         self.first_state_wall = None
         self.last_state_wall = 0.0
@@ -65,21 +68,15 @@ class Monitor:
         """The endpoints ``missing`` waits for: the contract's for ``n_agents`` agents."""
         from coquad_ros.graph import resolve, topic_specs
         args = self._args
-        started = self.started(args)
+        started = args.started()
         nowhere = frozenset(args.without) if args.only else frozenset()
         self.expected = [(resolve(spec.name, self.ns),
                           *expected_endpoints(spec, started, bool(args.only), nowhere))
-                         for spec in topic_specs(n_agents, getattr(args, "sensing", "ideal"))]
+                         for spec in topic_specs(n_agents, args.sensing)]
 
     def age_s(self) -> float:
         """Seconds since the node was made (how long discovery has run)."""
         return time.monotonic() - self.created
-
-    @staticmethod
-    def started(args) -> set[str]:
-        from coquad_ros.graph import nodes_for
-        names = set(args.only) if args.only else set(nodes_for(getattr(args, "sensing", "ideal")))
-        return names - set(args.without)
 
     def _on_state(self, msg) -> None:
         self.last_state_wall = time.monotonic()
@@ -130,12 +127,6 @@ class Monitor:
             taken = sub.handle.take_message(sub.msg_type, sub.raw)
             if taken is not None:
                 on_msg(taken[0])
-
-    @staticmethod
-    def elsewhere(args) -> set[str]:
-        """Nodes the run expects from another host or a driver."""
-        from coquad_ros.graph import nodes_for
-        return set(nodes_for(getattr(args, "sensing", "ideal"))) - Monitor.started(args)
 
     def discover(self, seconds: float) -> list[tuple[str, str]]:
         """Spin ``seconds`` (discovery of what is already there), then list the nodes."""

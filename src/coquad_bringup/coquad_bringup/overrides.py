@@ -10,18 +10,20 @@ same parameter; the run's record (run.json) states what flew.
 
 from __future__ import annotations
 
-import argparse
 from dataclasses import dataclass, field
 import difflib
 import math
 import re
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import yaml
 
 from coquad_bringup import schema
 from coquad_bringup.schema import UsageError
 from coquad_ros.graph import NODE_NAMES
+
+if TYPE_CHECKING:
+    from coquad_bringup.planning import LaunchRequest
 
 #: --set NODE:NAME that an option of the launcher owns -> that option
 OWNED_BY_OPTION = {("sim", "mode"): "--mode", ("sim", "duration_s"): "--duration",
@@ -32,7 +34,7 @@ OWNED_BY_OPTION = {("sim", "mode"): "--mode", ("sim", "duration_s"): "--duration
 
 @dataclass
 class Plan:
-    """The effective set-up of one run."""
+    """The effective set-up of one run (``planning.plan`` makes it of a ``LaunchRequest``)."""
 
     scenario: str
     controller: str
@@ -41,23 +43,28 @@ class Plan:
     n_agents: int
     sections: dict[str, dict[str, Any]]           # the overrides file: node -> parameters
     node_parameters: dict[str, dict[str, Any]] = field(default_factory=dict)  # effective
+    request: Any = None                           # the planning.LaunchRequest
+    nodes: tuple[str, ...] = ()                   # the nodes to start, in this order
+    placement: dict[str, Any] = field(default_factory=dict)   # node -> scheduling.Placement
+    environment: dict[str, str] = field(default_factory=dict)  # the children's
 
     @property
     def overrides_yaml(self) -> str:
         doc = {_section_key(k): {"ros__parameters": v} for k, v in self.sections.items() if v}
         return yaml.safe_dump(doc, sort_keys=False)
 
-    def run_info(self, args: argparse.Namespace) -> dict:
+    def run_info(self) -> dict:
         """run.json's set-up; the mission's goal only if this graph's guidance flies it."""
         from coquad_guidance.params import mission_goal
+        args = self.request
         started = set(args.only or NODE_NAMES) - set(args.without)
         goal = (mission_goal(self.node_parameters.get("guidance", {})) if "guidance" in started
                 else {"goal_ned_m": None, "circle": None})
         return {"scenario": self.scenario, "controller": self.controller, "mode": self.mode,
                 "agents": self.n_agents, "duration_s": self.duration_s,
                 "params_file": str(args.params), "overrides": self.sections,
-                "without": args.without, "only": args.only, "namespace": args.namespace,
-                "respawn": args.respawn,
+                "without": list(args.without), "only": list(args.only),
+                "namespace": args.namespace, "respawn": list(args.respawn),
                 "truth_vehicle": self.truth_vehicle(),
                 # the verdict's count of the odometry (a driver's may come at any rate)
                 "odometry_decimation": self.node_parameters["sim"].get(
@@ -158,15 +165,16 @@ def _choice(option: str, given, file_value, default, choices) -> str:
     return value
 
 
-def build_overrides(args: argparse.Namespace) -> Plan:
-    """Check every input and make the plan of the run; raises ``UsageError``."""
+def build_overrides(args: LaunchRequest) -> Plan:
+    """Check the parameters of a ``LaunchRequest`` (the file, the options, ``--set``, each
+    node's schema) and make the plan's parameters; raises ``UsageError``."""
     from coquad_control import CONTROLLERS
     from coquad_guidance.missions import DEFAULT_DURATION_S, MISSIONS
     from coquad_model.params import line_layout_parameters
     from coquad_sim.config import MODES
 
     values = _load_file(args.params)
-    sets = [_parse_set(item) for item in args.set]
+    sets = [_parse_set(item) for item in args.node_sets()]
     for node, name, _ in sets:
         if (node, name) in OWNED_BY_OPTION:
             raise UsageError(f"--set {node}:{name}=...: use {OWNED_BY_OPTION[node, name]} "
@@ -177,7 +185,7 @@ def build_overrides(args: argparse.Namespace) -> Plan:
     controller = _choice("--controller", args.controller,
                          values["controller"].get("controller"), CONTROLLERS[0], CONTROLLERS)
     mode = _choice("--mode", args.mode, values["sim"].get("mode"), MODES[0], MODES)
-    duration = args.duration if args.duration is not None else DEFAULT_DURATION_S[scenario]
+    duration = args.duration_s if args.duration_s is not None else DEFAULT_DURATION_S[scenario]
     if not (math.isfinite(duration) and duration > 0):
         raise UsageError(f"--duration {duration:g}: must be a finite number of seconds > 0")
     shared: dict[str, Any] = {}
@@ -201,13 +209,14 @@ def build_overrides(args: argparse.Namespace) -> Plan:
         effective[node] = merged
     _check_estimator_steps(args, effective["estimator"])
     n_agents = schema.n_agents(effective["sim"])
-    return Plan(scenario, controller, mode, float(duration), n_agents, sections, effective)
+    return Plan(scenario, controller, mode, float(duration), n_agents, sections, effective,
+                request=args)
 
 
-def _check_estimator_steps(args: argparse.Namespace, estimator: dict[str, Any]) -> None:
+def _check_estimator_steps(args: LaunchRequest, estimator: dict[str, Any]) -> None:
     """What the estimator would refuse at start, or wait for ever on: its timer on sim time;
     the sim's ``coquad/sensor_step`` from a plant that replaces the sim (it publishes none)."""
-    sensing = getattr(args, "sensing", "ideal")
+    sensing = args.sensing
     if sensing == "ideal" or "estimator" in args.without \
             or (args.only and "estimator" not in args.only):
         return

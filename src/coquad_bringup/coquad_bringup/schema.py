@@ -9,6 +9,7 @@ anything, with the message the node would die with.
 from __future__ import annotations
 
 import difflib
+import importlib
 from typing import Any
 
 #: parameters rcl gives every node
@@ -20,15 +21,17 @@ class UsageError(Exception):
     """A start-up error the user can fix: one line."""
 
 
+def _specs(role) -> tuple:
+    """The parameter schema a role names (``NodeSpec.parameters``, ``module:NAME``)."""
+    if not role.parameters:
+        return ()
+    module, _, name = role.parameters.partition(":")
+    return tuple(getattr(importlib.import_module(module), name))
+
+
 def _schemas() -> dict[str, dict[str, Any]]:
-    from coquad_control.params import ALLOCATOR_NODE_PARAMETERS, CONTROLLER_NODE_PARAMETERS
-    from coquad_estimation.params import ESTIMATOR_NODE_PARAMETERS
-    from coquad_guidance.params import GUIDANCE_PARAMETERS
-    from coquad_sim.config import SIM_NODE_PARAMETERS
-    nodes = {"sim": SIM_NODE_PARAMETERS, "controller": CONTROLLER_NODE_PARAMETERS,
-             "allocator": ALLOCATOR_NODE_PARAMETERS, "guidance": GUIDANCE_PARAMETERS,
-             "recorder": (), "estimator": ESTIMATOR_NODE_PARAMETERS}
-    return {node: {s.name: s for s in specs} for node, specs in nodes.items()}
+    from coquad_ros.graph import NODES
+    return {role.name: {s.name: s for s in _specs(role)} for role in NODES}
 
 
 _SCHEMAS: dict[str, dict[str, Any]] | None = None
@@ -107,7 +110,8 @@ def _validate(node: str, values: dict[str, Any]) -> None:
     """What the node does with its parameters at start, without ROS: the same errors."""
     from coquad_model.model import VehicleModel
     from coquad_model.params import vehicle_from_parameters
-    if node in ("sim", "controller", "allocator", "estimator"):
+    from coquad_ros.graph import ROLES
+    if ROLES[node].vehicle:
         model = VehicleModel.from_description(vehicle_from_parameters(values))
     if node == "sim":
         from coquad_sim.config import configs_from_parameters

@@ -27,13 +27,18 @@ def add_option(p: argparse.ArgumentParser) -> None:
                         "bridges), fused by the estimator")
 
 
-def apply(args: argparse.Namespace, error) -> None:
-    """Check ``--sensing`` against ``--set`` and add the profile's parameters to ``args.set``."""
-    for item in args.set:
+def owned_set(sets) -> str | None:
+    """Why one of ``sets`` (``--set`` items) is refused: it sets what ``--sensing`` owns."""
+    for item in sets:
         head = item.partition("=")[0]
         for node, name in OWNED:
             if head in (f"{node}:{name}", f"**:{name}"):
-                error(f"--set {item!r}: use --sensing (the launcher sets {node}:{name} from it)")
-    if args.sensing != "ideal":
-        args.set = [*args.set, f"sim:sensing.profile={args.sensing}",
-                    f"estimator:profile={args.sensing}"]
+                return f"--set {item!r}: use --sensing (the launcher sets {node}:{name} from it)"
+    return None
+
+
+def profile_sets(profile: str) -> tuple[str, ...]:
+    """The ``--set`` items a sensing profile stands for (none for ideal)."""
+    if profile == "ideal":
+        return ()
+    return tuple(f"{node}:{name}={profile}" for node, name in OWNED)

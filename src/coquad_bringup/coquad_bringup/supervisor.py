@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import argparse
 import ctypes
 import os
 from pathlib import Path
@@ -67,9 +66,10 @@ class Child:
         return "\n".join("    " + line for line in lines[-n:])
 
 
-def node_command(name: str, args: argparse.Namespace, overrides: Path, out: Path) -> list[str]:
-    from coquad_ros.graph import NODES
-    spec = next(n for n in NODES if n.name == name)
+def node_command(name: str, args, overrides: Path, out: Path) -> list[str]:
+    """The command line of node ``name`` of a ``LaunchRequest`` (its params and namespace)."""
+    from coquad_ros.graph import ROLES
+    spec = ROLES[name]
     exe = [str(Path(get_package_prefix(spec.package)) / "lib" / spec.package / spec.executable)]
     if name == "recorder":
         exe += ["--out", str(out / "run.mcap"), "--summary", str(out / "record_counts.json")]

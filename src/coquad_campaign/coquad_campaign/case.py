@@ -2,8 +2,9 @@
 directory the launcher writes (run.mcap, run.json, launch_params.yaml, metrics.json,
 report.md, figures on request) -> the case's result (its verdict and headline numbers).
 
-The arguments are the launcher's own (``coquad_bringup.cli.parse_args``): a case's parameters
-mean exactly what they mean in the graph, and ``graph_command`` re-flies it there.
+The arguments are the launcher's own (``coquad_bringup.cli.request_from_argv``, then
+``coquad_bringup.planning.plan``): a case's parameters mean exactly what they mean in the
+graph, and ``graph_command`` re-flies it there.
 """
 
 from __future__ import annotations
@@ -17,22 +18,11 @@ import traceback
 
 
 def plan_of(argv: list[str]):
-    """(args, Plan) of launcher arguments; raises ``UsageError`` (or SystemExit from argparse,
-    turned into a ValueError here) naming what is wrong."""
-    import contextlib
-    import io
-
-    from coquad_bringup.cli import parse_args
-    from coquad_bringup.overrides import build_overrides
-    said = io.StringIO()
-    try:
-        with contextlib.redirect_stderr(said):
-            args = parse_args(list(argv))
-    except SystemExit as exc:
-        why = said.getvalue().strip().splitlines()
-        raise ValueError(f"bad case arguments: {why[-1] if why else f'exit {exc.code}'}; "
-                         f"{argv}") from None
-    return args, build_overrides(args)
+    """The launcher's ``Plan`` of launcher arguments; raises ``UsageError`` naming what is
+    wrong, as the launcher's command line says it."""
+    from coquad_bringup.cli import request_from_argv
+    from coquad_bringup.planning import plan
+    return plan(request_from_argv(argv))
 
 
 def fly(argv: list[str], out: Path, figures: bool = False, record: bool = True) -> dict:
@@ -43,7 +33,7 @@ def fly(argv: list[str], out: Path, figures: bool = False, record: bool = True) 
     from coquad_tools.reporting import report_run
 
     out = Path(out)
-    args, plan = plan_of([*argv, "--out", str(out)])
+    plan = plan_of([*argv, "--out", str(out)])
     if plan.mode != "lockstep":
         raise ValueError("the in-process runner flies --mode lockstep only (use --graph)")
     wall0 = time.perf_counter()
@@ -56,7 +46,7 @@ def fly(argv: list[str], out: Path, figures: bool = False, record: bool = True) 
     if record:
         sink.write(out)
     wall = time.perf_counter() - wall0
-    info = {**plan.run_info(args), "runner": "in-process"}
+    info = {**plan.run_info(), "runner": "in-process"}
     rundir.write_run_json(out, info, wall, plan.duration_s / wall, 0, "mission flown")
     run = json.loads((out / "run.json").read_text())
     # the report reads the record's rows from memory: the same rows read_run makes of it

@@ -13,7 +13,7 @@ def main(argv: list[str] | None = None) -> int:
     from coquad_bringup.cli import parse_args
     from coquad_campaign.case import fly
     argv = list(sys.argv[1:] if argv is None else argv)
-    args = parse_args(argv)          # the launcher's checks and --help
+    request = parse_args(argv)       # the launcher's checks and --help
     rest, skip = [], False
     for a in argv:                   # --out is fly's, the rest the case's
         if skip:
@@ -22,8 +22,8 @@ def main(argv: list[str] | None = None) -> int:
             skip = True
         elif not a.startswith("--out="):
             rest.append(a)
-    r = fly(rest, args.out, figures=not args.no_report)
-    print(f"[coquad_campaign.fly] {r['summary']} -> {args.out} "
+    r = fly(rest, request.out, figures=request.figures)
+    print(f"[coquad_campaign.fly] {r['summary']} -> {request.out} "
           f"(flight {r['flight_wall_s']:.2f} s wall for {r['steps']} steps)")
     return int(r["exit_code"])
 

@@ -11,7 +11,7 @@ a best-effort writer, hence:
   (the profile of PX4's ROS 2 examples): the newest status even if it was written before
   we joined.
 
-The PX4 stand-in (``px4_standin``) uses them the other way round, as PX4 does.
+The PX4 stand-in (``coquad_testing.px4_standin``) uses them the other way round, as PX4 does.
 """
 
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy

@@ -14,9 +14,31 @@ from coquad_ros import topics
 
 @dataclass(frozen=True)
 class NodeSpec:
+    """One node role of the graph and its facts: the one table of them (``NODES``).
+
+    ``command_path``: between the state and the agents' commands (guidance's reference,
+    the controller's command, the allocator's agent commands): while one is dead in flight,
+    the sim flies its failsafe for every agent instead of waiting for their commands.
+    ``step_chain``: on the lockstep step's critical path, state -> (estimate ->) command ->
+    agent commands -> next state (guidance has one step of slack: docs/interfaces.md, "The
+    step protocol"); the launcher's real-time set-up places these. ``sensing``: the
+    ``--sensing`` profiles the node runs in (None: every one). ``vehicle``: it declares the
+    vehicle parameters (``vehicle.*``) and builds its model from them at start. ``start_rank``:
+    the launcher starts the nodes in increasing rank (the recorder first: the sim refuses to
+    start while a recorder it sees lacks a per-step topic, and a recorder started later would
+    miss the first steps). ``parameters``: ``module:NAME`` of the node's parameter schema (a
+    sequence of ``coquad_model.params.ParameterSpec``), '' for none.
+    """
+
     name: str
     package: str
     executable: str
+    command_path: bool = False
+    step_chain: bool = False
+    sensing: tuple[str, ...] | None = None
+    vehicle: bool = False
+    start_rank: int = 0
+    parameters: str = ""
 
 
 @dataclass(frozen=True)
@@ -35,25 +57,39 @@ class ServiceSpec:
     server: str
 
 
+#: sensing profiles (``--sensing``): ideal, the sim publishes the state; otherwise the sim
+#: publishes sensors and the truth, the estimator the state
+SENSING_PROFILES = ("ideal", "mocap", "outdoor", "odometry")
+
 NODES = (
-    NodeSpec("sim", "coquad_sim", "sim"),
-    NodeSpec("guidance", "coquad_guidance", "guidance"),
-    NodeSpec("controller", "coquad_control", "controller"),
-    NodeSpec("allocator", "coquad_control", "allocator"),
-    NodeSpec("recorder", "coquad_tools", "recorder"),
-    NodeSpec("estimator", "coquad_estimation", "estimator"),
+    NodeSpec("sim", "coquad_sim", "sim", step_chain=True, vehicle=True, start_rank=1,
+             parameters="coquad_sim.config:SIM_NODE_PARAMETERS"),
+    NodeSpec("guidance", "coquad_guidance", "guidance", command_path=True, start_rank=5,
+             parameters="coquad_guidance.params:GUIDANCE_PARAMETERS"),
+    NodeSpec("controller", "coquad_control", "controller", command_path=True, step_chain=True,
+             vehicle=True, start_rank=4,
+             parameters="coquad_control.params:CONTROLLER_NODE_PARAMETERS"),
+    NodeSpec("allocator", "coquad_control", "allocator", command_path=True, step_chain=True,
+             vehicle=True, start_rank=3,
+             parameters="coquad_control.params:ALLOCATOR_NODE_PARAMETERS"),
+    NodeSpec("recorder", "coquad_tools", "recorder", start_rank=0),
+    NodeSpec("estimator", "coquad_estimation", "estimator", step_chain=True,
+             sensing=SENSING_PROFILES[1:], vehicle=True, start_rank=2,
+             parameters="coquad_estimation.params:ESTIMATOR_NODE_PARAMETERS"),
 )
 NODE_NAMES = tuple(n.name for n in NODES)
-#: sensing profiles (``--sensing``): ideal, the sim publishes the state; otherwise the sim
-#: publishes sensors and the truth, the estimator the state (issue 15)
-SENSING_PROFILES = ("ideal", "mocap", "outdoor", "odometry")
-#: the estimator runs only when sensing is not ideal
-OPTIONAL_NODES = {"estimator": ("mocap", "outdoor", "odometry")}
+ROLES = {n.name: n for n in NODES}
+#: the nodes between the state and the agents' commands (``NodeSpec.command_path``)
+COMMAND_PATH = tuple(n.name for n in NODES if n.command_path)
+#: the lockstep step's critical path (``NodeSpec.step_chain``)
+STEP_CHAIN = tuple(n.name for n in NODES if n.step_chain)
+#: every node in the order the launcher starts them (``NodeSpec.start_rank``)
+START_ORDER = tuple(n.name for n in sorted(NODES, key=lambda n: n.start_rank))
 
 
 def nodes_for(sensing: str = "ideal") -> tuple[str, ...]:
     """Names of the nodes of the graph for a sensing profile."""
-    return tuple(n for n in NODE_NAMES if sensing in OPTIONAL_NODES.get(n, (sensing,)))
+    return tuple(n.name for n in NODES if n.sensing is None or sensing in n.sensing)
 
 
 def _sensing_specs(n_agents: int, sensing: str) -> tuple[TopicSpec, ...]:

@@ -13,11 +13,14 @@ import time
 from coquad_interfaces.msg import RecordProgress
 from coquad_ros import diagnostics as diag
 from coquad_ros import topics
-from coquad_ros.graph import AGENT_COMMAND_PATTERN, STAMPED_STEP_TOPICS, STEP_TOPICS, resolve
+from coquad_ros.graph import (
+    AGENT_COMMAND_PATTERN,
+    COMMAND_PATH,
+    STAMPED_STEP_TOPICS,
+    STEP_TOPICS,
+    resolve,
+)
 from coquad_sim import telemetry
-
-#: nodes on the command path: when one is dead, lockstep stops waiting for the agents
-COMMAND_PATH = ("guidance", "controller", "allocator")
 
 
 class SimSupervision:

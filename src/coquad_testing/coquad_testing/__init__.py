@@ -2,6 +2,6 @@
 
 ``graph_run`` and ``launch_watch`` run the launcher on a test's own domain and watch it with
 bounded waits; ``standins`` are a plant and a controller written from the contract only (what a
-hardware driver must do); ``contract`` reads the contract document's tables; ``netns`` makes
-network namespaces for two-host tests.
+hardware driver must do); ``px4_standin`` plays PX4 for the bridges; ``contract`` reads the
+contract document's tables; ``netns`` makes network namespaces for two-host tests.
 """

@@ -9,7 +9,8 @@
   coquad_sim's; only the pure ``coquad_model.VehicleModel`` (mass, inertia, eq. 21 rotor
   matrix, eq. 14 mixing) is shared.
 * ``StepPublisher``: a stand-in plant's ``/clock`` and ``coquad/state`` of step k (this one's
-  and ``coquad_px4``'s PX4 stand-in plant).
+  and ``px4_standin``'s).
+* ``StartOnce``: a stand-in plant's ``coquad/start`` (state 0, once).
 * ``StandInController``: instead of ``controller``: state k + reference of step k-1 ->
   ``coquad/system_command`` (step k, stamp of state k), a plain PD per axis around the
   reference with its feed-forward. Zero command before the first reference.
@@ -167,7 +168,27 @@ class StepPublisher:
         self._state_pub.publish(fill_state(msg, x))
 
 
-class StandInPlant(Node):
+class StartOnce:
+    """Mixin of a lockstep stand-in plant (a Node): its ``coquad/start`` publishes state 0 and
+    sets ``started``, once; a second call is refused (``already running``). The plant has
+    ``step`` (-1 before the start), ``started`` (an Event), ``_lock`` and ``_publish(k)``, and
+    calls ``_serve_start()`` in its constructor."""
+
+    def _serve_start(self) -> None:
+        self.create_service(Trigger, topics.START, self._on_start)
+
+    def _on_start(self, request, response):
+        with self._lock:
+            if self.step >= 0:
+                response.success, response.message = False, f"already running ({self.step})"
+                return response
+            self.started.set()
+            self._publish(0)
+        response.success, response.message = True, f"{self.get_name()} started"
+        return response
+
+
+class StandInPlant(StartOnce, Node):
     """Lockstep plant: ``/clock`` + ``coquad/state`` out, ``agent_j/cmd`` in; it honours the
     recorder's back-pressure (``coquad/record_progress``, ``RECORD_WINDOW_STEPS``) as the sim
     does, so that the record of a lockstep run on it is complete too."""
@@ -194,7 +215,7 @@ class StandInPlant(Node):
         for j in range(self.n):
             self.create_subscription(AgentCommand, topics.agent_command(j + 1),
                                      partial(self._on_command, j), qos.CONTROL)
-        self.create_service(Trigger, topics.START, self._on_start)
+        self._serve_start()
         self._recorded = -1
         self._held = False
         self._progress = self.create_subscription(RecordProgress, topics.RECORD_PROGRESS,
@@ -211,15 +232,6 @@ class StandInPlant(Node):
                 self._held = False
                 self._publish(self.step + 1)
 
-    def _on_start(self, request, response):
-        with self._lock:
-            if self.step >= 0:
-                response.success, response.message = False, f"already running ({self.step})"
-                return response
-            self.started.set()
-            self._publish(0)
-        response.success, response.message = True, "hardware plant started"
-        return response
 
     def _on_command(self, j: int, msg: AgentCommand) -> None:
         with self._lock:

@@ -11,7 +11,7 @@ For tests without PX4 (there is none here). It replaces the ``sim`` (``--without
   odometry), ``coquad/start``;
 * physics: each vehicle's setpoints through PX4's allocation (``Px4Allocation``: ``u = M_n c``
   clipped to [0, 1], rotor thrust ``CT u``) to squared rotor speeds, then the same rigid
-  body as coquad_testing's ``StandInPlant`` (``RigidBody``: eq. 21, eq. 14, ground).
+  body as ``standins.StandInPlant`` (``RigidBody``: eq. 21, eq. 14, ground).
 
 Stepping: lockstep like the sim, the setpoints of state k being recognised by their
 ``timestamp_sample`` (= t_k in us, set by the bridge). The plant holds state 0 until every
@@ -29,25 +29,16 @@ import numpy as np
 from rclpy.clock import Clock as RosClock
 from rclpy.clock import ClockType
 from rclpy.node import Node
-from std_srvs.srv import Trigger
 
 from coquad_model.model import VehicleModel
 from coquad_model.rotations import quat_from_matrix, rot_z
 from coquad_px4 import px4_qos
 from coquad_px4 import topics as px4_topics
 from coquad_px4.normalisation import Px4Allocation, geometry_from_quadrotor
-from coquad_px4.standin_commander import StandInCommander
 from coquad_ros import topics
-from coquad_testing.standins import RigidBody, StepPublisher
-from px4_msgs.msg import (
-    OffboardControlMode,
-    VehicleCommand,
-    VehicleCommandAck,
-    VehicleOdometry,
-    VehicleStatus,
-    VehicleThrustSetpoint,
-    VehicleTorqueSetpoint,
-)
+from coquad_testing.px4_commander import StandInCommander
+from coquad_testing.standins import RigidBody, StartOnce, StepPublisher
+from px4_msgs import msg as px4
 
 
 class _Vehicle:
@@ -55,13 +46,13 @@ class _Vehicle:
         self.n = n
         self.cmdr = StandInCommander(system_id=n + 1)
         ns = px4_topics.vehicle_namespace(n)
-        self.ack_pub = node.create_publisher(VehicleCommandAck,
+        self.ack_pub = node.create_publisher(px4.VehicleCommandAck,
                                              f"{ns}/{px4_topics.VEHICLE_COMMAND_ACK}",
                                              px4_qos.PX4_WRITER)
-        self.status_pub = node.create_publisher(VehicleStatus,
+        self.status_pub = node.create_publisher(px4.VehicleStatus,
                                                 f"{ns}/{px4_topics.VEHICLE_STATUS}",
                                                 px4_qos.PX4_WRITER)
-        self.odom_pub = node.create_publisher(VehicleOdometry,
+        self.odom_pub = node.create_publisher(px4.VehicleOdometry,
                                               f"{ns}/{px4_topics.VEHICLE_ODOMETRY}",
                                               px4_qos.PX4_WRITER)
         self.thrust_us: int | None = None
@@ -70,7 +61,7 @@ class _Vehicle:
         self.land_commanded = threading.Event()      # a NAV_LAND was accepted
 
 
-class Px4StandInPlant(Node):
+class Px4StandInPlant(StartOnce, Node):
     """Lockstep plant behind N stand-in PX4s (see the module docstring)."""
 
     def __init__(self, model: VehicleModel, duration_s: float, control_rate_hz: float = 250.0,
@@ -100,18 +91,20 @@ class Px4StandInPlant(Node):
         self.vehicles = [_Vehicle(n, self) for n in range(1, model.n_agents + 1)]
         for v in self.vehicles:
             ns = px4_topics.vehicle_namespace(v.n)
-            self.create_subscription(OffboardControlMode,
+            self.create_subscription(px4.OffboardControlMode,
                                      f"{ns}/{px4_topics.OFFBOARD_CONTROL_MODE}",
                                      partial(self._on_mode, v), px4_qos.PX4_READER)
-            self.create_subscription(VehicleThrustSetpoint, f"{ns}/{px4_topics.THRUST_SETPOINT}",
+            self.create_subscription(px4.VehicleThrustSetpoint,
+                                     f"{ns}/{px4_topics.THRUST_SETPOINT}",
                                      partial(self._on_thrust, v), px4_qos.PX4_READER)
-            self.create_subscription(VehicleTorqueSetpoint, f"{ns}/{px4_topics.TORQUE_SETPOINT}",
+            self.create_subscription(px4.VehicleTorqueSetpoint,
+                                     f"{ns}/{px4_topics.TORQUE_SETPOINT}",
                                      partial(self._on_torque, v), px4_qos.PX4_READER)
-            self.create_subscription(VehicleCommand, f"{ns}/{px4_topics.VEHICLE_COMMAND}",
+            self.create_subscription(px4.VehicleCommand, f"{ns}/{px4_topics.VEHICLE_COMMAND}",
                                      partial(self._on_command, v), px4_qos.PX4_READER)
         self._out = StepPublisher(self, control_rate_hz,
                                   topics.GROUND_TRUTH if estimator else topics.STATE)
-        self.create_service(Trigger, topics.START, self._on_start)
+        self._serve_start()
         self.create_timer(0.05, self._tick, clock=self._steady)
 
     def _wall(self) -> float:
@@ -121,34 +114,34 @@ class Px4StandInPlant(Node):
         return round(k * 1e6 / self.rate_hz)
 
     # ---- PX4 side -------------------------------------------------------------------------
-    def _on_mode(self, v: _Vehicle, msg: OffboardControlMode) -> None:
+    def _on_mode(self, v: _Vehicle, msg: px4.OffboardControlMode) -> None:
         with self._lock:
             v.cmdr.on_heartbeat(self._wall(), msg.thrust_and_torque)
 
-    def _on_thrust(self, v: _Vehicle, msg: VehicleThrustSetpoint) -> None:
+    def _on_thrust(self, v: _Vehicle, msg: px4.VehicleThrustSetpoint) -> None:
         with self._lock:
             v.cmdr.on_setpoint(thrust=msg.xyz)
             v.thrust_us = msg.timestamp_sample
             self._maybe_advance()
 
-    def _on_torque(self, v: _Vehicle, msg: VehicleTorqueSetpoint) -> None:
+    def _on_torque(self, v: _Vehicle, msg: px4.VehicleTorqueSetpoint) -> None:
         with self._lock:
             v.cmdr.on_setpoint(torque=msg.xyz)
             v.torque_us = msg.timestamp_sample
             self._maybe_advance()
 
-    def _on_command(self, v: _Vehicle, msg: VehicleCommand) -> None:
+    def _on_command(self, v: _Vehicle, msg: px4.VehicleCommand) -> None:
         with self._lock:
             result = v.cmdr.on_command(self._wall(), msg.command, msg.param1, msg.param2,
                                        msg.target_system)
             if result is not None:
-                ack = VehicleCommandAck(command=msg.command, result=result,
-                                        target_system=msg.source_system,
-                                        target_component=msg.source_component,
-                                        from_external=False)
+                ack = px4.VehicleCommandAck(command=msg.command, result=result,
+                                            target_system=msg.source_system,
+                                            target_component=msg.source_component,
+                                            from_external=False)
                 ack.timestamp = self._t_us(max(self.step, 0))
                 v.ack_pub.publish(ack)
-                if msg.command == VehicleCommand.VEHICLE_CMD_NAV_LAND and result == 0:
+                if msg.command == px4.VehicleCommand.VEHICLE_CMD_NAV_LAND and result == 0:
                     v.land_commanded.set()
             self._publish_status(v, force=True)
 
@@ -157,10 +150,12 @@ class Px4StandInPlant(Node):
         if not force and key == v.last_status:
             return
         v.last_status = key
-        s = VehicleStatus(nav_state=v.cmdr.nav_state, nav_state_user_intention=v.cmdr.nav_state,
-                          arming_state=v.cmdr.arming_state, system_id=v.cmdr.system_id,
-                          component_id=1, vehicle_type=VehicleStatus.VEHICLE_TYPE_ROTARY_WING,
-                          pre_flight_checks_pass=True)
+        s = px4.VehicleStatus(nav_state=v.cmdr.nav_state,
+                              nav_state_user_intention=v.cmdr.nav_state,
+                              arming_state=v.cmdr.arming_state, system_id=v.cmdr.system_id,
+                              component_id=1,
+                              vehicle_type=px4.VehicleStatus.VEHICLE_TYPE_ROTARY_WING,
+                              pre_flight_checks_pass=True)
         s.timestamp = self._t_us(max(self.step, 0))
         v.status_pub.publish(s)
 
@@ -174,16 +169,6 @@ class Px4StandInPlant(Node):
             self._maybe_advance()
 
     # ---- coquad side ------------------------------------------------------------------------
-    def _on_start(self, request, response):
-        with self._lock:
-            if self.step >= 0:
-                response.success, response.message = False, f"already running ({self.step})"
-                return response
-            self.started.set()
-            self._publish(0)
-        response.success, response.message = True, "PX4 stand-in plant started"
-        return response
-
     def _maybe_advance(self) -> None:
         if self.step < 0 or self.finished.is_set():
             return
@@ -239,8 +224,8 @@ class Px4StandInPlant(Node):
         psi = self.model.vehicle.agents[j].yaw_rad
         R = self.body.R
         r_agent = R @ rot_z(psi)
-        o = VehicleOdometry(pose_frame=VehicleOdometry.POSE_FRAME_NED,
-                            velocity_frame=VehicleOdometry.VELOCITY_FRAME_NED)
+        o = px4.VehicleOdometry(pose_frame=px4.VehicleOdometry.POSE_FRAME_NED,
+                                velocity_frame=px4.VehicleOdometry.VELOCITY_FRAME_NED)
         o.timestamp = o.timestamp_sample = t_us
         o.position = (self.body.p + R @ r).tolist()
         o.q = quat_from_matrix(r_agent).tolist()
