@@ -10,12 +10,12 @@ import json
 import numpy as np
 import pytest
 
-from coquad_estimation.evaluation import (
+from coquad_testing.graph_run import assert_flown, launch
+from coquad_tools.evaluation import (
     estimate_vs_truth,
     read_statuses,
     truth_final_error,
 )
-from coquad_testing.graph_run import assert_flown, launch
 from coquad_tools.recording import read_run
 
 pytestmark = pytest.mark.graph
@@ -106,7 +106,7 @@ def test_circle_on_mocap_through_a_lost_body_and_an_outlier(ros_domain, tmp_path
     before, around = worst(OUTLIER_S - 1.0, OUTLIER_S), worst(OUTLIER_S, OUTLIER_S + 1.0)
     during_outage = worst(OUTAGE_S[0], sum(OUTAGE_S))
     statuses = read_statuses(r.out / "run.mcap", "estimator")
-    lost = [s for s in statuses if s[3].get("lost_agents") == "1"]
+    lost = [s for s in statuses if s[3].get("lost_agents") == 1]
     rejected = [int(dict(kv.split("=") for kv in s[3]["rejected_by_sensor"].split(";")
                          if kv).get("mocap/agent_2", 0)) for s in statuses]
     stamps = np.array([s[0] for s in statuses])
@@ -144,7 +144,7 @@ def test_every_position_source_lost_degrades_within_half_a_second(ros_domain, tm
     degraded_at = float(est.t_s[~np.isfinite(est["position_ned_m"][:, 0])][0])
     failsafe_at = float(te.t_s[te["degraded"] > 0][0])
     statuses = read_statuses(r.out / "run.mcap", "estimator")
-    reported = next(s[0] for s in statuses if s[3].get("degraded") == "true")
+    reported = next(s[0] for s in statuses if s[3].get("degraded") is True)
     engaged = next((s[0] for s in read_statuses(r.out / "run.mcap", "controller")
                     if s[2].startswith("failsafe")), None)
     print(f"every source lost at {lost_at:g} s: estimate degraded at {degraded_at:.3f} s, "
@@ -177,7 +177,7 @@ def test_setpoint_on_the_agents_odometry_through_a_lost_agent(ros_domain, tmp_pa
     ev, h, a, said = on_the_estimate(r)
     saturated = r.metrics["saturation"]["any_pct"]
     statuses = read_statuses(r.out / "run.mcap", "estimator")
-    lost = [s[0] for s in statuses if s[3].get("lost_agents") == "2"]
+    lost = [s[0] for s in statuses if s[3].get("lost_agents") == 2]
     print(f"odometry set-point: {said}; saturated {saturated:.2f} % of the time; agent 2 "
           f"reported lost {lost[0] if lost else float('nan'):.2f} to "
           f"{lost[-1] if lost else float('nan'):.2f} s")

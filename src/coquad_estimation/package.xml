@@ -19,8 +19,6 @@
   <exec_depend>python3-numpy</exec_depend>
   <test_depend>python3-pytest</test_depend>
   <test_depend>coquad_sim</test_depend>
-  <exec_depend>python3-mcap</exec_depend>
-  <exec_depend>python3-mcap-ros2-support</exec_depend>
 
   <export>
     <build_type>ament_python</build_type>

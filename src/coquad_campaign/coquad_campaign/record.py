@@ -102,7 +102,7 @@ class Record:
         """The ``coquad_tools.recording.Flight`` that ``read_run`` would make of the record."""
         import numpy as np
 
-        from coquad_tools.recording import _LAYOUT, Flight, _parse_value, _series
+        from coquad_tools.recording import SERIES_FIELDS, Flight, add_diagnostics, series
         types = {t: _type_name(cls) for t, cls in self._types().items()}
         counts = self.counts()
         f = Flight(directory=Path(directory), run=run, counts=counts,
@@ -110,22 +110,13 @@ class Record:
         for key, rows in (("state", self.states), ("reference", self.references),
                           ("position_reference", self.position_references),
                           ("system_command", self.commands), ("tracking_error", self.errors)):
-            setattr(f, key, _series(rows, _LAYOUT[key][1]))
-        f.agents = {j + 1: _series(r, _LAYOUT["agent"][1])
+            setattr(f, key, series(rows, SERIES_FIELDS[key]))
+        f.agents = {j + 1: series(r, SERIES_FIELDS["agent"])
                     for j, r in enumerate(self.agent_rows) if r}
         if self.estimates:           # as read_run: the estimate is coquad/state, the truth
-            f.estimate = _series(self.estimates, _LAYOUT["state"][1])
+            f.estimate = series(self.estimates, SERIES_FIELDS["state"])
         for msg in self.diagnostic_msgs:
-            t = msg.header.stamp.sec + msg.header.stamp.nanosec * 1e-9
-            for status in msg.status:
-                values = {kv.key: _parse_value(kv.value) for kv in status.values}
-                level = status.level
-                f.diagnostics[status.name] = {
-                    "level": int(level) if not isinstance(level, bytes) else level[0],
-                    "message": status.message, "hardware_id": status.hardware_id,
-                    "values": values, "t_s": t}
-                if "sim" in status.name.lower():
-                    f.sim_status_history.append((t, values))
+            add_diagnostics(f, msg)
         if self.states:
             f.state_steps_raw = np.array([r[0] for r in self.states], dtype=np.int64)
         return f

@@ -19,20 +19,22 @@ from mcap.reader import NonSeekingReader
 from mcap_ros2.decoder import DecoderFactory
 import numpy as np
 
+from coquad_ros import topics
+
 MCAP_NAME = "run.mcap"
 RUN_JSON_NAME = "run.json"
 
 _AGENT_RE = re.compile(r"(?:^|/)agent_(\d+)/cmd$")
 # suffix -> key of the series it feeds
-_SUFFIXES = {
-    "/coquad/state": "state",
-    "/coquad/ground_truth": "ground_truth",
-    "/coquad/reference": "reference",
-    "/coquad/position_reference": "position_reference",
-    "/coquad/system_command": "system_command",
-    "/coquad/tracking_error": "tracking_error",
-    "/diagnostics": "diagnostics",
-}
+_SUFFIXES = {"/" + name: key for name, key in (
+    (topics.STATE, "state"),
+    (topics.GROUND_TRUTH, "ground_truth"),
+    (topics.REFERENCE, "reference"),
+    (topics.POSITION_REFERENCE, "position_reference"),
+    (topics.SYSTEM_COMMAND, "system_command"),
+    (topics.TRACKING_ERROR, "tracking_error"),
+    (topics.DIAGNOSTICS, "diagnostics"),
+)}
 
 
 class RecordError(Exception):
@@ -75,6 +77,8 @@ class Flight:
     diagnostics: dict[str, dict] = field(default_factory=dict)  # status name -> last status
     # every status of the sim in record order: (stamp [s], values), for failsafe intervals
     sim_status_history: list[tuple[float, dict]] = field(default_factory=list)
+    # every status in record order, by name: (stamp [s], level, message, values)
+    status_history: dict[str, list[tuple[float, int, str, dict]]] = field(default_factory=dict)
     state_steps_raw: np.ndarray | None = None   # every state step as recorded (for gaps)
     truncated: bool = False                    # the file ended early (recorder killed)
     warnings: list[str] = field(default_factory=list)
@@ -131,7 +135,11 @@ _LAYOUT = {
 }
 
 
-def _series(rows: list, names: list[str]) -> Series | None:
+#: the fields of each series (``Flight.state.fields`` ...; ``agent``: ``Flight.agents[j]``)
+SERIES_FIELDS = {key: names for key, (_row, names) in _LAYOUT.items()}
+
+
+def series(rows: list, names: list[str]) -> Series | None:
     """Rows (step, t, f1, f2, ...) -> Series sorted by step, first occurrence of a step kept."""
     if not rows:
         return None
@@ -156,7 +164,8 @@ def _classify(topic: str) -> tuple[str, int] | None:
     return None
 
 
-def _parse_value(text: str):
+def parse_value(text: str):
+    """A diagnostic value (a string) as the bool, int or float it spells, else the string."""
     if text in ("True", "False", "true", "false"):
         return text in ("True", "true")
     try:
@@ -167,6 +176,22 @@ def _parse_value(text: str):
         return float(text)
     except ValueError:
         return text
+
+
+def add_diagnostics(flight: Flight, msg) -> None:
+    """One DiagnosticArray into ``flight.diagnostics`` (the newest status per name),
+    ``status_history`` (every status) and ``sim_status_history`` (the sim's)."""
+    t_s = _stamp_s(msg.header)
+    for status in msg.status:
+        values = {kv.key: parse_value(kv.value) for kv in status.values}
+        level = int(status.level) if not isinstance(status.level, bytes) else status.level[0]
+        flight.diagnostics[status.name] = {
+            "level": level, "message": status.message, "hardware_id": status.hardware_id,
+            "values": values, "t_s": t_s}
+        flight.status_history.setdefault(status.name, []).append(
+            (t_s, level, status.message, values))
+        if "sim" in status.name.lower():
+            flight.sim_status_history.append((t_s, values))
 
 
 def read_run(directory: str | Path) -> Flight:
@@ -194,12 +219,12 @@ def read_run(directory: str | Path) -> Flight:
     types: dict[str, str] = {}
     rows: dict[str, list] = {k: [] for k in _LAYOUT if k != "agent"}
     agent_rows: dict[int, list] = {}
-    diagnostics: dict[str, dict] = {}
     decoders: dict[int, object] = {}
     routes: dict[int, tuple[str, int] | None] = {}
     factory = DecoderFactory()
     truncated = False
-    sim_history: list[tuple[float, dict]] = []
+    flight = Flight(directory=directory, run=run, counts=counts, types=types,
+                    warnings=warnings)
     with open(path, "rb") as f:
         reader = NonSeekingReader(f)
         try:
@@ -225,15 +250,7 @@ def read_run(directory: str | Path) -> Flight:
                 if key == "agent":
                     agent_rows.setdefault(j, []).append(_row_agent(msg))
                 elif key == "diagnostics":
-                    for status in msg.status:
-                        values = {kv.key: _parse_value(kv.value) for kv in status.values}
-                        diagnostics[status.name] = {
-                            "level": int(status.level) if not isinstance(status.level, bytes)
-                            else status.level[0],
-                            "message": status.message, "hardware_id": status.hardware_id,
-                            "values": values, "t_s": _stamp_s(msg.header)}
-                        if "sim" in status.name.lower():
-                            sim_history.append((_stamp_s(msg.header), values))
+                    add_diagnostics(flight, msg)
                 else:
                     rows[key].append(_LAYOUT[key][0](msg))
         except Exception as exc:  # noqa: BLE001 - a cut file ends with any of several errors
@@ -242,17 +259,15 @@ def read_run(directory: str | Path) -> Flight:
                             "read what precedes")
     if not counts:
         raise RecordError(f"{path} holds no message")
-    flight = Flight(directory=directory, run=run, counts=counts, types=types,
-                    diagnostics=diagnostics, sim_status_history=sim_history,
-                    truncated=truncated, warnings=warnings)
+    flight.truncated = truncated
     for key in rows:
         if key in ("diagnostics", "ground_truth"):
             continue
-        setattr(flight, key, _series(rows[key], _LAYOUT[key][1]))
-    flight.agents = {j: _series(r, _LAYOUT["agent"][1]) for j, r in sorted(agent_rows.items())}
+        setattr(flight, key, series(rows[key], _LAYOUT[key][1]))
+    flight.agents = {j: series(r, _LAYOUT["agent"][1]) for j, r in sorted(agent_rows.items())}
     if rows["state"]:
         flight.state_steps_raw = np.array([r[0] for r in rows["state"]], dtype=np.int64)
-    truth = _series(rows["ground_truth"], _LAYOUT["ground_truth"][1])
+    truth = series(rows["ground_truth"], _LAYOUT["ground_truth"][1])
     if truth is not None:
         flight.estimate, flight.state = flight.state, truth
     return flight
