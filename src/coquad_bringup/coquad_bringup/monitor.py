@@ -46,6 +46,7 @@ class Monitor:
         # The monitor only needs the newest state: keep-last-1 readers it takes from when it
         # polls (poll()), so it does not wake at every step of the graph (it used to cost
         # more CPU per step than any node).
+        self._own_subscriptions = ("/" + topics.STATE, "/" + topics.POSITION_REFERENCE)
         self._state_sub = self.node.create_subscription(SystemState, topics.STATE,
                                                         self._on_state, qos.LATEST)
         self._posref_sub = self.node.create_subscription(
@@ -172,7 +173,7 @@ class Monitor:
         for name, pubs, subs in self.expected:
             have_p = self.node.count_publishers(name)
             have_s = self.node.count_subscribers(name)
-            if name.endswith("/coquad/state") or name.endswith("/coquad/position_reference"):
+            if name.endswith(self._own_subscriptions):
                 have_s -= 1   # the launcher's own subscription
             if have_p < pubs:
                 out.append(f"{name}: {have_p}/{pubs} publishers")

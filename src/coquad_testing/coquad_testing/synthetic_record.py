@@ -10,6 +10,8 @@ from __future__ import annotations
 import json
 from pathlib import Path
 
+from coquad_ros import topics
+
 
 class SyntheticRecord:
     """Builds one synthetic record: call the add_* methods per step, then write()."""
@@ -27,13 +29,12 @@ class SyntheticRecord:
             TrackingError,
         )
         self.prefix = prefix
-        self.types = {
-            "/clock": Clock, "/coquad/state": SystemState, "/coquad/ground_truth": SystemState,
-            "/coquad/reference": AttitudeReference,
-            "/coquad/position_reference": PositionReference,
-            "/coquad/system_command": SystemCommand, "/coquad/tracking_error": TrackingError,
-            "/agent_1/cmd": AgentCommand, "/agent_2/cmd": AgentCommand,
-            "/diagnostics": DiagnosticArray}
+        self.types = {topics.CLOCK: Clock, **{"/" + name: cls for name, cls in (
+            (topics.STATE, SystemState), (topics.GROUND_TRUTH, SystemState),
+            (topics.REFERENCE, AttitudeReference), (topics.POSITION_REFERENCE, PositionReference),
+            (topics.SYSTEM_COMMAND, SystemCommand), (topics.TRACKING_ERROR, TrackingError),
+            (topics.agent_command(1), AgentCommand), (topics.agent_command(2), AgentCommand),
+            (topics.DIAGNOSTICS, DiagnosticArray))}}
         self.messages: list[tuple[str, int, object]] = []
 
     def add(self, topic, t_ns, msg):
@@ -58,7 +59,7 @@ class SyntheticRecord:
                     schemas[type_name] = w.register_schema(
                         name=type_name, encoding="ros2msg",
                         data=message_definition(type_name).encode())
-                name = topic if topic == "/clock" else self.prefix + topic
+                name = topic if topic == topics.CLOCK else self.prefix + topic
                 channels[topic] = w.register_channel(topic=name, message_encoding="cdr",
                                                      schema_id=schemas[type_name])
             for seq, (topic, t_ns, msg) in enumerate(self.messages):

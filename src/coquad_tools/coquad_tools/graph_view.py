@@ -8,6 +8,8 @@ import time
 import rclpy
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 
+from coquad_ros.topics import CLOCK
+
 SPIN_SLICE_S = 0.05
 _OWN_PREFIX = "_coquad_inspect_"
 UNKNOWN_NAME = "_UNKNOWN_"          # rmw's placeholder for a node not yet discovered
@@ -111,7 +113,7 @@ class Inspector:
         """Topics with at least one endpoint besides this node: [(name, types)]."""
         out = []
         for name, types in self.node.get_topic_names_and_types():
-            if not (self._in_ns(name) or name == "/clock") or not self._visible(name):
+            if not (self._in_ns(name) or name == CLOCK) or not self._visible(name):
                 continue
             pubs, subs = self.endpoints(name)
             if pubs or subs:

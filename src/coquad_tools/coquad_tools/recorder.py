@@ -74,7 +74,7 @@ BATCH_PERIOD_S = 0.005
 DRAIN_BATCH_MAX = 10_000
 SKIP = ("/rosout", "/parameter_events")
 #: not recorded (see the module docstring)
-NOT_RECORDED = ("/clock",)
+NOT_RECORDED = (topics.CLOCK,)
 _TIME_LE, _TIME_BE = struct.Struct("<iI"), struct.Struct(">iI")
 
 

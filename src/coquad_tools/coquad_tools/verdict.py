@@ -25,6 +25,8 @@ import math
 
 import numpy as np
 
+from coquad_ros import topics
+
 from .recording import Flight
 
 #: most severe first -> exit code of the launcher
@@ -98,15 +100,15 @@ def _data_findings(f: Flight, m: dict) -> list[dict]:
     out: list[dict] = []
     st = f.state
     if st is None or len(st) == 0:
-        return [{"kind": "data_lost", "topic": "coquad/state", "missing": None,
+        return [{"kind": "data_lost", "topic": topics.STATE, "missing": None,
                  "text": "no state in the record"}]
     gaps = m["recording"]["state_steps"]
     if gaps["missing"]:
-        out.append({"kind": "data_lost", "topic": "coquad/state", "missing": gaps["missing"],
+        out.append({"kind": "data_lost", "topic": topics.STATE, "missing": gaps["missing"],
                     "text": f"{gaps['missing']} state steps missing"})
     last = int(st.step[-1])
     series = {name: getattr(f, name) for name in _STEP_SERIES}
-    series.update({f"agent_{j}/cmd": a for j, a in f.agents.items()})
+    series.update({topics.agent_command(j): a for j, a in f.agents.items()})
     for name, s in series.items():
         if s is None or len(s) == 0:
             continue
@@ -118,17 +120,17 @@ def _data_findings(f: Flight, m: dict) -> list[dict]:
                         "text": f"{name}: {n} steps missing"})
     run = m["run"]
     every = run.get("odometry_decimation")        # None: not the sim's odometry
-    count = sum(c for t, c in f.counts.items() if t.endswith("/coquad/odom"))
+    count = sum(c for t, c in f.counts.items() if t.endswith("/" + topics.ODOMETRY))
     expected = int(np.count_nonzero(st.step % every == 0)) if every else 0
     if count and count < expected:
-        out.append({"kind": "data_lost", "topic": "coquad/odom", "missing": expected - count,
-                    "text": f"coquad/odom: {expected - count} fewer than the states' steps "
+        out.append({"kind": "data_lost", "topic": topics.ODOMETRY, "missing": expected - count,
+                    "text": f"{topics.ODOMETRY}: {expected - count} fewer than the states' steps "
                             f"divisible by {every}"})
     duration, recorded, dt = (run.get("duration_s"), run.get("recorded_sim_time_s"),
                               run.get("control_period_s"))
     if duration and recorded is not None and dt and recorded < duration - 1.5 * dt \
             and (run.get("exit") or {}).get("code", 0) == 0:
-        out.append({"kind": "data_lost", "topic": "coquad/state", "missing": None,
+        out.append({"kind": "data_lost", "topic": topics.STATE, "missing": None,
                     "text": f"the record ends at {recorded:.3f} s of {duration:g} s"})
     if f.truncated:
         out.append({"kind": "data_lost", "topic": "run.mcap", "missing": None,
