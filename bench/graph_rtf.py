@@ -25,7 +25,7 @@ import common
 import floor
 import graph_direct
 
-from coquad_bringup import cli
+from coquad_bringup import placement as placements
 from coquad_ros.graph import SENSING_PROFILES
 
 
@@ -67,7 +67,7 @@ def main() -> None:
              + common.forward("--cpus", a.cpus) + ["--sensing", a.sensing])
     ring_shape = "ring" if a.sensing == "ideal" else "ring4"
     from coquad_ros.graph import NODE_NAMES
-    placement = cli.parse_placements(a.priority, a.cpus, NODE_NAMES)
+    placement = placements.parse_placements(a.priority, a.cpus, NODE_NAMES)
     floor_placement = placement if a.floor_scheduling == "same" else {}
     print(common.scheduling_line(placement) + f" (floor: {a.floor_scheduling})", flush=True)
     steps = common.steps_of(a.duration)

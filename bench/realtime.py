@@ -24,7 +24,7 @@ import time
 
 import common
 
-from coquad_bringup import cli
+from coquad_bringup import placement as placements
 
 
 class Probe:
@@ -149,7 +149,7 @@ def main() -> None:
                     help="passed to the launcher: CPU latency request (/dev/cpu_dma_latency)")
     a = ap.parse_args()
     from coquad_ros.graph import NODE_NAMES
-    placement = cli.parse_placements(a.priority, a.cpus, NODE_NAMES, a.fifo)
+    placement = placements.parse_placements(a.priority, a.cpus, NODE_NAMES, a.fifo)
     # the probe (this process) keeps the default: with --fifo it shares the CPUs the chain
     # leaves and may stamp a state late (docs/performance.md); the sim's counters do not
     print(common.scheduling_line(placement), flush=True)
