@@ -1,18 +1,20 @@
-"""The environment the launcher gives the nodes it starts (flight._environment)."""
+"""The environment the launcher gives the nodes it starts (planning.environment)."""
 
-import argparse
+import os
 import signal
 import subprocess
 import sys
 
-from coquad_bringup import config, flight
+from coquad_bringup import config, planning
 
 
 def test_the_nodes_run_on_the_domain_unbuffered_and_leave_their_stacks_on_a_fault(monkeypatch):
     for name in ("PYTHONFAULTHANDLER", "ROS_AUTOMATIC_DISCOVERY_RANGE", "ROS_DOMAIN_ID"):
         monkeypatch.delenv(name, raising=False)
     monkeypatch.setenv(config.FASTDDS_PROFILE_VARIABLES[0], str(config.fastdds_profile_file()))
-    env, domain = flight._environment(argparse.Namespace(domain_id=77))
+    request = planning.LaunchRequest(domain_id=77)
+    env = planning.environment(request, os.environ)
+    domain = planning.domain_of(env)
     assert domain == 77 and env["ROS_DOMAIN_ID"] == "77"
     assert env["ROS_AUTOMATIC_DISCOVERY_RANGE"] == "LOCALHOST"
     assert env["PYTHONUNBUFFERED"] == "1"
