@@ -17,8 +17,11 @@ import pytest
 from scipy.optimize import brentq
 
 from coquad_testing.synthetic_record import SyntheticRecord, stamp
+from coquad_tools import figures
 from coquad_tools.analysis import Options, compute_metrics
+from coquad_tools.record_repair import is_complete
 from coquad_tools.recording import RecordError, read_run
+from coquad_tools.report import main as report_main
 from coquad_tools.reporting import compare_runs, report_run
 
 DT = 0.02            # [s] control period of the synthetic runs
@@ -398,3 +401,28 @@ def test_missing_record_and_cli(tmp_path, setpoint_run):
     assert "| state steps missing | 0 |" in r.stdout
     assert "| X settling time | 3.91 s |" in r.stdout
     assert "report: " in r.stdout
+
+
+def test_metrics_and_report_are_written_before_the_figures(tmp_path, monkeypatch):
+    d = make_run(tmp_path / "run", run=RUN_JSON, n_steps=200)
+    seen = {}
+
+    def figures_after_the_verdict(directory, flight, bands):
+        seen["metrics"] = json.loads((directory / "metrics.json").read_text())["verdict"]
+        seen["report"] = (directory / "report.md").read_text()
+        return []
+    monkeypatch.setattr(figures, "single_run_figures", figures_after_the_verdict)
+    m, _ = report_run(d)
+    assert seen["metrics"]["status"] == m["verdict"]["status"]
+    assert "## Verdict" in seen["report"]
+
+
+def test_coquad_report_repairs_a_record_that_lost_its_end(tmp_path, capsys):
+    d = make_run(tmp_path / "cut", run=None, n_steps=400, chunk_size=16 * 1024)
+    data = (d / "run.mcap").read_bytes()
+    (d / "run.mcap").write_bytes(data[: len(data) // 2])      # the launcher killed in flight
+    assert not is_complete(d / "run.mcap")
+    assert report_main([str(d), "--no-figures", "-q"]) == 0
+    assert is_complete(d / "run.mcap")
+    assert "repaired" in capsys.readouterr().err
+    assert (d / "metrics.json").is_file()

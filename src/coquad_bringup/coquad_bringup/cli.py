@@ -10,6 +10,7 @@ from pathlib import Path
 from coquad_bringup import cpu_latency, scheduling, sensing
 from coquad_bringup.config import default_params_file
 from coquad_bringup.exits import EXIT_USAGE
+from coquad_bringup.schema import number
 
 # the recorder only listens: it yields to the others and stays on one CPU. Guidance has one
 # step of slack only (docs/interfaces.md, "The step protocol"): lowering it too measured no
@@ -19,6 +20,8 @@ DEFAULT_CPUS = {"recorder": "last"}
 #: the step's chain: state -> (estimate ->) command -> agent commands -> next state
 CRITICAL_PATH = ("sim", "estimator", "controller", "allocator")
 DESCRIPTION = "Launch the coquad graph: every node its own process, a flight record, a report."
+#: the longest flight (simulated seconds) the launcher accepts: a day
+MAX_DURATION_S = 86400.0
 
 
 class _Parser(argparse.ArgumentParser):
@@ -120,6 +123,10 @@ def parse_args(argv: list[str]) -> argparse.Namespace:
     for name in args.without + args.only + args.respawn:
         if name not in NODE_NAMES:
             p.error(f"unknown node {name!r}; nodes are {', '.join(NODE_NAMES)}")
+    both = sorted(set(args.without) & set(args.only))
+    if both:
+        p.error(f"--without {both[0]} --only {both[0]}: a node cannot be both started and "
+                "not started")
     if args.namespace:
         from rclpy.validate_namespace import validate_namespace
         try:
@@ -133,17 +140,21 @@ def parse_args(argv: list[str]) -> argparse.Namespace:
     if args.cpu_latency is not None:
         why = "must be >= 0" if args.cpu_latency < 0 else cpu_latency.check_allowed()
         if why:
-            p.error(f"--cpu-latency {args.cpu_latency}: {why}")
+            p.error(f"--cpu-latency {number(args.cpu_latency)}: {why}")
     if args.agents is not None and args.agents < 2:
         p.error("--agents must be >= 2")
-    if args.duration is not None and not (math.isfinite(args.duration) and args.duration > 0):
-        p.error(f"--duration {args.duration:g}: must be a finite number of seconds > 0")
+    if args.duration is not None and not (math.isfinite(args.duration)
+                                          and 0 < args.duration <= MAX_DURATION_S):
+        p.error(f"--duration {args.duration:g}: must be a finite number of seconds in "
+                f"(0, {MAX_DURATION_S:g}]")
     if args.domain_id is not None and not 0 <= args.domain_id <= 232:
-        p.error(f"--domain-id {args.domain_id}: must be in 0..232")
+        p.error(f"--domain-id {number(args.domain_id)}: must be in 0..232")
     for name in ("connect_timeout", "settle", "death_grace", "stall_timeout", "census_wait"):
         v = getattr(args, name)
         if not (math.isfinite(v) and v >= 0):
             p.error(f"--{name.replace('_', '-')} {v:g}: must be a finite number >= 0")
+    if args.params.is_dir():
+        p.error(f"--params {args.params}: is a directory, not a parameters file")
     if not args.params.is_file():
         p.error(f"--params: no such file {args.params}")
     return args

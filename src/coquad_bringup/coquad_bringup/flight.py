@@ -1,8 +1,10 @@
 """One flight: check, start the children, wait for the graph, start, fly, stop, judge.
 
-Nothing in ``--out`` is deleted before every input is checked and the domain is found free;
-after the flight, whatever ended it (the duration, Ctrl-C, a node's death), the record is
-made readable, run.json written and the report judged: the verdict is the exit code.
+Nothing in ``--out`` is deleted before the sim has started: a previous run's results are set
+aside when the nodes start and put back if the run never starts (``rundir``). After the
+flight, whatever ended it (the duration, Ctrl-C, SIGTERM, a node's death), the record is made
+readable, run.json written and the report judged (metrics.json and report.md before the
+figures): the verdict is the exit code.
 """
 
 from __future__ import annotations
@@ -97,7 +99,7 @@ def fly(args: argparse.Namespace) -> int:
     latency = CpuLatency(getattr(args, "cpu_latency", None))
     code, reason = EXIT_OK, "mission flown"
     wall0, sim_t0 = time.monotonic(), 0.0
-    flew = False
+    flew = began = False
     try:
         nodes = monitor.discover(args.census_wait - monitor.age_s())
         found = census.before_start(nodes, args.namespace, Monitor.elsewhere(args),
@@ -107,7 +109,7 @@ def fly(args: argparse.Namespace) -> int:
                   flush=True)
             return EXIT_USAGE
         try:
-            rundir.clear_previous(out)
+            rundir.set_aside(out, say)
             rundir.write_text(out / "launch_params.yaml", plan.overrides_yaml)
         except rundir.RunDirError as exc:
             return rundir.fail(exc)
@@ -128,6 +130,8 @@ def fly(args: argparse.Namespace) -> int:
         say("scheduling: " + "; ".join(f"{n} {args.placement[n]}" for n in names))
         _connect(args, monitor, children, interrupted, wall0)
         _start(args, monitor, started)
+        began = True
+        rundir.drop_aside(out)
         wall0 = time.monotonic()
         sim_t0 = monitor.sim_time_s()
         _fly(args, plan, monitor, children, interrupted, wall0, sim_t0)
@@ -160,6 +164,15 @@ def fly(args: argparse.Namespace) -> int:
             signal.signal(s, h)
     if not flew:
         return code
+    if not began:
+        try:
+            if rundir.restore_aside(out):
+                say(f"{reason} before the start: the previous run's results in {out} are back "
+                    "(this attempt's logs are in logs/)")
+                return code
+        except rundir.RunDirError as exc:
+            rundir.fail(exc)
+            return code
     rtf = sim_elapsed / wall if wall > 0 else float("nan")
     say(f"{reason}: {sim_elapsed:.1f} s simulated in {wall:.1f} s wall (RTF {rtf:.2f})")
     if "recorder" in started:

@@ -16,6 +16,20 @@ ROS_PARAMETERS = {"use_sim_time": False, "start_type_description_service": True}
 ROS_PREFIXES = ("qos_overrides.",)
 
 
+def number(v) -> str:
+    """A value for a message: a number with ``%g``'s six digits when it is long (an integer of
+    300 digits is ``1e+299``), anything else as ``repr``."""
+    if isinstance(v, bool) or not isinstance(v, (int, float)):
+        return repr(v)
+    if isinstance(v, int) and abs(v) < 10**15:
+        return str(v)
+    if isinstance(v, int):
+        digits = str(abs(v))
+        mantissa = f"{digits[0]}.{digits[1:6]}".rstrip("0").rstrip(".")
+        return f"{'-' if v < 0 else ''}{mantissa}e+{len(digits) - 1:02d}"
+    return f"{v:g}"
+
+
 class UsageError(Exception):
     """A start-up error the user can fix: one line."""
 
@@ -82,13 +96,13 @@ def _check_type(node: str, name: str, value: Any, spec) -> None:
           isinstance(value, (list, tuple)) if isinstance(d, (list, tuple)) else True)
     if not ok:
         raise UsageError(f"{node}: parameter {name} must be {kinds.get(type(d), type(d))}, "
-                         f"got {value!r}")
+                         f"got {number(value)}")
     lo, hi = spec.min_value, spec.max_value
     if isinstance(value, (int, float)) and not isinstance(value, bool) and (
             (lo is not None and value < lo) or (hi is not None and value > hi)):
-        raise UsageError(f"{node}: parameter {name} = {value!r} is outside "
-                         f"[{lo if lo is not None else '-inf'}, "
-                         f"{hi if hi is not None else 'inf'}]")
+        raise UsageError(f"{node}: parameter {name} = {number(value)} is outside "
+                         f"[{number(lo) if lo is not None else '-inf'}, "
+                         f"{number(hi) if hi is not None else 'inf'}]")
 
 
 def check_values(node: str, values: dict[str, Any]) -> None:

@@ -35,19 +35,32 @@ def parse_args(argv: list[str] | None = None) -> argparse.Namespace:
                         "case on its own ROS domain")
     p.add_argument("--no-figures", action="store_true", help="no campaign figures")
     p.add_argument("--list", action="store_true", help="print the cases and exit")
+    p.add_argument("--max-cases", type=int, default=None, metavar="N",
+                   help="fly up to N cases (default: refuse a campaign of more than "
+                        "10000)")
+    p.add_argument("--force", action="store_true",
+                   help="write into an --out that holds another campaign's cases (its "
+                        "summary and report are replaced)")
     a = p.parse_args(argv)
     if a.workers is not None and a.workers < 1:
         p.error("--workers must be >= 1")
+    if a.max_cases is not None and a.max_cases < 1:
+        p.error("--max-cases must be >= 1")
     if a.ray and a.graph:
         p.error("--ray and --graph: choose one")
     return a
 
 
 def main(argv: list[str] | None = None) -> int:
-    from coquad_campaign import execute, spec, summary
+    from coquad_campaign import checks, execute, spec, summary
     a = parse_args(argv)
+    if a.file.is_dir():
+        print(f"coquad_campaign: {a.file} is a directory, not a campaign file",
+              file=sys.stderr)
+        return EXIT_USAGE
     try:
-        camp = spec.load(a.file)
+        camp = spec.load(a.file, max_cases=a.max_cases or spec.MAX_CASES)
+        checks.check(camp)
     except spec.CampaignError as exc:
         print(f"coquad_campaign: {exc}", file=sys.stderr)
         return EXIT_USAGE
@@ -56,6 +69,12 @@ def main(argv: list[str] | None = None) -> int:
             print(c.id, c.controller, json.dumps(c.factors), " ".join(c.argv))
         return EXIT_OK
     out = a.out
+    other = other_campaign(out, camp.cases)
+    if other and not a.force:
+        print(f"coquad_campaign: --out {out} holds another campaign ({other}); give another "
+              "--out, or --force to replace its summary and report", file=sys.stderr)
+        return EXIT_USAGE
+    print(f"[coquad_campaign] {camp.name}: {len(camp.cases)} cases -> {out}", flush=True)
     (out / "cases").mkdir(parents=True, exist_ok=True)
     if a.file.resolve() != (out / "campaign.yaml").resolve():
         shutil.copyfile(a.file, out / "campaign.yaml")
@@ -75,6 +94,22 @@ def main(argv: list[str] | None = None) -> int:
     say(f"{len(results) - len(failed)}/{len(results)} cases within tolerances; "
         + ", ".join(str(p) for p in paths[:2]))
     return EXIT_FAILED if failed else EXIT_OK
+
+
+def other_campaign(out: Path, cases) -> str:
+    """Why ``out`` holds another campaign's cases ('' if none, or the same: it resumes)."""
+    try:
+        before = json.loads((out / "cases.json").read_text())
+    except FileNotFoundError:
+        return ""
+    except (OSError, ValueError) as exc:
+        return f"its cases.json is unreadable: {exc}"
+    old_ids = {c.get("id") for c in before if isinstance(c, dict)}
+    new_ids = {c.id for c in cases}
+    if old_ids == new_ids:
+        return ""
+    return (f"{len(old_ids)} cases, {len(old_ids & new_ids)} of them in this one of "
+            f"{len(new_ids)}")
 
 
 if __name__ == "__main__":

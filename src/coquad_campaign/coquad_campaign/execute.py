@@ -48,6 +48,29 @@ def save_result(out: Path, case: Case, result: dict) -> dict:
     return result
 
 
+PR_SET_PDEATHSIG = 1          # prctl(2) option: the signal a process gets when its parent dies
+
+
+def die_with_parent(parent_pid: int) -> None:
+    """A pool worker's initializer: the worker is killed (SIGKILL) when the campaign process
+    dies, even by SIGKILL, instead of flying on as an orphan (Linux ``prctl(2)``
+    PR_SET_PDEATHSIG; elsewhere only the check below). A parent already gone: exit now."""
+    if sys.platform.startswith("linux"):
+        import ctypes
+        import signal
+        libc = ctypes.CDLL(None, use_errno=True)
+        libc.prctl(PR_SET_PDEATHSIG, int(signal.SIGKILL), 0, 0, 0)
+    if os.getppid() != parent_pid:
+        os._exit(1)
+
+
+def process_pool(workers: int) -> ProcessPoolExecutor:
+    """The local pool: spawned workers (no state shared with this process) that die with it."""
+    return ProcessPoolExecutor(max_workers=workers,
+                               mp_context=multiprocessing.get_context("spawn"),
+                               initializer=die_with_parent, initargs=(os.getpid(),))
+
+
 def fly_case(argv: list[str], out: str, figures: bool, record: bool) -> dict:
     """One in-process case (what a pool worker or a Ray task runs)."""
     from coquad_campaign.case import safe_fly
@@ -95,8 +118,7 @@ def run_local(cases: list[Case], out: Path, workers: int, figures: bool, record:
               progress: Progress) -> list[dict]:
     """The cases on a process pool of ``workers`` (spawned: no state shared with this one)."""
     results: list[dict] = []
-    ctx = multiprocessing.get_context("spawn")
-    with ProcessPoolExecutor(max_workers=workers, mp_context=ctx) as pool:
+    with process_pool(workers) as pool:
         futures: dict[Future, Case] = {}
         for case in cases:
             futures[pool.submit(fly_case, case.argv, str(case_dir(out, case)), figures,

@@ -60,8 +60,30 @@ _KEYS = {"name", "base", "factors", "design", "samples", "repeat", "seed", "figu
          "description", "paired"}
 
 
+#: cases a campaign may have unless asked for more (``--max-cases``)
+MAX_CASES = 10_000
+
+
 class CampaignError(ValueError):
     """The campaign file is invalid: one line naming the key."""
+
+
+def _template(name: str):
+    """The value whose type the factor ``name`` takes: the base option's, or the schema
+    default of NODE:NAME (of one element for NAME[i]); None if not known."""
+    if name == "agents":
+        return 2
+    if name == "duration_s":
+        return 1.0
+    if ":" not in name:
+        return None
+    from coquad_bringup.schema import default_of
+    m = _INDEXED.match(name)
+    node, _, pname = (m.group("name") if m else name).partition(":")
+    d = default_of(node, pname)
+    if m:
+        return d[0] if isinstance(d, (list, tuple)) and d else None
+    return d
 
 
 @dataclass(frozen=True)
@@ -130,26 +152,48 @@ def _factor(name: str, spec) -> Factor:
         num = int(spec.get("num", 2))
         if num < 1:
             raise CampaignError(f"{where}.num: must be >= 1")
-        return Factor(name, values=tuple(np.linspace(lo, hi, num).tolist()))
+        values = np.linspace(lo, hi, num).tolist()
+        template = _template(name)
+        if isinstance(template, int) and not isinstance(template, bool):
+            # an integer parameter (sim:seed, agents) gets integers, or a clear refusal
+            if any(not float(v).is_integer() for v in np.round(values, 9)):
+                raise CampaignError(f"{where}: {name} is an integer; range {lo:g}..{hi:g} in "
+                                    f"{num} values gives {', '.join(f'{v:g}' for v in values)}")
+            values = [int(round(v)) for v in values]
+        return Factor(name, values=tuple(values))
     for kind in ("uniform", "normal"):
         if kind in spec:
             a, b = (float(v) for v in spec[kind])
-            if (kind == "uniform" and b < a) or (kind == "normal" and b < 0):
-                raise CampaignError(f"{where}.{kind}: [low, high] or [mean, std >= 0]")
+            if kind == "uniform" and b < a:
+                raise CampaignError(f"{where}.uniform: [low, high] with low <= high, got "
+                                    f"[{a:g}, {b:g}]")
+            if kind == "normal" and b < 0:
+                raise CampaignError(f"{where}.normal: [mean, std] with std >= 0, got "
+                                    f"[{a:g}, {b:g}]")
             return Factor(name, draw=(kind, a, b), bounds=(spec.get("min"), spec.get("max")))
     raise CampaignError(f"{where}: needs values, range, uniform or normal")
 
 
-def load(path: str | Path) -> Campaign:
+def load(path: str | Path, max_cases: int = MAX_CASES) -> Campaign:
     """Read and check a campaign file; its cases are in ``Campaign.cases``."""
     try:
         doc = yaml.safe_load(Path(path).read_text(encoding="utf-8")) or {}
     except (OSError, yaml.YAMLError) as exc:
         raise CampaignError(f"{path}: {str(exc).splitlines()[0]}") from None
-    return from_dict(doc, default_name=Path(path).stem)
+    return from_dict(doc, default_name=Path(path).stem, max_cases=max_cases)
 
 
-def from_dict(doc: dict, default_name: str = "campaign") -> Campaign:
+def count_cases(c: Campaign) -> int:
+    """The number of cases ``expand`` makes, without making them."""
+    fixed = [f for f in c.factors if not f.random and
+             (c.design == "grid" or f.name in c.paired)]
+    n = c.samples if c.design == "sample" else 1
+    for f in fixed:
+        n *= len(f.values)
+    return n * c.repeat
+
+
+def from_dict(doc: dict, default_name: str = "campaign", max_cases: int = MAX_CASES) -> Campaign:
     if not isinstance(doc, dict):
         raise CampaignError("a campaign file is a mapping (base, factors, ...)")
     unknown = set(doc) - _KEYS
@@ -175,6 +219,10 @@ def from_dict(doc: dict, default_name: str = "campaign") -> Campaign:
         raise CampaignError("samples: a sampled design needs samples >= 1")
     if c.repeat < 1:
         raise CampaignError("repeat: must be >= 1")
+    n = count_cases(c)
+    if n > max_cases:
+        raise CampaignError(f"{n} cases, more than {max_cases}: give --max-cases {n} to fly "
+                            "them all")
     c.cases = expand(c)
     return c
 
@@ -227,8 +275,15 @@ def _set_value(sets: dict, name: str, value) -> None:
     if base_name not in sets:
         node, _, pname = base_name.partition(":")
         from coquad_bringup.schema import default_of
-        sets[base_name] = list(default_of(node, pname))
+        d = default_of(node, pname)
+        if not isinstance(d, (list, tuple)):
+            raise CampaignError(f"factors.{name}: {base_name} is " + (
+                "not a parameter of any node" if d is None else "not a list parameter"))
+        sets[base_name] = list(d)
     vec = list(sets[base_name])
+    if not 0 <= i < len(vec):
+        raise CampaignError(f"factors.{name}: {base_name} has {len(vec)} elements "
+                            f"(indices 0..{len(vec) - 1})")
     vec[i] = value
     sets[base_name] = vec
 

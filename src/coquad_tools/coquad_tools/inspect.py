@@ -109,8 +109,11 @@ def cmd_nodes(ins: Inspector, args) -> int:
     for n in names:
         print(n)
     if args.expect is not None and args.expect not in names:
-        print(f"coquad_inspect: node {args.expect} not found within {args.timeout} s",
+        print(f"coquad_inspect: node {args.expect} not found within {args.timeout:g} s",
               file=sys.stderr)
+        return 1
+    if not names:
+        print(f"coquad_inspect: no node found within {args.timeout:g} s", file=sys.stderr)
         return 1
     return 0
 
@@ -344,8 +347,13 @@ def build_parser() -> argparse.ArgumentParser:
 def main(argv: list[str] | None = None) -> int:
     parser = build_parser()
     args = parser.parse_args(argv)
-    if args.timeout <= 0 or args.settle < 0:
-        parser.error("--timeout must be > 0 and --settle >= 0")
+    if not (math.isfinite(args.timeout) and args.timeout > 0):
+        parser.error(f"--timeout {args.timeout:g}: must be a finite number of seconds > 0")
+    if not (math.isfinite(args.settle) and args.settle >= 0):
+        parser.error(f"--settle {args.settle:g}: must be a finite number of seconds >= 0")
+    duration = getattr(args, "duration", None)
+    if duration is not None and not (math.isfinite(duration) and duration > 0):
+        parser.error(f"--duration {duration:g}: must be a finite number of seconds > 0")
     if getattr(args, "count", None) is not None and args.count < 1:
         parser.error("-n must be >= 1")
     if getattr(args, "window", 1) < 1:

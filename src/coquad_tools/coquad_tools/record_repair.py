@@ -5,7 +5,14 @@ before the crash, but no summary and no footer, so a seeking reader (Foxglove, `
 ``mcap.reader.make_reader``) refuses it. ``repair`` streams what is there and writes it again
 as a complete file (summary, indexes, footer), in the place of the original.
 
-    python -m coquad_tools.record_repair runs/demo/run.mcap
+It never destroys what it cannot read: a file that does not start with the MCAP magic (a
+report, an empty file, a directory) is refused and left as it is. The repaired copy is written
+beside the original (``NAME.repairing``), flushed to disk and read back with a seeking reader;
+only if it opens and holds every message recovered does it replace the original, atomically
+(``os.replace``). No ``.orig`` copy is kept: the repaired file holds every message a reader
+can get out of the original, and the original is never touched if the copy fails.
+
+    python -m coquad_tools.record_repair runs/demo/run.mcap     # exit 0 done, 1 refused, 2 usage
 """
 
 from __future__ import annotations
@@ -18,6 +25,17 @@ import sys
 from mcap.exceptions import McapError
 from mcap.reader import NonSeekingReader, make_reader
 from mcap.writer import CompressionType, Writer
+
+#: the first bytes of every MCAP file (the MCAP specification, "Magic")
+MAGIC = b"\x89MCAP0\r\n"
+
+
+class NotMcapError(ValueError):
+    """The file is not an MCAP file (or is empty): it is refused, and left as it is."""
+
+
+class RepairError(OSError):
+    """The repaired copy did not read back whole: the original is left as it is."""
 
 
 @dataclass(frozen=True)
@@ -36,12 +54,37 @@ def is_complete(path: Path) -> bool:
         return False
 
 
+def check_mcap(path: Path) -> None:
+    """Raise ``NotMcapError`` unless ``path`` is a file that starts with the MCAP magic."""
+    path = Path(path)
+    if path.is_dir():
+        raise NotMcapError(f"{path} is a directory, not an MCAP file")
+    with open(path, "rb") as f:
+        head = f.read(len(MAGIC))
+    if not head:
+        raise NotMcapError(f"{path} is empty, not an MCAP file; left as it is")
+    if head != MAGIC:
+        raise NotMcapError(f"{path} is not an MCAP file (it starts with {head!r}, an MCAP "
+                           f"with {MAGIC!r}); left as it is")
+
+
+def count_messages(path: Path) -> int:
+    """Messages a seeking reader finds in ``path`` (it must open: summary and footer)."""
+    with open(path, "rb") as f:
+        reader = make_reader(f)
+        if reader.get_summary() is None:
+            raise RepairError(f"{path}: the repaired copy has no summary")
+        return sum(1 for _ in reader.iter_messages(log_time_order=False))
+
+
 def repair(path: Path) -> RepairResult:
     """Rewrite ``path`` from what a streaming read recovers, if it is not complete.
 
-    Raises ``OSError`` if the file cannot be read or the repaired copy cannot be written (the
-    original is then left as it was)."""
+    Raises ``NotMcapError`` if it is not an MCAP file, ``OSError`` if it cannot be read or
+    the repaired copy cannot be written or does not read back whole; the original is then
+    left as it was."""
     path = Path(path)
+    check_mcap(path)
     if is_complete(path):
         with open(path, "rb") as f:
             stats = make_reader(f).get_summary().statistics
@@ -77,6 +120,17 @@ def repair(path: Path) -> RepairResult:
         except Exception as exc:  # noqa: BLE001 - a cut file ends with any of several errors
             error = f"{type(exc).__name__}: {exc}"
         writer.finish()
+        dst.flush()
+        os.fsync(dst.fileno())
+    try:
+        kept = count_messages(tmp)
+        if kept != count:
+            raise RepairError(f"{tmp}: {kept} messages read back of {count} written")
+    except Exception as exc:
+        tmp.unlink(missing_ok=True)
+        if isinstance(exc, OSError):
+            raise
+        raise RepairError(f"{tmp}: the repaired copy does not read back ({exc})") from None
     os.replace(tmp, path)
     return RepairResult(True, count, error or "no summary or footer")
 
@@ -88,6 +142,9 @@ def main(argv: list[str] | None = None) -> int:
         return 2
     try:
         r = repair(Path(args[0]))
+    except NotMcapError as exc:
+        print(f"record_repair: {exc}", file=sys.stderr)
+        return 1
     except OSError as exc:
         print(f"record_repair: {exc}", file=sys.stderr)
         return 1

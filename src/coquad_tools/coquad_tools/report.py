@@ -3,7 +3,9 @@
     coquad_report DIR                       # DIR/run.mcap (+ DIR/run.json if present)
     coquad_report --compare DIR_A DIR_B [--labels tlqr pd] [--out OUTDIR]
 
-Writes DIR/metrics.json, DIR/report.md and PNG figures into DIR, prints a compact metrics
+A record cut short (the recorder or the launcher killed) is first repaired in place
+(``coquad_tools.record_repair``), so that other readers open it too. Writes DIR/metrics.json,
+DIR/report.md and PNG figures into DIR, prints a compact metrics
 table (markdown) and the figure paths. With --compare, overlays the runs in OUTDIR
 (compare_*.png, compare.md, compare.json; default OUTDIR: DIR_A/../compare) and writes each
 run's own report too. The metric definitions are in coquad_tools/metrics.py and at the end of
@@ -20,7 +22,7 @@ import sys
 
 from coquad_tools import metrics as mx
 from coquad_tools.analysis import SCENARIOS, Options
-from coquad_tools.recording import RecordError
+from coquad_tools.recording import MCAP_NAME, RecordError
 from coquad_tools.reporting import compare_runs, compare_table, metrics_table, report_run
 
 
@@ -50,6 +52,21 @@ def build_parser() -> argparse.ArgumentParser:
     return p
 
 
+def repair_record(directory: Path, warn) -> None:
+    """Make ``directory``'s run.mcap complete if it lost its end; it is read either way."""
+    from coquad_tools.record_repair import NotMcapError, is_complete, repair
+    path = directory / MCAP_NAME if directory.is_dir() else directory
+    if not path.is_file() or is_complete(path):
+        return
+    try:
+        r = repair(path)
+    except (NotMcapError, OSError) as exc:
+        warn(f"{path}: incomplete and not repaired ({exc}); reading what it holds")
+        return
+    warn(f"{path}: the record had no summary ({r.error}): repaired, {r.messages} messages "
+         "kept")
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = build_parser()
     args = parser.parse_args(argv)
@@ -60,9 +77,14 @@ def main(argv: list[str] | None = None) -> int:
     except ValueError as exc:
         parser.error(str(exc))
     say = (lambda *a: None) if args.quiet else print
+
+    def warn(text: str) -> None:
+        print(f"coquad_report: {text}", file=sys.stderr)
     try:
         if args.compare:
             dirs = ([args.dir] if args.dir else []) + list(args.compare)
+            for d in dirs:
+                repair_record(d, warn)
             if len(dirs) < 2:
                 parser.error("--compare needs at least two run directories")
             out = args.out or dirs[0].resolve().parent / "compare"
@@ -77,6 +99,7 @@ def main(argv: list[str] | None = None) -> int:
             return 0
         if args.dir is None:
             parser.error("give a run directory, or --compare DIR_A DIR_B")
+        repair_record(args.dir, warn)
         m, figs = report_run(args.dir, opts, not args.no_figures)
     except RecordError as exc:
         print(f"coquad_report: {exc}", file=sys.stderr)

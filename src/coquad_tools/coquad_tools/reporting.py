@@ -1,4 +1,9 @@
-"""Write a run's metrics.json, report.md and figures; compare several runs side by side."""
+"""Write a run's metrics.json, report.md and figures; compare several runs side by side.
+
+The verdict comes first: metrics.json and report.md are written before matplotlib is even
+imported, then the figures, then report.md again with their links. A launcher stopped by a
+signal thus has its verdict within its stop grace, whatever the figures cost.
+"""
 
 from __future__ import annotations
 
@@ -7,7 +12,6 @@ import json
 import math
 from pathlib import Path
 
-from . import figures
 from .analysis import Options, compute_metrics, headline, settling_bands
 from .recording import Flight, read_run
 
@@ -239,7 +243,14 @@ def report_run(directory: str | Path, opts: Options | None = None, make_figures:
     directory = Path(directory)
     f = flight or read_run(directory)
     m = compute_metrics(f, opts)
-    figs = figures.single_run_figures(f.directory, f, settling_bands(m)) if make_figures else []
+    m["figures"] = []
+    write_json(f.directory / "metrics.json", m)
+    (f.directory / "report.md").write_text(render_markdown(m, []), encoding="utf-8")
+    if not make_figures:
+        return m, []
+    # matplotlib only once the verdict is on disk
+    from . import figures
+    figs = figures.single_run_figures(f.directory, f, settling_bands(m))
     m["figures"] = [str(p) for p in figs]
     write_json(f.directory / "metrics.json", m)
     (f.directory / "report.md").write_text(render_markdown(m, figs), encoding="utf-8")
@@ -282,7 +293,10 @@ def compare_runs(directories: Sequence[str | Path], out: str | Path,
         else:
             m = compute_metrics(f, opts)
         runs[label] = {"directory": str(f.directory), "metrics": m}
-    figs = figures.compare_figures(out, list(zip(labels, flights))) if make_figures else []
+    figs = []
+    if make_figures:
+        from . import figures
+        figs = figures.compare_figures(out, list(zip(labels, flights)))
     table_rows = [h[0] for h in headline(runs[labels[0]]["metrics"])]
     values = {lab: dict(headline(runs[lab]["metrics"])) for lab in labels}
     rows = [[name] + [values[lab].get(name, "n/a") for lab in labels] for name in table_rows]

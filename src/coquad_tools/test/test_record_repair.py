@@ -61,3 +61,30 @@ def test_file_cut_in_a_chunk_keeps_what_precedes(tmp_path, capsys):
 @pytest.mark.parametrize("argv", [[], ["-h"], ["a", "b"]])
 def test_cli_usage(argv):
     assert main(argv) == 2
+
+
+@pytest.mark.parametrize("content", [b"", b"# coquad flight report\n" * 300, bytes(range(256))])
+def test_a_file_that_is_not_an_mcap_is_refused_and_left_as_it_is(tmp_path, capsys, content):
+    p = tmp_path / "report.md"
+    p.write_bytes(content)
+    assert main([str(p)]) == 1
+    assert p.read_bytes() == content
+    assert "not an MCAP" in capsys.readouterr().err
+    assert sorted(x.name for x in tmp_path.iterdir()) == ["report.md"]
+
+
+def test_a_directory_is_refused(tmp_path, capsys):
+    assert main([str(tmp_path)]) == 1
+    assert "directory" in capsys.readouterr().err
+
+
+def test_a_repaired_copy_that_does_not_read_back_leaves_the_original(tmp_path, monkeypatch):
+    import coquad_tools.record_repair as rr
+    p = tmp_path / "run.mcap"
+    _write(p, 300, finish=False)
+    before = p.read_bytes()
+    monkeypatch.setattr(rr, "count_messages", lambda path: 299)     # one message lost on the way
+    with pytest.raises(OSError, match="299 messages read back of 300"):
+        repair(p)
+    assert p.read_bytes() == before
+    assert sorted(x.name for x in tmp_path.iterdir()) == ["run.mcap"]
