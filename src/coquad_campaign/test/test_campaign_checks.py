@@ -29,13 +29,15 @@ def _refusal(doc: dict) -> str:
     return str(exc.value)
 
 
-def test_a_grid_above_the_limit_is_refused_before_it_is_made():
+def test_a_grid_above_the_limit_is_refused_before_it_is_made(monkeypatch):
     doc = _campaign({f"sim:disturbance.force_ned_n[{i}]": {"range": [0, 1], "num": 100}
                      for i in range(3)})
-    t0 = time.monotonic()
+    made = []
+    monkeypatch.setattr(spec, "expand", lambda c: made.append(c) or [])
     with pytest.raises(spec.CampaignError, match="1000000 cases.*--max-cases 1000000"):
         spec.from_dict(doc)
-    assert time.monotonic() - t0 < 1.0
+    assert not made
+    monkeypatch.undo()
     small = _campaign({"controller": ["tlqr", "pd"]}, repeat=3)
     assert spec.count_cases(spec.from_dict(small)) == len(spec.from_dict(small).cases) == 6
     with pytest.raises(spec.CampaignError, match="6 cases"):
