@@ -65,6 +65,7 @@ def main(argv: list[str] | None = None) -> int:
         print(f"coquad_campaign: {exc}", file=sys.stderr)
         return EXIT_USAGE
     if a.list:
+        print(f"{camp.name}: {len(camp.cases)} cases", file=sys.stderr)
         for c in camp.cases:
             print(c.id, c.controller, json.dumps(c.factors), " ".join(c.argv))
         return EXIT_OK
