@@ -1,11 +1,14 @@
 """coquad_campaign: fly a campaign file's cases and summarise them.
 
     coquad_campaign FILE --out DIR [--workers N] [--ray auto|ADDRESS|local] [--graph]
+                    [--list] [--max-cases N] [--force]
 
 DIR gets campaign.yaml (a copy), cases.json (every case: id, seed, factors, launcher
 arguments), cases/ID/ (each case's run directory and result.json), summary.csv and report.md
-(+ figures). Re-running skips the cases already done. Exit codes: 0 every case within its
-tolerances, 1 bad usage, 6 some case failed or crashed, 4 interrupted.
+(+ figures). Re-running skips the cases already done; a DIR holding another campaign's cases
+is refused unless --force. Every factor's values are checked before the first flight (also
+for --list), and a campaign of more than 10000 cases needs --max-cases. Exit codes: 0 every
+case within its tolerances, 1 bad usage, 6 some case failed or crashed, 4 interrupted.
 """
 
 from __future__ import annotations
