@@ -12,7 +12,12 @@ from pathlib import Path
 from coquad_bringup import sensing
 from coquad_bringup.exits import EXIT_USAGE
 from coquad_bringup.placement import DEFAULT_CPUS, DEFAULT_PRIORITY, defaults_text
-from coquad_bringup.planning import DEFAULTS, LaunchRequest, UsageError, check_request
+from coquad_bringup.planning import (
+    DEFAULTS,
+    LaunchRequest,
+    UsageError,
+    check_request,
+)
 
 DESCRIPTION = "Launch the coquad graph: every node its own process, a flight record, a report."
 

@@ -20,8 +20,11 @@ from pathlib import Path
 
 from coquad_bringup import config, cpu_latency, placement, sensing
 from coquad_bringup.overrides import Plan, build_overrides
-from coquad_bringup.schema import UsageError
+from coquad_bringup.schema import UsageError, number
 from coquad_ros.graph import NODE_NAMES, SENSING_PROFILES, START_ORDER, nodes_for
+
+#: [s] the longest flight (simulated) the launcher accepts: a day
+MAX_DURATION_S = 86400.0
 
 __all__ = ["LaunchRequest", "Plan", "UsageError", "check_request", "environment", "plan"]
 
@@ -94,6 +97,10 @@ def check_request(r: LaunchRequest) -> None:
     for name in (*r.without, *r.only, *r.respawn):
         if name not in NODE_NAMES:
             raise UsageError(f"unknown node {name!r}; nodes are {', '.join(NODE_NAMES)}")
+    both = sorted(set(r.without) & set(r.only))
+    if both:
+        raise UsageError(f"--without {both[0]} --only {both[0]}: a node cannot be both started "
+                         "and not started")
     if r.namespace:
         from rclpy.validate_namespace import validate_namespace
         try:
@@ -108,19 +115,23 @@ def check_request(r: LaunchRequest) -> None:
     if r.cpu_latency_us is not None:
         why = "must be >= 0" if r.cpu_latency_us < 0 else cpu_latency.check_allowed()
         if why:
-            raise UsageError(f"--cpu-latency {r.cpu_latency_us}: {why}")
+            raise UsageError(f"--cpu-latency {number(r.cpu_latency_us)}: {why}")
     if r.agents is not None and r.agents < 2:
         raise UsageError("--agents must be >= 2")
-    if r.duration_s is not None and not (math.isfinite(r.duration_s) and r.duration_s > 0):
-        raise UsageError(f"--duration {r.duration_s:g}: must be a finite number of seconds > 0")
+    if r.duration_s is not None and not (math.isfinite(r.duration_s)
+                                         and 0 < r.duration_s <= MAX_DURATION_S):
+        raise UsageError(f"--duration {r.duration_s:g}: must be a finite number of seconds in "
+                         f"(0, {MAX_DURATION_S:g}]")
     if r.domain_id is not None and not 0 <= r.domain_id <= 232:
-        raise UsageError(f"--domain-id {r.domain_id}: must be in 0..232")
+        raise UsageError(f"--domain-id {number(r.domain_id)}: must be in 0..232")
     for name in ("connect_timeout_s", "settle_s", "death_grace_s", "stall_timeout_s",
                  "census_wait_s"):
         v = getattr(r, name)
         if not (math.isfinite(v) and v >= 0):
             option = name.removesuffix("_s").replace("_", "-")
             raise UsageError(f"--{option} {v:g}: must be a finite number >= 0")
+    if Path(r.params).is_dir():
+        raise UsageError(f"--params {r.params}: is a directory, not a parameters file")
     if not Path(r.params).is_file():
         raise UsageError(f"--params: no such file {r.params}")
 

@@ -1,4 +1,9 @@
-"""Write a run's metrics.json, report.md and figures; compare several runs side by side."""
+"""Write a run's metrics.json, report.md and figures; compare several runs side by side.
+
+The verdict comes first: metrics.json and report.md are written before matplotlib is even
+imported, then the figures, then report.md again with their links. A launcher stopped by a
+signal thus has its verdict within its stop grace, whatever the figures cost.
+"""
 
 from __future__ import annotations
 
@@ -10,7 +15,6 @@ from pathlib import Path
 from coquad_guidance.missions.base import fmt, md_table
 from coquad_guidance.missions.registry import REGISTRY, specs
 
-from . import figures
 from .analysis import Options, compute_metrics, headline, record_of, settling_bands
 from .recording import Flight, read_run
 
@@ -239,12 +243,17 @@ def report_run(directory: str | Path, opts: Options | None = None, make_figures:
     directory = Path(directory)
     f = flight or read_run(directory)
     m = compute_metrics(f, opts)
-    figs = []
-    if make_figures:
-        figs = figures.single_run_figures(f.directory, f, settling_bands(m))
-        mission = REGISTRY.get(m["run"]["scenario"])
-        if mission is not None and mission.figures:
-            figs += figures.mission_figures(f.directory, mission.figures, record_of(f, opts), m)
+    m["figures"] = []
+    write_json(f.directory / "metrics.json", m)
+    (f.directory / "report.md").write_text(render_markdown(m, []), encoding="utf-8")
+    if not make_figures:
+        return m, []
+    # matplotlib only once the verdict is on disk
+    from . import figures
+    figs = figures.single_run_figures(f.directory, f, settling_bands(m))
+    mission = REGISTRY.get(m["run"]["scenario"])
+    if mission is not None and mission.figures:
+        figs += figures.mission_figures(f.directory, mission.figures, record_of(f, opts), m)
     m["figures"] = [str(p) for p in figs]
     write_json(f.directory / "metrics.json", m)
     (f.directory / "report.md").write_text(render_markdown(m, figs), encoding="utf-8")
@@ -287,7 +296,10 @@ def compare_runs(directories: Sequence[str | Path], out: str | Path,
         else:
             m = compute_metrics(f, opts)
         runs[label] = {"directory": str(f.directory), "metrics": m}
-    figs = figures.compare_figures(out, list(zip(labels, flights))) if make_figures else []
+    figs = []
+    if make_figures:
+        from . import figures
+        figs = figures.compare_figures(out, list(zip(labels, flights)))
     table_rows = [h[0] for h in headline(runs[labels[0]]["metrics"])]
     values = {lab: dict(headline(runs[lab]["metrics"])) for lab in labels}
     rows = [[name] + [values[lab].get(name, "n/a") for lab in labels] for name in table_rows]
