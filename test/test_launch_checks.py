@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import pytest
 
-from coquad_bringup import cli, planning, schema
+from coquad_bringup import planning, schema
 from coquad_bringup.cli import parse_args
 from coquad_bringup.schema import UsageError, check_values
 
