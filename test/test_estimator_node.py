@@ -191,7 +191,7 @@ def test_a_silent_agent_does_not_stall_the_odometry_steps(ros_context):
         assert vehicles.wait_states(len(vehicles.states) + 10)
         stamps = np.array([s for s, _ in vehicles.states])
         assert np.all(np.diff(stamps) > 0), "a state stamped before the one it followed"
-        assert backlog > 0 and estimator.core.counters.too_old > 0
+        assert backlog > 0 and estimator.core.fusion.counters.too_old > 0
     finally:
         for stop in stops:
             stop()
@@ -222,7 +222,7 @@ def test_a_replayed_backlog_does_not_take_the_state_back(ros_context):
         for k in range(1, 21):
             estimator._on_sensor(names[1], sample(1, k))
         assert estimator._last_fused_ns == fused[-1], "a step back in time"
-        assert estimator.core.counters.too_old == 20
+        assert estimator.core.fusion.counters.too_old == 20
         template.node.destroy_node()
     finally:
         estimator.destroy_node()

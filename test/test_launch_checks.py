@@ -4,9 +4,10 @@ from __future__ import annotations
 
 import pytest
 
-from coquad_bringup import planning, schema
+from coquad_bringup import planning
 from coquad_bringup.cli import parse_args
 from coquad_bringup.schema import UsageError, check_values
+from coquad_model.schema import number
 
 
 def _refused(argv: list[str], capsys) -> str:
@@ -30,7 +31,7 @@ def test_the_duration_is_bounded(value, capsys):
 
 def test_the_longest_duration_is_accepted():
     longest = planning.MAX_DURATION_S
-    assert parse_args(["--duration", f"{longest:g}"]).duration == longest
+    assert parse_args(["--duration", f"{longest:g}"]).duration_s == longest
 
 
 def test_params_naming_a_directory_says_so(tmp_path, capsys):
@@ -49,7 +50,7 @@ def test_a_huge_number_is_short_in_messages(capsys):
                                      (123, "123"), (2.5e300, "2.5e+300"), ("x", "'x'")],
                          ids=["300-digits", "negative-21-digits", "short", "float", "text"])
 def test_number_formats_like_g(v, text):
-    assert schema.number(v) == text
+    assert number(v) == text
 
 
 @pytest.mark.parametrize("argv", [["--timeout", "nan", "nodes"], ["nodes", "--timeout", "-1"],

@@ -1,7 +1,8 @@
 """Principle 1: every core module imports with rclpy (and every message package) unavailable.
 
-Convention: node modules are named ``*_node.py``; coquad_ros is the ROS glue. Everything else
-in the coquad packages is pure.
+Convention: node modules are named ``*_node.py``, a node's other ROS-side modules ``*_ros.py``
+(the sim's graph queries); coquad_ros is the ROS glue. Everything else in the coquad packages
+is pure.
 """
 
 from pathlib import Path
@@ -17,7 +18,7 @@ BLOCKED = ["rclpy", "coquad_interfaces", "builtin_interfaces", "std_msgs", "nav_
 def core_modules():
     for pkg in PACKAGES:
         for f in sorted((SRC / pkg / pkg).rglob("*.py")):
-            if f.stem.endswith("_node"):
+            if f.stem.endswith(("_node", "_ros")):
                 continue
             rel = f.relative_to(SRC / pkg).with_suffix("")
             yield ".".join(p for p in rel.parts if p != "__init__")

@@ -32,8 +32,11 @@ def test_step_gaps_and_options():
 
 def test_report_modules_import_without_ros():
     """The report works on any machine with the record alone: no rclpy, no message packages."""
-    blocked = ["rclpy", "coquad_interfaces", "std_msgs", "diagnostic_msgs", "coquad_ros",
-               "builtin_interfaces", "rosgraph_msgs"]
+    # coquad_ros.topics is plain names (the record's channels), so the glue package itself may
+    # be imported; what it wraps may not
+    blocked = ["rclpy", "coquad_interfaces", "std_msgs", "diagnostic_msgs",
+               "builtin_interfaces", "rosgraph_msgs", "coquad_ros.graph", "coquad_ros.qos",
+               "coquad_ros.node_main", "coquad_ros.msgdefs"]
     code = "\n".join(["import sys",
                       *(f"sys.modules[{m!r}] = None" for m in blocked),
                       "import coquad_tools.metrics, coquad_tools.analysis, coquad_tools.reporting",

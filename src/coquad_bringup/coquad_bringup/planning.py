@@ -20,7 +20,8 @@ from pathlib import Path
 
 from coquad_bringup import config, cpu_latency, placement, sensing
 from coquad_bringup.overrides import Plan, build_overrides
-from coquad_bringup.schema import UsageError, number
+from coquad_bringup.schema import UsageError
+from coquad_model.schema import number
 from coquad_ros.graph import NODE_NAMES, SENSING_PROFILES, START_ORDER, nodes_for
 
 #: [s] the longest flight (simulated) the launcher accepts: a day

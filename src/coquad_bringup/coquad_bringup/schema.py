@@ -17,20 +17,6 @@ ROS_PARAMETERS = {"use_sim_time": False, "start_type_description_service": True}
 ROS_PREFIXES = ("qos_overrides.",)
 
 
-def number(v) -> str:
-    """A value for a message: a number with ``%g``'s six digits when it is long (an integer of
-    300 digits is ``1e+299``), anything else as ``repr``."""
-    if isinstance(v, bool) or not isinstance(v, (int, float)):
-        return repr(v)
-    if isinstance(v, int) and abs(v) < 10**15:
-        return str(v)
-    if isinstance(v, int):
-        digits = str(abs(v))
-        mantissa = f"{digits[0]}.{digits[1:6]}".rstrip("0").rstrip(".")
-        return f"{'-' if v < 0 else ''}{mantissa}e+{len(digits) - 1:02d}"
-    return f"{v:g}"
-
-
 class UsageError(Exception):
     """A start-up error the user can fix: one line."""
 

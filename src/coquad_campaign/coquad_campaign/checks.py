@@ -29,7 +29,7 @@ def probe_values(f: Factor) -> list:
 
 
 def _shown(name: str, v) -> str:
-    from coquad_bringup.schema import number
+    from coquad_model.schema import number
     return f"{name} = {v.get('name', v) if isinstance(v, dict) else number(v)}"
 
 

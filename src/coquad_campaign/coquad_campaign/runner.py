@@ -41,7 +41,13 @@ from coquad_guidance.params import GUIDANCE_PARAMETERS, config_from_parameters
 from coquad_model.model import VehicleModel
 from coquad_model.params import vehicle_from_parameters
 from coquad_ros.diagnostics import status_message
-from coquad_ros.sensor_messages import fill_manifest, new_manifest, sample_messages
+from coquad_ros.sensor_messages import (
+    SensorMessageConfig,
+    fill_manifest,
+    new_manifest,
+    sample_messages,
+    sensor_topics,
+)
 from coquad_sim.core import SimCore, SimFacts
 from coquad_sim.lockstep import RealtimeArrivals, StepBarrier
 
@@ -94,9 +100,11 @@ class Flight:
         period_s = sim.period_s
         diag_steps = max(1, round(sim.config.diagnostics_period_s * rate))
         if estimator is not None:
-            topics_ = {t.name: t for t in sim.sensor_topics}
-            names = [t.name for t in sim.sensor_topics]
+            sensed_topics = sensor_topics(sim.sensing.profile, n)
+            topics_ = {t.name: t for t in sensed_topics}
+            names = [t.name for t in sensed_topics]
             econfig = self.estimator_config
+            message_config = SensorMessageConfig.from_sensing(sim.sensing)
         u = np.zeros(4)
         ref_prev = None
         wall0 = time.perf_counter()
@@ -106,7 +114,7 @@ class Flight:
             k, ns = out.step, out.stamp_ns
             x = out.state
             if estimator is not None:
-                sensed = sample_messages(out.samples, sim.message_config)
+                sensed = sample_messages(out.samples, message_config)
                 est = estimator.step(k, ns, [read(topics_[t], m, econfig) for t, m in sensed])
                 if est.state is None:
                     raise RuntimeError(f"step {k}: the estimator published no state")

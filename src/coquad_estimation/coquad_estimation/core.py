@@ -23,7 +23,7 @@ import numpy as np
 from coquad_estimation.estimator import Estimator, Measurement
 from coquad_estimation.odometry_fusion import OdometryFusion
 from coquad_model.model import VehicleModel
-from coquad_ros.status import ERROR, OK, WARN, Event, Status
+from coquad_model.status import ERROR, OK, WARN, Event, Status
 
 #: the data keys a filter takes as arrays
 _ARRAY_KEYS = ("position_ned_m", "velocity_ned_m_s", "quaternion", "field_frd_t")

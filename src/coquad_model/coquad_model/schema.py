@@ -79,20 +79,36 @@ def _type_ok(default: Any, value: Any) -> bool:
     return True
 
 
+def number(v) -> str:
+    """A value for a message: an integer of more than 15 digits in ``%g``'s six (300 digits
+    are ``1e+299``), a float as ``repr`` unless that is longer than ``%g``, anything else as
+    ``repr``."""
+    if isinstance(v, bool) or not isinstance(v, (int, float)):
+        return repr(v)
+    if isinstance(v, int) and abs(v) < 10**15:
+        return str(v)
+    if isinstance(v, int):
+        digits = str(abs(v))
+        mantissa = f"{digits[0]}.{digits[1:6]}".rstrip("0").rstrip(".")
+        return f"{'-' if v < 0 else ''}{mantissa}e+{len(digits) - 1:02d}"
+    r = repr(v)
+    return r if len(r) <= 12 else f"{v:g}"
+
+
 def check_value(spec: ParameterSpec, value: Any) -> None:
     """The one check of a parameter value against its spec: its type (the default's), a
     number finite and within the bounds, one of the choices, a fixed-size vector of finite
     numbers. Raises ``ConfigError`` (a ValueError) naming the parameter."""
     d = spec.default
     require(_type_ok(d, value), spec.name,
-            f"must be {_KINDS.get(type(d), type(d).__name__)}, got {value!r}")
+            f"must be {_KINDS.get(type(d), type(d).__name__)}, got {number(value)}")
     if isinstance(d, float):
         require(finite(value), spec.name, "must be finite")
     if isinstance(d, (int, float)) and not isinstance(d, bool):
         lo, hi = spec.min_value, spec.max_value
         require((lo is None or value >= lo) and (hi is None or value <= hi), spec.name,
-                f"{value!r} is outside [{'-inf' if lo is None else lo}, "
-                f"{'inf' if hi is None else hi}]")
+                f"{number(value)} is outside [{'-inf' if lo is None else number(lo)}, "
+                f"{'inf' if hi is None else number(hi)}]")
     if spec.choices is not None:
         require(value in spec.choices, spec.name,
                 f"must be one of {spec.choices}, got {value!r}")

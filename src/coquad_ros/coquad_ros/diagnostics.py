@@ -19,7 +19,7 @@ def status_array(name: str, level: bytes, message: str,
 
 
 def status_message(status, stamp_ns: int | None = None) -> DiagnosticArray:
-    """A ``coquad_ros.status.Status`` as the DiagnosticArray nodes publish (stamped
+    """A ``coquad_model.status.Status`` as the DiagnosticArray nodes publish (stamped
     ``stamp_ns`` when given, else the caller stamps it)."""
     arr = status_array(status.name, bytes([status.level]), status.message, status.values)
     if stamp_ns is not None:

@@ -46,7 +46,7 @@ def run_node(make_node: Callable[[], Node], args: list[str] | None = None) -> in
 
 
 def log_events(logger, events, throttle_s: float | None = None) -> None:
-    """Log a core's ``coquad_ros.status.Event`` values at their levels (at most one line per
+    """Log a core's ``coquad_model.status.Event`` values at their levels (at most one line per
     ``throttle_s`` for each event's call site and level, when given)."""
     kw = {} if throttle_s is None else {"throttle_duration_sec": throttle_s}
     # one call site per level: rclpy refuses a call site whose severity changes between calls

@@ -26,9 +26,7 @@ from coquad_model import layout as ly
 from coquad_model.model import VehicleModel
 from coquad_model.params import vehicle_from_parameters
 from coquad_model.rotations import quat_from_euler
-from coquad_ros import topics
-from coquad_ros.sensor_messages import SensorMessageConfig, sensor_topics
-from coquad_ros.status import OK, WARN, Event, Status
+from coquad_model.status import OK, WARN, Event, Status
 from coquad_sim.config import configs_from_parameters
 from coquad_sim.mismatch import describe, truth_vehicle
 from coquad_sim.plant import Plant
@@ -64,7 +62,8 @@ class SimFacts:
     start and while a node whose death is the failsafe was dead (not applied), the
     recorder's back-pressure (waits, newest recorded step), the nodes it was told are dead,
     the foreign writers it found, and the per-agent lockstep and real-time arrival counters
-    (``StepBarrier``, ``RealtimeArrivals``)."""
+    (``StepBarrier``, ``RealtimeArrivals``); what an idle sim waits for (its start service).
+    """
 
     run_state: str
     step_rate_hz: float
@@ -76,6 +75,7 @@ class SimFacts:
     conflicts: tuple[str, ...]
     barrier: object
     arrivals: object
+    waiting_for: str = "the start"
 
 
 class SimCore:
@@ -99,10 +99,6 @@ class SimCore:
         self.sensing = sensor_config(values)
         self.suite = (SensorSuite(self.model, self.sensing, self.plant_config.control_rate_hz)
                       if self.sensing.enabled else None)
-        #: the sensor topics in publication order (the manifest's), empty without sensing
-        self.sensor_topics = sensor_topics(self.sensing.profile, n)
-        self.message_config = (SensorMessageConfig.from_sensing(self.sensing)
-                               if self.sensing.enabled else None)
         self.rate_hz = self.plant_config.control_rate_hz
         self.period_s = self.plant_config.control_period_s
         self.final_step = (round(self.config.duration_s * self.rate_hz)
@@ -196,7 +192,7 @@ class SimCore:
         if facts.run_state == "finished":
             level, message = OK, f"finished at t = {self.sim_time_s:g} s (step {self.step})"
         elif facts.run_state == "idle":
-            level, message = OK, (f"idle: waiting for {topics.START}"
+            level, message = OK, (f"idle: waiting for {facts.waiting_for}"
                                   + (" (autostart: waiting for the graph)"
                                      if self.config.autostart else ""))
         elif engaged:

@@ -1,7 +1,7 @@
 """The ``sim`` node: the plant of the coquad graph, owner of ``/clock`` (docs/interfaces.md).
 
 Thin: messages in -> ``SimCore`` (core.py) -> messages out, with the step protocol around it
-(``StepBarrier``, ``RecordGate``: lockstep.py) and the graph's checks (graph_checks.py).
+(``StepBarrier``, ``RecordGate``: lockstep.py) and the graph's checks (graph_ros.py).
 Lockstep has no step timer: the callback that completes step k integrates and publishes k+1.
 A slow wall timer checks the lockstep timeout, the dead nodes, autostart and idle diagnostics.
 """
@@ -28,10 +28,16 @@ from coquad_ros.diagnostics import status_message
 from coquad_ros.graph import FAILSAFE, on_death
 from coquad_ros.node_main import configure_or_destroy, log_events, run_node
 from coquad_ros.parameters import declare_specs
-from coquad_ros.sensor_messages import fill_manifest, new_manifest, sample_messages
+from coquad_ros.sensor_messages import (
+    SensorMessageConfig,
+    fill_manifest,
+    new_manifest,
+    sample_messages,
+    sensor_topics,
+)
 from coquad_sim.config import SIM_DYNAMIC_PARAMETERS, SIM_NODE_PARAMETERS
 from coquad_sim.core import SimCore, SimFacts
-from coquad_sim.graph_checks import GraphChecks
+from coquad_sim.graph_ros import GraphChecks
 from coquad_sim.lockstep import Arrival, LostPacer, RealtimeArrivals, RecordGate, StepBarrier
 
 #: parameters that may change at run time (the schema's dynamic ones; validated in the
@@ -72,11 +78,12 @@ class SimNode(Node):
 
         pub = self.create_publisher
         self._clock_pub = pub(Clock, topics.CLOCK, qos.CLOCK)
-        self._sensor_pubs = {t.name: pub(t.channel.msg_type, t.name, qos.CONTROL)
-                             for t in core.sensor_topics}
+        sensed = sensor_topics(core.sensing.profile, n)
+        self._sensor_pubs = {t.name: pub(t.channel.msg_type, t.name, qos.CONTROL) for t in sensed}
         if core.suite is not None:
+            self._message_config = SensorMessageConfig.from_sensing(core.sensing)
             self._manifest_pub = pub(SensorStep, topics.SENSOR_STEP, qos.CONTROL)
-            self._manifest = new_manifest([t.name for t in core.sensor_topics])
+            self._manifest = new_manifest([t.name for t in sensed])
         self._state_pub = pub(SystemState, topics.GROUND_TRUTH if core.suite is not None
                               else topics.STATE, qos.CONTROL)
         self._odom_pub = pub(Odometry, topics.ODOMETRY, qos.TELEMETRY)
@@ -206,7 +213,7 @@ class SimNode(Node):
         clock.sec, clock.nanosec = sec, nsec
         self._clock_pub.publish(self._clock_msg)
         if self.core.suite is not None:
-            sensed = sample_messages(out.samples, self.core.message_config)
+            sensed = sample_messages(out.samples, self._message_config)
             for name, msg in sensed:
                 self._sensor_pubs[name].publish(msg)
             self._manifest_pub.publish(fill_manifest(self._manifest, k, ns, sensed))
@@ -312,7 +319,7 @@ class SimNode(Node):
         facts = SimFacts(
             "finished" if self._finished else "running" if self._running else "idle", rate,
             self._ignored_idle, self._ignored_dead, self.gate.waits, self.gate.recorded,
-            tuple(self._dead), tuple(self._conflicts), self.barrier, self.arrivals)
+            tuple(self._dead), tuple(self._conflicts), self.barrier, self.arrivals, topics.START)
         self._diag_pub.publish(status_message(self.core.status(facts),
                                               self.core.stamp_ns(step)))
 
