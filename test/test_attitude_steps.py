@@ -1,26 +1,21 @@
-"""Issue 6's done-criterion through the graph: from hover, steps in roll, pitch, yaw and
-altitude references are tracked by TLQR and PD without steady-state error.
+"""From hover, steps in roll, pitch, yaw and altitude references are tracked by TLQR and PD
+without steady-state error.
 
-The launcher runs sim, controller, allocator and recorder (``--without guidance``); the test is
-the reference source, written from docs/interfaces.md: it answers every state with an
-AttitudeReference of the same step. Run with ``-s`` to print rise time, overshoot and peak
-per-agent thrust per step.
+Flown in-process (coquad_campaign's runner: the nodes' cores with the step protocol,
+bit-identical to the lockstep graph) with the launcher's parameters; the test is the reference
+source in the guidance's place, as a node answering every state with an AttitudeReference of
+the same step would be (the controller pairs state k with reference k - 1). Run with ``-s``
+to print rise time, overshoot and peak per-agent thrust per step.
 """
 
 import math
-import time
 
 import numpy as np
 import pytest
-import rclpy
-from rclpy.executors import SingleThreadedExecutor
 
-from coquad_interfaces.msg import AttitudeReference, SystemState
-from coquad_ros import qos, topics
-from coquad_testing.graph_run import start_launcher
-from coquad_tools.recording import read_run
-
-pytestmark = pytest.mark.graph
+from coquad_campaign.runner import Flight
+from coquad_model import layout as ly
+from coquad_testing.in_process import node_parameters
 
 HOVER_Z_M = -2.0
 WINDOW_S = 5.0
@@ -39,6 +34,46 @@ def reference_at(t_s: float) -> np.ndarray:
     return ref
 
 
+class StepReference:
+    """``Guidance.update``'s contract: the attitude reference (``REF_*`` layout) of the
+    schedule, rates and accelerations zero (an AttitudeReference with only its angles and
+    altitude set), no position reference."""
+
+    def __init__(self):
+        self.attitude = np.zeros(ly.REF_SIZE)
+        self.position = np.zeros(ly.POSREF_SIZE)
+
+    def update(self, state, t_s: float):
+        r = reference_at(t_s)
+        self.attitude[ly.REF_EULER] = r[:3]
+        self.attitude[ly.REF_Z] = r[3]
+        return self.attitude, self.position
+
+
+class Sink:
+    """The states, each step's largest agent thrust and the sim's last status."""
+
+    def __init__(self):
+        self.t, self.y, self.thrust_t, self.thrust, self.sim = [], [], [], [], {}
+
+    def state(self, k, ns, x, xl, q, odometry, markers):
+        self.t.append(ns * 1e-9)
+        self.y.append([*xl[6:9], xl[2]])            # (phi, theta, psi, z)
+
+    def agents(self, k, ns, rows, saturated):
+        self.thrust_t.append(ns * 1e-9)
+        self.thrust.append(max(r[0] for r in rows))
+
+    def diagnostics(self, msg):
+        for status in msg.status:
+            if status.name == "sim: plant":
+                self.sim = {kv.key: kv.value for kv in status.values}
+
+    def answers(self, *a): ...
+
+    def wind(self, *a): ...
+
+
 def step_metrics(t, y, t0, size):
     """Rise time 10-90 %, overshoot % and final error of the response y - y(t0) to a step."""
     sel = (t >= t0) & (t < t0 + WINDOW_S)
@@ -48,44 +83,21 @@ def step_metrics(t, y, t0, size):
 
 
 @pytest.mark.parametrize("controller", ["tlqr", "pd"])
-def test_steps_from_hover(controller, ros_context, ros_domain, tmp_path):
-    node = rclpy.create_node("reference_source", context=ros_context)
-    pub = node.create_publisher(AttitudeReference, topics.REFERENCE, qos.CONTROL)
-    msg = AttitudeReference()
+def test_steps_from_hover(controller):
+    flight = Flight(node_parameters(
+        "--controller", controller, "--duration", str(DURATION_S),
+        "--set", f"sim:initial_position_ned_m=[0.0, 0.0, {HOVER_Z_M}]"))
+    flight.guidance = StepReference()
+    sink = Sink()
+    flight.run(sink)
+    # as the graph's exit 0: every step flown and answered, no command refused, no failsafe
+    assert flight.steps == round(DURATION_S * flight.rate_hz)
+    assert len(sink.thrust) == len(sink.t) == flight.steps + 1
+    assert flight.invalid_commands == 0
+    assert sink.sim.get("failsafe_engaged") in ("False", "false"), sink.sim
 
-    def on_state(state: SystemState) -> None:
-        t = state.header.stamp.sec + 1e-9 * state.header.stamp.nanosec
-        r = reference_at(t)
-        msg.header.stamp, msg.step = state.header.stamp, state.step
-        msg.euler_rad = r[:3]
-        msg.z_ned_m = float(r[3])
-        pub.publish(msg)
-
-    node.create_subscription(SystemState, topics.STATE, on_state, qos.CONTROL)
-    executor = SingleThreadedExecutor(context=ros_context)
-    executor.add_node(node)
-    out = tmp_path / controller
-    launcher = start_launcher(out, ros_domain, "--without", "guidance", "--controller",
-                              controller, "--duration", str(DURATION_S), "--no-report",
-                              "--set", f"sim:initial_position_ned_m=[0.0, 0.0, {HOVER_Z_M}]")
-    deadline = time.monotonic() + 240.0
-    try:
-        while launcher.poll() is None:
-            assert time.monotonic() < deadline, "the launcher did not finish within 240 s"
-            executor.spin_once(timeout_sec=0.05)
-    finally:
-        if launcher.poll() is None:
-            launcher.kill()
-        output = launcher.communicate(timeout=30)[0]
-        node.destroy_node()
-    assert launcher.returncode == 0, output
-
-    flight = read_run(out)
-    st = flight.state
-    t = st.t_s
-    y = np.column_stack([st["euler_rad"], st["position_ned_m"][:, 2]])
-    thrust = np.max([a["thrust_n"] for a in flight.agents.values()], axis=0)
-    at = flight.agents[1].t_s
+    t, y = np.array(sink.t), np.array(sink.y)
+    thrust, at = np.array(sink.thrust), np.array(sink.thrust_t)
     for n, (name, i, size) in enumerate(STEPS):
         t_on = WINDOW_S * (2 * n + 1)
         rise, overshoot, final = step_metrics(t, y[:, i], t_on, size)

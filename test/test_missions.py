@@ -1,19 +1,19 @@
-"""Both missions, both controllers, through the whole multi-process graph in lockstep."""
+"""Both missions, both controllers, flown in-process (the nodes' cores chained with the step
+protocol: coquad_campaign's runner, bit-identical to the lockstep graph, which
+test/test_campaign_identity.py proves); the run directory is the launcher's (metrics.json)."""
 
 import math
 
 import pytest
 
-from coquad_testing.graph_run import launch
-
-pytestmark = pytest.mark.graph
+from coquad_testing.in_process import fly
 
 
 @pytest.mark.parametrize("controller", ["tlqr", "pd"])
-def test_setpoint_mission(controller, ros_domain, tmp_path):
+def test_setpoint_mission(controller, tmp_path):
     """The IMAV 2017 set-point (50 m in X and Y at 3 m): within 0.3 m / 0.1 m at the end."""
-    r = launch(tmp_path / controller, ros_domain, "--scenario", "setpoint",
-               "--controller", controller, "--duration", "25")
+    r = fly(tmp_path / controller, "--scenario", "setpoint", "--controller", controller,
+            "--duration", "25", record=False)
     assert r.code == 0, r.output
     m = r.metrics
     sr = m["step_response"]
@@ -26,12 +26,11 @@ def test_setpoint_mission(controller, ros_domain, tmp_path):
 
 
 @pytest.mark.parametrize("controller", ["tlqr", "pd"])
-def test_circle_mission(controller, ros_domain, tmp_path):
+def test_circle_mission(controller, tmp_path):
     """50 m-radius circle at 3 m, its first 25 s (take-off and speed ramp included): RMS radial
-    and altitude errors under 2 cm (issue 14: calm air keeps the circle under 2 cm RMS; 12.5
-    and 8.8 mm in-process for both controllers)."""
-    r = launch(tmp_path / controller, ros_domain, "--scenario", "circle",
-               "--controller", controller, "--duration", "25")
+    and altitude errors under 2 cm (calm air keeps the circle under 2 cm RMS)."""
+    r = fly(tmp_path / controller, "--scenario", "circle", "--controller", controller,
+            "--duration", "25", record=False)
     assert r.code == 0, r.output
     c = r.metrics["circle"]
     assert c["joined"], "the vehicle never joined the circle"

@@ -1,12 +1,9 @@
-"""Other vehicles from configuration alone: an off-centre payload CG, three agents."""
+"""Other vehicles from configuration alone: an off-centre payload CG, three agents; flown
+in-process (coquad_campaign's runner, bit-identical to the lockstep graph)."""
 
 import math
 
-import pytest
-
-from coquad_testing.graph_run import launch
-
-pytestmark = pytest.mark.graph
+from coquad_testing.in_process import fly
 
 
 def assert_reached(r):
@@ -17,14 +14,15 @@ def assert_reached(r):
     assert abs(sr["altitude"]["final_error_m"]) < 0.1
 
 
-def test_setpoint_with_payload_cg_offset_along_the_beam(ros_domain, tmp_path):
+def test_setpoint_with_payload_cg_offset_along_the_beam(tmp_path):
     """The paper's asymmetric case: payload CG 0.4 m from the beam centre (eq. 4-5, 17)."""
-    assert_reached(launch(tmp_path / "asym", ros_domain, "--duration", "25",
-                          "--set", "**:vehicle.payload.cg_offset_m=[0.4, 0.0, 0.0]"))
+    assert_reached(fly(tmp_path / "asym", "--duration", "25",
+                       "--set", "**:vehicle.payload.cg_offset_m=[0.4, 0.0, 0.0]",
+                       record=False))
 
 
-def test_setpoint_with_three_agents(ros_domain, tmp_path):
-    r = launch(tmp_path / "three", ros_domain, "--duration", "25", "--agents", "3")
+def test_setpoint_with_three_agents(tmp_path):
+    r = fly(tmp_path / "three", "--duration", "25", "--agents", "3", record=False)
     assert_reached(r)
     assert r.run_info["agents"] == 3
     assert set(r.metrics["agents"]) == {"1", "2", "3"}
