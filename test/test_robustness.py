@@ -1,9 +1,11 @@
-"""Issue 14 targets flown in-process (coquad_campaign's runner: the nodes' cores, bit-identical
-to the lockstep graph, no DDS): the set-point in a 5 m/s wind from 8 directions with moderate
-Dryden turbulence, the same wind on the circle, the model mismatch without chatter, a crosswind
-gust, PD + integral in wind. Numbers are printed (``pytest -s``). Set-point errors are the mean
-over the last 5 s, as the target says. The Dryden seed is the default one (sim:seed 0);
-docs/robustness.md has seed 1 too.
+"""Wind, turbulence and model mismatch flown in-process (coquad_campaign's runner: the
+nodes' cores, bit-identical to the lockstep graph, test/test_campaign_identity.py): the
+set-point in a 5 m/s wind from 8 directions with moderate Dryden turbulence, the same wind on
+the circle, the model mismatch without chatter, a crosswind gust, PD + integral in wind, each
+rejected by the integral forms (TLQR LQI + Paparazzi's horizontal integral in the guidance).
+Numbers are printed (``pytest -s``). Set-point errors are the mean over the last 5 s, as the
+target says. The Dryden seed is the default one (sim:seed 0); docs/robustness.md has seed 1
+too.
 """
 
 import json
@@ -17,6 +19,7 @@ import pytest
 from coquad_campaign.case import plan_of
 from coquad_campaign.profiles import WIND_INTEGRAL, set_args
 from coquad_campaign.runner import Flight
+from coquad_testing import in_process
 
 #: the integral forms (campaigns/wind.yaml, docs/robustness.md): LQI in the controller,
 #: Paparazzi's horizontal integral and a stiffer position loop in the guidance
@@ -25,10 +28,11 @@ GOAL = (50.0, 50.0, -3.0)     # the set-point mission's default goal (NED)
 
 
 class Sink:
-    """Keeps the positions and the agents' moments (the runner's sink protocol)."""
+    """Keeps the positions, the agents' moments and the sim's last status (the runner's sink
+    protocol)."""
 
     def __init__(self):
-        self.p, self.m = [], []
+        self.p, self.m, self.sim = [], [], {}
 
     def state(self, k, ns, x, xl, q, odometry, markers):
         self.p.append(xl[0:3])
@@ -38,7 +42,10 @@ class Sink:
 
     def answers(self, *a): ...
 
-    def diagnostics(self, msg): ...
+    def diagnostics(self, msg):
+        for status in msg.status:
+            if status.name == "sim: plant":
+                self.sim = {kv.key: kv.value for kv in status.values}
 
     def wind(self, *a): ...
 
@@ -48,6 +55,9 @@ def fly(*argv, duration=45):
                        "--out", "unused"])
     sink = Sink()
     f = Flight(plan.node_parameters).run(sink)
+    # what the launcher's verdict would add in-process (no node can die, no message be lost):
+    # every command valid, the sim's failsafe never engaged
+    assert f.invalid_commands == 0 and sink.sim.get("failsafe_engaged") == "False", sink.sim
     p = np.array(sink.p)
     last = p[-round(5.0 * f.rate_hz):]
     horizontal = float(np.hypot(last[:, 0] - GOAL[0], last[:, 1] - GOAL[1]).mean())
@@ -110,16 +120,24 @@ def test_the_wind_campaigns_fly_the_documented_profile():
     assert {k: v for k, v in sweep.items() if k in WIND_INTEGRAL} == WIND_INTEGRAL
 
 
-def test_mismatch_within_tolerance_and_no_chatter():
+MISMATCH = ("--set", "sim:truth.payload_mass_scale=1.2",
+            "--set", "sim:truth.payload_cg_shift_m=[0.2,0.0,0.0]",
+            "--set", "sim:truth.motor_time_constant_s=0.02", *INTEGRAL)
+
+
+def test_mismatch_within_tolerance_and_no_chatter(tmp_path):
     """Plant: payload 20 % heavier, CG 0.2 m along the beam, motors lag 20 ms; the nodes
-    believe the default vehicle."""
-    h, z, m, rate = fly("--set", "sim:truth.payload_mass_scale=1.2",
-                        "--set", "sim:truth.payload_cg_shift_m=[0.2,0.0,0.0]",
-                        "--set", "sim:truth.motor_time_constant_s=0.02", *INTEGRAL)
+    believe the default vehicle: in tolerance (the launcher's verdict, exit 0), run.json
+    reports the plant's vehicle, no chatter."""
+    h, z, m, rate = fly(*MISMATCH)
     run = max_alternations(m[-round(20 * rate):])
     print(f"mismatch: horizontal {h:.4f} m, altitude {z:.4f} m, longest sign-flip run {run}")
-    assert h <= 0.10 and z <= 0.05
+    assert h < 0.10 and z < 0.05
     assert run < 3
+    r = in_process.fly(tmp_path / "m", "--scenario", "setpoint", "--duration", "45",
+                       *MISMATCH, record=False)
+    assert r.code == 0, r.output
+    assert r.run_info["truth_vehicle"]["vehicle.payload.mass_kg"] == [1.0, 1.2]
 
 
 def test_gust_rejected():
