@@ -39,8 +39,8 @@ def zero_law():
 
 
 def test_the_launcher_and_the_runner_take_a_registered_law(zero_law):
-    args, plan = plan_of(["--controller", zero_law, "--duration", "1"])
-    assert args.controller == zero_law
+    plan = plan_of(["--controller", zero_law, "--duration", "1"])
+    assert plan.controller == zero_law
     assert plan.node_parameters["controller"]["controller"] == zero_law
     flight = Flight(plan.node_parameters).run()
     assert isinstance(flight.controller.law, ZeroLaw)
