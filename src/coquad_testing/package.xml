@@ -14,6 +14,7 @@
   <exec_depend>coquad_model</exec_depend>
   <exec_depend>coquad_ros</exec_depend>
   <exec_depend>coquad_bringup</exec_depend>
+  <exec_depend>coquad_campaign</exec_depend>
   <exec_depend>python3-numpy</exec_depend>
   <exec_depend>diagnostic_msgs</exec_depend>
   <exec_depend>python3-mcap</exec_depend>
