@@ -56,7 +56,11 @@ def say(text: str) -> None:
 
 def fly(request: LaunchRequest) -> int:
     out = request.out.resolve()
-    config.middleware_environment(os.environ)   # the launcher's own node as its children
+    # the launcher's own node as its children (its participant is made below): coquad's
+    # middleware profile, and localhost-only discovery unless the user set a range (a
+    # network run: SUBNET)
+    config.middleware_environment(os.environ)
+    os.environ.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
     domain = planning.domain_of(planning.environment(request, os.environ))
     # the launcher's node first: the census's discovery runs while the inputs are checked
     monitor = Monitor(request, domain)
