@@ -74,6 +74,7 @@ class SimNode(Node):
         self._held: tuple[int, ...] | None = None     # the step waiting for the recorder
         self._dead: set[str] = set()      # dead nodes whose death is the failsafe
         self._ignored_dead = 0             # commands not applied while one is dead
+        self._rejoin_until = 0.0           # [s] wall: after a respawn, wait for the answers
         self._conflicts: list[str] = []
 
         pub = self.create_publisher
@@ -261,6 +262,9 @@ class SimNode(Node):
         response.accepted = True
         if event == "respawned":
             self._dead.discard(node)
+            # hold the current step a moment: paced on at real time, a busy host's answers
+            # would always come a step late and the agents never rejoin
+            self._rejoin_until = time.monotonic() + min(1.0, self.core.config.lockstep_timeout_s)
             response.message = f"{node} back: the agents rejoin when they answer"
         elif meaning == FAILSAFE:
             self._dead.add(node)
@@ -286,7 +290,8 @@ class SimNode(Node):
                 missing = self.barrier.time_out()
                 if missing:
                     self._advance(missing)
-            if self.barrier.complete and self.barrier.lost_agents() and self._held is None:
+            if (self.barrier.complete and self.barrier.lost_agents() and self._held is None
+                    and now >= self._rejoin_until):
                 # every agent lost: nobody answers, so step on here, at real time
                 for _ in range(min(self.pacer.steps_due(now, self.core.step),
                                    round(self.core.rate_hz))):
