@@ -185,3 +185,25 @@ def test_mission_parameters_validated_against_the_area():
         MissionParams(mission="loop")
     with pytest.raises(GuidanceConfigError, match="flight_area.max_altitude_m"):
         FlightArea(min_altitude_m=10.0, max_altitude_m=5.0)
+
+
+def test_the_trajectory_governor_is_a_rate_limited_first_order_lag():
+    """``governed_rate``: ``(target - value) / T`` (T = 1 s) inside the limit, clipped to it."""
+    from coquad_guidance.missions.trajectory import GOVERNOR_TIME_CONSTANT_S, governed_rate
+    assert governed_rate(5.0, 4.5, 1.0) == pytest.approx(0.5 / GOVERNOR_TIME_CONSTANT_S)
+    assert governed_rate(5.0, 0.0, 1.0) == 1.0
+    assert governed_rate(0.0, 5.0, 1.0) == -1.0
+    assert governed_rate(2.0, 2.0, 1.0) == 0.0
+
+
+def test_a_path_never_joined_is_one_finding_and_a_joined_one_is_judged_on_its_limits():
+    from coquad_guidance.missions.trajectory import judge_joined
+    limits = (("RMS error", "rms_m", 0.2, "m"),)
+    findings, judged = judge_joined({"circle": {"joined": False}}, "circle", "circle", limits)
+    assert judged and [f["text"] for f in findings] == ["never joined the circle"]
+    findings, judged = judge_joined({"circle": {"joined": True, "rms_m": 0.3}}, "circle",
+                                    "circle", limits)
+    assert judged and [f["metric"] for f in findings] == ["RMS error"]
+    assert judge_joined({"circle": {"joined": True, "rms_m": 0.1}}, "circle", "circle",
+                        limits) == ([], True)
+    assert judge_joined({}, "circle", "circle", limits)[1] is False

@@ -24,7 +24,6 @@ from typing import Any
 
 from coquad_guidance.checks import finite, positive, require
 from coquad_guidance.missions.base import (
-    GOVERNOR_TIME_CONSTANT_S,
     POSITION,
     TRAJECTORY,
     FlightArea,
@@ -40,6 +39,7 @@ from coquad_guidance.missions.registry import (
     spec,
     specs,
 )
+from coquad_guidance.missions.trajectory import GOVERNOR_TIME_CONSTANT_S
 from coquad_model.params import ParameterSpec
 from coquad_model.rotations import wrap_angle
 

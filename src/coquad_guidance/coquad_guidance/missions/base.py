@@ -34,8 +34,6 @@ if TYPE_CHECKING:  # annotations only: the state machine imports the registry
 #: horizontal modes of a ``MissionCommand``
 POSITION = 0     # a set-point for the horizontal reference generator
 TRAJECTORY = 1   # the mission gives the reference (position, speed, acceleration) itself
-#: [s] time constant of a trajectory's speed towards its target (circle, figure-eight)
-GOVERNOR_TIME_CONSTANT_S = 1.0
 
 
 @dataclass(frozen=True)
@@ -252,3 +250,4 @@ def judge_final_setpoint(m: dict, tol) -> tuple[list[Finding], bool]:
     limit(out, "final altitude error", None if alt is None else abs(alt),
           tol.final_altitude_error_m, "m")
     return out, True
+

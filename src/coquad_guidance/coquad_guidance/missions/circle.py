@@ -38,57 +38,38 @@ import math
 import numpy as np
 
 from coquad_guidance.checks import finite, positive, require
-from coquad_guidance.missions.base import (
-    GOVERNOR_TIME_CONSTANT_S,
-    TRAJECTORY,
-    Leg,
-    MissionSpec,
-    Tolerance,
-    fmt,
-    limit,
-    md_table,
-    rms,
+from coquad_guidance.missions.base import MissionSpec, Tolerance, fmt, rms
+from coquad_guidance.missions.trajectory import (
+    TrajectoryLeg,
+    governed_rate,
+    joined_report,
+    judge_joined,
 )
 from coquad_model.rotations import wrap_angle
 
 
-class CircleLeg(Leg):
+class CircleLeg(TrajectoryLeg):
     """Join the circle, then fly it (module docstring)."""
 
+    flying = "circle"
+
     def __init__(self, params) -> None:
-        self.params = params
-        self.phase = "join"
+        super().__init__(params)
         self._theta = 0.0
         self._speed = 0.0
 
-    def begin(self, cmd, x_m, y_m):
+    def join_point(self, x_m, y_m):
+        """The circle point nearest the vehicle (from the centre itself: the southern point)."""
         p = self.params
         cx, cy = p.circle_center_ned_m
         d = math.hypot(x_m - cx, y_m - cy)
-        # nearest circle point (from the centre itself: the southern point)
         ux, uy = ((x_m - cx) / d, (y_m - cy) / d) if d > 1e-9 else (-1.0, 0.0)
-        jx, jy = cx + p.circle_radius_m * ux, cy + p.circle_radius_m * uy
-        if math.hypot(x_m - jx, y_m - jy) < p.arrival_radius_m:
-            self._enter(cmd, jx, jy)
-        else:
-            cmd.x_sp_m, cmd.y_sp_m = jx, jy
-            self.phase = "join"
-        return self.phase
+        return cx + p.circle_radius_m * ux, cy + p.circle_radius_m * uy
 
-    def step(self, cmd, dt_s, x_m, y_m, z_m):
-        if self.phase == "join":
-            if math.hypot(x_m - cmd.x_sp_m, y_m - cmd.y_sp_m) < self.params.arrival_radius_m:
-                self._enter(cmd, cmd.x_sp_m, cmd.y_sp_m)
-        else:
-            self._circle_step(cmd, dt_s, x_m, y_m)
-        return self.phase
-
-    def _enter(self, cmd, x_m: float, y_m: float) -> None:
+    def enter(self, cmd, x_m, y_m):
         cx, cy = self.params.circle_center_ned_m
         self._theta = math.atan2(y_m - cy, x_m - cx)
         self._speed = 0.0
-        cmd.mode = TRAJECTORY
-        self.phase = "circle"
         self._output(cmd, 0.0)
 
     def lead_m(self, x_m: float, y_m: float) -> float:
@@ -98,7 +79,7 @@ class CircleLeg(Leg):
         behind = wrap_angle(self._theta - math.atan2(y_m - cy, x_m - cx))
         return (behind if p.circle_clockwise else -behind) * p.circle_radius_m
 
-    def _circle_step(self, cmd, dt_s: float, x_m: float, y_m: float) -> None:
+    def fly(self, cmd, dt_s, x_m, y_m):
         """Arc angle theta from north towards east (clockwise from above when increasing):
         ``p = c + R (cos, sin)``, ``v = R theta_d (-sin, cos)``,
         ``a = -R theta_d^2 (cos, sin) + R theta_dd (-sin, cos)``; the speed from the lead
@@ -110,8 +91,7 @@ class CircleLeg(Leg):
         if p.circle_max_lead_m > 0.0:
             over = self.lead_m(x_m, y_m) / p.circle_max_lead_m - 1.0
             target *= 1.0 - min(max(over, 0.0), 1.0)
-        a = p.circle_accel_m_s2
-        accel = min(max((target - self._speed) / GOVERNOR_TIME_CONSTANT_S, -a), a)
+        accel = governed_rate(target, self._speed, p.circle_accel_m_s2)
         self._speed += accel * dt_s     # >= 0: accel >= -speed / T and dt <= T
         self._output(cmd, accel)
 
@@ -229,17 +209,9 @@ def _analyse(rec, warnings: list) -> dict | None:
 
 
 def _judge(m: dict, tol) -> tuple[list, bool]:
-    c = m.get("circle") or {}
-    out: list = []
-    if not c.get("joined"):
-        out.append({"kind": "out_of_tolerance", "metric": "circle joined", "value": None,
-                    "limit": None, "unit": "", "text": "never joined the circle"})
-    else:
-        limit(out, "circle RMS radial error", c.get("rms_radial_error_m"),
-              tol.circle_radial_rms_m, "m")
-        limit(out, "circle RMS altitude error", c.get("rms_altitude_error_m"),
-              tol.circle_altitude_rms_m, "m")
-    return out, bool(m.get("circle"))
+    return judge_joined(m, "circle", "circle", (
+        ("circle RMS radial error", "rms_radial_error_m", tol.circle_radial_rms_m, "m"),
+        ("circle RMS altitude error", "rms_altitude_error_m", tol.circle_altitude_rms_m, "m")))
 
 
 def _headline(m: dict) -> list:
@@ -255,16 +227,14 @@ def _report(m: dict) -> list[str]:
     c = m.get("circle")
     if not c:
         return []
-    return ["## Circle", "", *md_table(["", ""], [
+    return joined_report("Circle", c, [
         ("circle (from)", c["circle_source"]),
         ("centre NED [m] / radius [m] / altitude [m]",
          f"{[round(v, 3) for v in c['center_ned_m']]} / {fmt(c['radius_m'])} / "
-         f"{fmt(c['altitude_m'])}"),
-        ("joined", fmt(c["joined"])), ("joined at [s after start]", fmt(c["joined_time_s"])),
-        ("RMS radial error [m]", fmt(c["rms_radial_error_m"])),
-        ("max abs radial error [m]", fmt(c["max_abs_radial_error_m"])),
-        ("RMS altitude error [m]", fmt(c["rms_altitude_error_m"])),
-        ("mean radius [m]", fmt(c["mean_radius_m"]))]), ""]
+         f"{fmt(c['altitude_m'])}")], (
+        ("RMS radial error [m]", "rms_radial_error_m"),
+        ("max abs radial error [m]", "max_abs_radial_error_m"),
+        ("RMS altitude error [m]", "rms_altitude_error_m"), ("mean radius [m]", "mean_radius_m")))
 
 
 DEFINITION = """\

@@ -34,17 +34,12 @@ import math
 import numpy as np
 
 from coquad_guidance.checks import finite, positive, require
-from coquad_guidance.missions.base import (
-    GOVERNOR_TIME_CONSTANT_S,
-    TRAJECTORY,
-    FigureSpec,
-    Leg,
-    MissionSpec,
-    Tolerance,
-    fmt,
-    limit,
-    md_table,
-    rms,
+from coquad_guidance.missions.base import FigureSpec, MissionSpec, Tolerance, fmt, rms
+from coquad_guidance.missions.trajectory import (
+    TrajectoryLeg,
+    governed_rate,
+    joined_report,
+    judge_joined,
 )
 from coquad_model.params import ParameterSpec
 from coquad_model.validation import floats
@@ -106,45 +101,31 @@ def _settings(values) -> Figure8Settings:
                            accel_m_s2=values["figure8.accel_m_s2"])
 
 
-class Figure8Leg(Leg):
+class Figure8Leg(TrajectoryLeg):
     """Join the crossing point, then fly the eight (module docstring)."""
 
+    flying = NAME
+
     def __init__(self, params) -> None:
-        self.params = params
+        super().__init__(params)
         self.s: Figure8Settings = params.settings_of(NAME)
-        self.phase = "join"
         self.theta = 0.0
         self.theta_d = 0.0
 
-    def begin(self, cmd, x_m, y_m):
-        cx, cy = self.s.center_ned_m
-        if math.hypot(x_m - cx, y_m - cy) < self.params.arrival_radius_m:
-            self._enter(cmd)
-        else:
-            cmd.x_sp_m, cmd.y_sp_m = cx, cy
-            self.phase = "join"
-        return self.phase
+    def join_point(self, x_m, y_m):
+        return self.s.center_ned_m
 
-    def step(self, cmd, dt_s, x_m, y_m, z_m):
-        if self.phase == "join":
-            if math.hypot(x_m - cmd.x_sp_m, y_m - cmd.y_sp_m) < self.params.arrival_radius_m:
-                self._enter(cmd)
-            return self.phase
+    def enter(self, cmd, x_m, y_m):
+        self.theta = self.theta_d = 0.0
+        self._output(cmd, 0.0)
+
+    def fly(self, cmd, dt_s, x_m, y_m):
         s = self.s
         self.theta += self.theta_d * dt_s
         k = s.max_rate_m_rad
-        alpha = s.accel_m_s2 / k
-        theta_dd = min(max((s.peak_speed_m_s / k - self.theta_d) / GOVERNOR_TIME_CONSTANT_S,
-                           -alpha), alpha)
+        theta_dd = governed_rate(s.peak_speed_m_s / k, self.theta_d, s.accel_m_s2 / k)
         self.theta_d += theta_dd * dt_s
         self._output(cmd, theta_dd)
-        return self.phase
-
-    def _enter(self, cmd) -> None:
-        self.theta = self.theta_d = 0.0
-        cmd.mode = TRAJECTORY
-        self.phase = NAME
-        self._output(cmd, 0.0)
 
     def _output(self, c, theta_dd: float) -> None:
         (x, y), (dx, dy), (ddx, ddy) = self.s.point(self.theta)
@@ -249,15 +230,9 @@ def _analyse(rec, warnings: list) -> dict | None:
 
 
 def _judge(m: dict, tol) -> tuple[list, bool]:
-    f8 = m.get(NAME) or {}
-    out: list = []
-    if not f8.get("joined"):
-        out.append({"kind": "out_of_tolerance", "metric": "figure-eight joined", "value": None,
-                    "limit": None, "unit": "", "text": "never joined the figure-eight"})
-    else:
-        limit(out, "figure-eight RMS distance to the path", f8.get("rms_path_distance_m"),
-              tol.figure8_path_rms_m, "m")
-    return out, bool(m.get(NAME))
+    return judge_joined(m, NAME, "figure-eight", (
+        ("figure-eight RMS distance to the path", "rms_path_distance_m",
+         tol.figure8_path_rms_m, "m"),))
 
 
 def _headline(m: dict) -> list:
@@ -272,15 +247,14 @@ def _report(m: dict) -> list[str]:
     f8 = m.get(NAME)
     if not f8:
         return []
-    return ["## Figure-eight", "", *md_table(["", ""], [
+    return joined_report("Figure-eight", f8, [
         ("centre NED [m] / length [m] / width [m] / altitude [m]",
          f"{f8['center_ned_m']} / {fmt(f8['length_m'])} / {fmt(f8['width_m'])} / "
-         f"{fmt(f8['altitude_m'])}"),
-        ("joined", fmt(f8["joined"])), ("joined at [s after start]", fmt(f8["joined_time_s"])),
-        ("RMS distance to the path [m]", fmt(f8["rms_path_distance_m"])),
-        ("max distance to the path [m]", fmt(f8["max_path_distance_m"])),
-        ("RMS horizontal distance [m]", fmt(f8["rms_horizontal_distance_m"])),
-        ("RMS altitude error [m]", fmt(f8["rms_altitude_error_m"]))]), ""]
+         f"{fmt(f8['altitude_m'])}")], (
+        ("RMS distance to the path [m]", "rms_path_distance_m"),
+        ("max distance to the path [m]", "max_path_distance_m"),
+        ("RMS horizontal distance [m]", "rms_horizontal_distance_m"),
+        ("RMS altitude error [m]", "rms_altitude_error_m")))
 
 
 def _draw_top(ax, rec, m) -> bool:
