@@ -102,8 +102,9 @@ class Record:
         """The ``coquad_tools.recording.Flight`` that ``read_run`` would make of the record."""
         import numpy as np
 
+        from coquad_ros.record_writer import type_name
         from coquad_tools.recording import SERIES_FIELDS, Flight, add_diagnostics, series
-        types = {t: _type_name(cls) for t, cls in self._types().items()}
+        types = {t: type_name(cls) for t, cls in self._types().items()}
         counts = self.counts()
         f = Flight(directory=Path(directory), run=run, counts=counts,
                    types={t: types[t] for t in counts})
@@ -123,60 +124,26 @@ class Record:
 
     # --- the file -------------------------------------------------------------------------
     def _types(self) -> dict:
-        from diagnostic_msgs.msg import DiagnosticArray
-        from geometry_msgs.msg import Vector3Stamped
-        from nav_msgs.msg import Odometry
-        from visualization_msgs.msg import MarkerArray
-
-        from coquad_interfaces.msg import (
-            AgentCommand,
-            AttitudeReference,
-            PositionReference,
-            SystemCommand,
-            SystemState,
-            TrackingError,
-        )
-        types = {STATE: SystemState, ODOM: Odometry, MARKERS: MarkerArray,
-                 REFERENCE: AttitudeReference, POSREF: PositionReference,
-                 COMMAND: SystemCommand, ERROR: TrackingError, DIAGNOSTICS: DiagnosticArray,
-                 WIND: Vector3Stamped}
-        types.update({"/" + topics.agent_command(j + 1): AgentCommand
-                      for j in range(self.n_agents)})
+        from coquad_ros.msgdefs import message_class
+        names = [topics.STATE, topics.ODOMETRY, topics.MARKERS, topics.REFERENCE,
+                 topics.POSITION_REFERENCE, topics.SYSTEM_COMMAND, topics.TRACKING_ERROR,
+                 topics.DIAGNOSTICS, topics.WIND]
         if self.estimates:
-            from coquad_interfaces.msg import SensorStep
-            types[TRUTH], types[SENSOR_STEP] = SystemState, SensorStep
+            names += [topics.GROUND_TRUTH, topics.SENSOR_STEP]
+        types = {"/" + t: message_class(topics.MESSAGE_TYPES[t]) for t in names[:9]}
+        command = message_class(topics.AGENT_COMMAND_TYPE)
+        types.update({"/" + topics.agent_command(j + 1): command for j in range(self.n_agents)})
+        types.update({"/" + t: message_class(topics.MESSAGE_TYPES[t]) for t in names[9:]})
+        if self.estimates:
             types.update(self.sensor_types)
         return types
 
     def write(self, directory: Path) -> Path:
         """``directory/run.mcap``: every message, per step in the order the graph makes them."""
-        from mcap.writer import CompressionType, Writer
-
         from coquad_campaign.messages import step_messages
-        from coquad_ros.msgdefs import message_definition
-        path = Path(directory) / "run.mcap"
+        from coquad_ros.record_writer import write_mcap
         types = self._types()
-        with open(path, "wb") as f:
-            w = Writer(f, compression=CompressionType.ZSTD)
-            w.start(profile="ros2", library=LIBRARY)
-            schemas: dict[str, int] = {}
-            channels: dict[str, int] = {}
-            used = self.counts()
-            for topic, cls in types.items():
-                if topic not in used:
-                    continue
-                name = _type_name(cls)
-                if name not in schemas:
-                    schemas[name] = w.register_schema(
-                        name=name, encoding="ros2msg", data=message_definition(name).encode())
-                channels[topic] = w.register_channel(topic=topic, message_encoding="cdr",
-                                                     schema_id=schemas[name])
-            for seq, (topic, t_ns, data) in enumerate(step_messages(self, types)):
-                w.add_message(channel_id=channels[topic], log_time=t_ns, publish_time=t_ns,
-                              data=data, sequence=seq)
-            w.finish()
-        return path
-
-
-def _type_name(cls) -> str:
-    return f"{cls.__module__.split('.')[0]}/msg/{cls.__name__}"
+        used = self.counts()
+        return write_mcap(Path(directory) / "run.mcap", LIBRARY,
+                          {t: cls for t, cls in types.items() if t in used},
+                          step_messages(self, types))

@@ -43,6 +43,22 @@ def agent_frame(j: int) -> str:
 GROUND_TRUTH = "coquad/ground_truth"        # coquad_interfaces/SystemState, NED (the sim's truth)
 SENSOR_STEP = "coquad/sensor_step"          # coquad_interfaces/SensorStep (lockstep manifest)
 
+#: the message type of each topic of this module that carries messages (docs/interfaces.md)
+MESSAGE_TYPES = {
+    STATE: "coquad_interfaces/msg/SystemState", ODOMETRY: "nav_msgs/msg/Odometry",
+    MARKERS: "visualization_msgs/msg/MarkerArray",
+    REFERENCE: "coquad_interfaces/msg/AttitudeReference",
+    POSITION_REFERENCE: "coquad_interfaces/msg/PositionReference",
+    SYSTEM_COMMAND: "coquad_interfaces/msg/SystemCommand",
+    TRACKING_ERROR: "coquad_interfaces/msg/TrackingError", GOAL: "geometry_msgs/msg/PointStamped",
+    RECORD_PROGRESS: "coquad_interfaces/msg/RecordProgress",
+    DIAGNOSTICS: "diagnostic_msgs/msg/DiagnosticArray", CLOCK: "rosgraph_msgs/msg/Clock",
+    WIND: "geometry_msgs/msg/Vector3Stamped", GROUND_TRUTH: "coquad_interfaces/msg/SystemState",
+    SENSOR_STEP: "coquad_interfaces/msg/SensorStep",
+}
+#: the message type of ``agent_command(j)``
+AGENT_COMMAND_TYPE = "coquad_interfaces/msg/AgentCommand"
+
 
 def agent_mocap(j: int) -> str:
     """``agent_j/mocap/pose``: geometry_msgs/PoseStamped, the agent frame in ``map`` (ENU/FLU)."""

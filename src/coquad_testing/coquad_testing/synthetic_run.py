@@ -9,6 +9,7 @@ from pathlib import Path
 
 import numpy as np
 
+from coquad_ros import topics
 from coquad_testing.synthetic_record import SyntheticRecord, stamp
 
 DT = 0.02            # [s] control period of the synthetic runs
@@ -49,16 +50,12 @@ def make_run(directory: Path, traj=setpoint_traj, ref_offset=None, setpoint_fn=N
     from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
     from rosgraph_msgs.msg import Clock
 
-    from coquad_interfaces.msg import (
-        AgentCommand,
-        AttitudeReference,
-        PositionReference,
-        SystemCommand,
-        SystemState,
-        TrackingError,
-    )
-
     s = SyntheticRecord(prefix)
+    # the record's own message classes (coquad_ros.topics.MESSAGE_TYPES)
+    state_cls, posref_cls, attref_cls, error_cls, command_cls, agent_cls = (
+        s.types["/" + t] for t in (topics.STATE, topics.POSITION_REFERENCE, topics.REFERENCE,
+                                   topics.TRACKING_ERROR, topics.SYSTEM_COMMAND,
+                                   topics.agent_command(1)))
     t = np.arange(n_steps) * DT
     pos = traj(t)
     vel = np.gradient(pos, DT, axis=0)
@@ -73,7 +70,7 @@ def make_run(directory: Path, traj=setpoint_traj, ref_offset=None, setpoint_fn=N
         t_ns = round(k * DT * 1e9)
         s.add("/clock", t_ns, Clock(clock=Time(sec=t_ns // 10**9, nanosec=t_ns % 10**9)))
         if k not in drop_steps:
-            m = SystemState(step=k)
+            m = state_cls(step=k)
             stamp(m, t_ns)
             m.position_ned_m = pos[k].tolist()
             m.velocity_ned_m_s = vel[k].tolist()
@@ -81,29 +78,29 @@ def make_run(directory: Path, traj=setpoint_traj, ref_offset=None, setpoint_fn=N
             m.euler_rate_rad_s = [0.1 * math.cos(t[k]), -0.05 * math.sin(t[k]), 0.0]
             s.add("/coquad/state", t_ns, m)
         if k >= REF_START:
-            r = PositionReference(step=k)
+            r = posref_cls(step=k)
             stamp(r, t_ns)
             r.position_ned_m = (pos[k] - off[k]).tolist()
             r.setpoint_ned_m = sp[k].tolist()
             s.add("/coquad/position_reference", t_ns, r)
-            a = AttitudeReference(step=k)
+            a = attref_cls(step=k)
             stamp(a, t_ns)
             a.euler_rad = (euler[k] - EULER_ERR).tolist()
             a.z_ned_m = float(pos[k, 2])
             s.add("/coquad/reference", t_ns, a)
-            e = TrackingError(step=k)
+            e = error_cls(step=k)
             stamp(e, t_ns)
             e.euler_error_rad = list(EULER_ERR)
             e.z_error_m = 0.1 * math.cos(2 * math.pi * t[k] / 2.0)
             s.add("/coquad/tracking_error", t_ns, e)
-        c = SystemCommand(step=k)
+        c = command_cls(step=k)
         stamp(c, t_ns, "base_frd")
         thrust1 = 10.0 + 2.0 * math.sin(2 * math.pi * t[k] / 2.0)
         c.thrust_n = thrust1 + 8.0
         c.moment_frd_nm = [0.01 * math.sin(t[k]), 0.0, 0.0]
         s.add("/coquad/system_command", t_ns, c)
         for j, thrust, sat in ((1, thrust1, SAT1), (2, 8.0, SAT2)):
-            ac = AgentCommand(step=k, thrust_n=thrust, moment_x_nm=0.001 * j,
+            ac = agent_cls(step=k, thrust_n=thrust, moment_x_nm=0.001 * j,
                               saturated=k in sat)
             stamp(ac, t_ns, f"agent_{j}")
             s.add(f"/agent_{j}/cmd", t_ns, ac)
