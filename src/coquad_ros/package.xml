@@ -18,7 +18,6 @@
   <exec_depend>sensor_msgs</exec_depend>
   <exec_depend>visualization_msgs</exec_depend>
   <exec_depend>ament_index_python</exec_depend>
-  <exec_depend>python3-mcap</exec_depend>
   <test_depend>python3-pytest</test_depend>
   <test_depend>python3-numpy</test_depend>
   <test_depend>builtin_interfaces</test_depend>

@@ -20,6 +20,7 @@
   <exec_depend>coquad_campaign</exec_depend>
   <exec_depend>python3-numpy</exec_depend>
   <exec_depend>diagnostic_msgs</exec_depend>
+  <exec_depend>coquad_tools</exec_depend>
   <exec_depend>python3-mcap</exec_depend>
   <exec_depend>python3-psutil</exec_depend>
   <test_depend>python3-pytest</test_depend>

@@ -102,7 +102,7 @@ class Record:
         """The ``coquad_tools.recording.Flight`` that ``read_run`` would make of the record."""
         import numpy as np
 
-        from coquad_ros.record_writer import type_name
+        from coquad_tools.record_writer import type_name
         from coquad_tools.recording import SERIES_FIELDS, Flight, add_diagnostics, series
         types = {t: type_name(cls) for t, cls in self._types().items()}
         counts = self.counts()
@@ -141,7 +141,7 @@ class Record:
     def write(self, directory: Path) -> Path:
         """``directory/run.mcap``: every message, per step in the order the graph makes them."""
         from coquad_campaign.messages import step_messages
-        from coquad_ros.record_writer import write_mcap
+        from coquad_tools.record_writer import write_mcap
         types = self._types()
         used = self.counts()
         return write_mcap(Path(directory) / "run.mcap", LIBRARY,

@@ -37,7 +37,7 @@ class SyntheticRecord:
               chunk_size: int = 1024 * 1024) -> Path:
         from rclpy.serialization import serialize_message
 
-        from coquad_ros.record_writer import write_mcap
+        from coquad_tools.record_writer import write_mcap
         directory.mkdir(parents=True, exist_ok=True)
         write_mcap(directory / "run.mcap", "coquad_testing.synthetic_record", self.types,
                    ((topic, t_ns, serialize_message(msg)) for topic, t_ns, msg in self.messages),
