@@ -1,6 +1,7 @@
-"""Campaigns end to end, in-process: a 6-case local campaign with its summary and report, a
-case that fails reported without stopping the others, resume after an interruption, and a
-4-case campaign on a local Ray instance. Short flights (the mechanics, not the missions)."""
+"""Campaigns end to end, in-process: a local campaign with its summary and report, a bad value
+refused before any case flies, cases that fail reported without stopping the others, resume
+after an interruption, and a 4-case campaign on a local Ray instance. Short flights (the
+mechanics, not the missions)."""
 
 from __future__ import annotations
 
@@ -27,31 +28,39 @@ def rows(out):
         return list(csv.DictReader(f))
 
 
-def test_six_case_local_campaign_with_a_failing_case(tmp_path):
+def test_local_campaign_with_failing_cases(tmp_path):
     path = write_campaign(tmp_path, {"controller": ["tlqr", "pd"],
                                      "**:vehicle.payload.mass_kg": [0.3, 0.6],
                                      "sim:disturbance.gust_std_n": {"uniform": [0.0, 0.5]}},
                           design="grid")
     doc = spec.load(path)
     assert len(doc.cases) == 4
-    # two more: one the runner refuses (realtime) and one the schema refuses
-    extra = tmp_path / "c6.yaml"
+    # a value the schema refuses is refused before any case flies, naming it
+    refused = tmp_path / "refused.yaml"
     import yaml
     d = yaml.safe_load(path.read_text())
     d["factors"]["**:vehicle.payload.mass_kg"] = [0.3, 0.6, -1.0]
-    d["factors"]["controller"] = ["tlqr", "pd"]
+    refused.write_text(yaml.safe_dump(d))
+    assert cli.main([str(refused), "--out", str(tmp_path / "no"), "--no-figures"]) == \
+        cli.EXIT_USAGE
+    assert not (tmp_path / "no" / "summary.csv").exists()
+    # cases the runner refuses when they fly (it flies lockstep only): reported as crashed,
+    # the others flown
+    extra = tmp_path / "c4.yaml"
+    d = yaml.safe_load(path.read_text())
+    d["factors"] = {"controller": ["tlqr", "pd"], "mode": ["lockstep", "realtime"]}
     extra.write_text(yaml.safe_dump(d))
     out = tmp_path / "out"
     code = cli.main([str(extra), "--out", str(out), "--workers", "2", "--no-figures"])
     table = rows(out)
-    assert len(table) == 6
+    assert len(table) == 4
     assert code == cli.EXIT_FAILED
     for r in table:
         assert r["id"] and r["controller"] in ("tlqr", "pd") and r["status"]
         assert "final_horizontal_error_m" in r and "position_rms_m" in r
-    bad = [r for r in table if r["**:vehicle.payload.mass_kg"] == "-1.0"]
+    bad = [r for r in table if r["mode"] == "realtime"]
     assert len(bad) == 2 and all(r["status"] == "crashed" for r in bad)
-    assert all("mass_kg" in r["summary"] for r in bad)
+    assert all("lockstep only" in r["summary"] for r in bad)
     good = [r for r in table if r not in bad]
     assert all(r["status"] != "crashed" and r["position_rms_m"] for r in good)
     for r in good:

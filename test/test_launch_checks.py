@@ -65,7 +65,7 @@ def test_inspect_refuses_a_non_finite_or_negative_time(argv, capsys):
 
 
 @pytest.mark.graph
-def test_inspect_nodes_without_a_graph_exits_1(ros_domain, capsys):
+def test_inspect_nodes_without_a_graph_exits_1(ros_domain, capfd):
     from coquad_tools.inspect import main
     assert main(["nodes", "--timeout", "0.5", "--settle", "0.2"]) == 1
-    assert "no node" in capsys.readouterr().err
+    assert "no node" in capfd.readouterr().err

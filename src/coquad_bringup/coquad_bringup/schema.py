@@ -17,7 +17,7 @@ ROS_PARAMETERS = {"use_sim_time": False, "start_type_description_service": True}
 ROS_PREFIXES = ("qos_overrides.",)
 
 
-class UsageError(Exception):
+class UsageError(ValueError):
     """A start-up error the user can fix: one line."""
 
 

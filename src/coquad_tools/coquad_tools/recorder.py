@@ -65,6 +65,12 @@ PROGRESS_EVERY_STEPS = 10
 #: [s] a per-step topic silent this long (its writer died) stops holding the progress back; a
 #: sample the transport dropped is resent well within it (DDS heartbeats)
 SILENT_TOPIC_S = 5.0
+#: a per-step topic more than BEHIND_STEPS behind the newest and silent for BEHIND_SILENT_S
+#: [s] stops holding it back at once: in lockstep every per-step topic is within a step of the
+#: others unless its writer stopped (a dead command-path node, the sim flying the failsafe
+#: without it), and a live topic of a busy recorder still delivers. The sim can then run at
+#: most its record window plus BEHIND_STEPS past that topic, within the writers' history.
+BEHIND_STEPS, BEHIND_SILENT_S = 10, 0.2
 PROGRESS_PERIOD_S = 0.2
 EXIT_WRITE_FAILED = 3
 DRAIN_QUIET_S, DRAIN_MAX_S = 0.3, 10.0
@@ -260,7 +266,9 @@ class Recorder(Node):
 
     def _progressed(self) -> None:
         now = time.monotonic()
-        live = [k for t, k in self._reached.items() if now - self._heard[t] < SILENT_TOPIC_S]
+        newest = max(self._reached.values())
+        live = [k for t, k in self._reached.items() if now - self._heard[t] < (
+            SILENT_TOPIC_S if newest - k <= BEHIND_STEPS else BEHIND_SILENT_S)]
         # all silent: the sim is held by a topic that will not come; what is here is written
         k = min(live) if live else max(self._reached.values())
         if k != self.recorded_step:
