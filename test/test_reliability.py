@@ -53,7 +53,9 @@ def test_a_killed_recorders_record_is_repaired(ros_domain, tmp_path):
                                        "--no-report", "--death-grace", "0", quiet=False))
     try:
         pids = w.child_pids()
-        w.wait_for_line(r"t = +[1-9]\d*\.\d s", 120.0, "a progress line after 1 s")
+        # the recorder flushes every second of wall time: killed at t >= 5 s of sim time, its
+        # last flush holds more than 1 s of states at any real-time factor below 4
+        w.wait_for_line(r"t = +([5-9]|[1-9]\d+)\.\d s", 240.0, "a progress line after 5 s")
         os.kill(pids["recorder"], signal.SIGKILL)
         assert w.wait(120.0, "exit after the recorder was killed") == 3, w.output
     finally:
