@@ -1,7 +1,7 @@
-"""Cost of one control step of the plant core (and, with ``--node``, of the node's step path).
+"""Cost of one control step of the plant (and, with ``--node``, of the sim core's whole step).
 
     python -m coquad_sim.bench            # plant core: 4 RK4 substeps at 250 Hz / 1 kHz
-    python -m coquad_sim.bench --node     # + the sim node's advance-and-publish (no subscriber)
+    python -m coquad_sim.bench --node     # + the sim core's whole step (watchdog, observation)
 
 Prints median and 95th percentile per control step in microseconds. Not a test: timings
 depend on the machine and its load.
@@ -41,28 +41,27 @@ def bench_plant(n_steps: int, lag_s: float) -> list[float]:
     return out
 
 
-def bench_node(n_steps: int) -> list[float]:
-    import rclpy
-    from rclpy.context import Context
-    from rclpy.parameter import Parameter
+def bench_core(n_steps: int) -> list[float]:
+    """The sim's whole step as its node drives it: ``SimCore.offer`` for each agent, ``apply``,
+    ``advance`` (the plant, the watchdog, the observation), without DDS."""
+    from coquad_sim.config import SIM_NODE_PARAMETERS
+    from coquad_sim.core import SimCore
 
-    from coquad_sim.sim_node import SimNode
-
-    ctx = Context()
-    rclpy.init(context=ctx)
-    node = SimNode(context=ctx, parameter_overrides=[
-        Parameter("initial_position_ned_m", value=[0.0, 0.0, -1e6])])   # never lands
-    try:
-        node._start()
-        out = []
-        for _ in range(n_steps):
-            t = time.perf_counter()
-            node._advance(())
-            out.append(time.perf_counter() - t)
-        return out
-    finally:
-        node.destroy_node()
-        ctx.try_shutdown()
+    values = {s.name: s.default for s in SIM_NODE_PARAMETERS}
+    values["initial_position_ned_m"] = [0.0, 0.0, -1e6]      # never lands
+    core = SimCore(values)
+    u = hover_commands(core.model)
+    core.start(0.0)
+    out = []
+    for _ in range(n_steps):
+        t = time.perf_counter()
+        now = core.sim_time_s
+        for j, row in enumerate(u):
+            core.offer(j, row[0], row[1], row[2], row[3], now)
+        core.apply(now)
+        core.advance()
+        out.append(time.perf_counter() - t)
+    return out
 
 
 def main() -> None:
@@ -75,8 +74,8 @@ def main() -> None:
     print(f"plant, motor lag 20ms ({args.steps} steps): "
           f"{_percentiles(bench_plant(args.steps, 0.02))}")
     if args.node:
-        print(f"node advance+publish  ({args.steps} steps): "
-              f"{_percentiles(bench_node(args.steps))}")
+        print(f"sim core step         ({args.steps} steps): "
+              f"{_percentiles(bench_core(args.steps))}")
 
 
 if __name__ == "__main__":
