@@ -56,3 +56,15 @@ def test_qos_profiles_match_code():
                                       }[durability]
         assert history == ("keep all" if profile.history == HistoryPolicy.KEEP_ALL
                            else f"keep last {profile.depth}"), name
+
+
+def test_every_sensor_channel_is_in_the_contract_with_its_type():
+    """The kinds' registry is the source of the sensor topics: each channel's topic, for the
+    profiles that sample its kind, is a row of the contract with the channel's type."""
+    from coquad_model.sensing import PROFILE_KINDS
+    from coquad_model.sensor_kinds import KINDS
+    for profile, kinds in PROFILE_KINDS.items():
+        doc = DOC.sensing_topics(2, profile)
+        for ch in (ch for k in kinds for ch in KINDS[k].channels):
+            for j in (1, 2):
+                assert doc[resolve(ch.topic(j))]["type"] == ch.type_name, (profile, ch.name)

@@ -133,6 +133,20 @@ def quat_enu_flu_to_ned_frd(q_enu_flu: np.ndarray) -> np.ndarray:
     return quat_ned_frd_to_enu_flu(q_enu_flu)
 
 
+_S = math.sqrt(0.5)
+
+
+def enu_flu_quaternion(q) -> tuple[float, float, float, float]:
+    """Attitude (w, x, y, z) body FRD -> NED as body FLU -> world ENU, with ``w >= 0``: the
+    closed form of ``quat_ned_frd_to_enu_flu`` (``q_T (x) q (x) q_F`` with ``q_T`` the 180 deg
+    turn about (1, 1, 0)/sqrt 2 that swaps NED and ENU, ``q_F`` the 180 deg turn about x that
+    flips FLU and FRD): the same result, about ten times cheaper, because odometry is
+    published every step. A test checks the two agree."""
+    w, x, y, z = q
+    out = (-_S * (w + z), -_S * (x + y), _S * (y - x), _S * (z - w))
+    return out if out[0] >= 0.0 else (-out[0], -out[1], -out[2], -out[3])
+
+
 def quat_from_matrix(r: np.ndarray) -> np.ndarray:
     """Unit quaternion (w, x, y, z), w >= 0, of a rotation matrix (Shepperd's method)."""
     tr = r[0, 0] + r[1, 1] + r[2, 2]

@@ -7,33 +7,17 @@ from __future__ import annotations
 from coquad_model import layout as ly
 from coquad_model.model import VehicleModel
 from coquad_model.rotations import quat_from_euler
+from coquad_model.sensor_kinds.odometry import fill_motion
 from coquad_ros import topics
-from coquad_ros.frames import enu_flu_quaternion, marker_poses, odometry_twist
+from coquad_ros.frames import marker_poses
 
 
 def fill_odometry(o, x, q, sec: int, nsec: int):
     """Write the (15,) state ``x`` with attitude quaternion ``q`` (FRD -> NED) into the
-    ``nav_msgs/Odometry`` ``o`` (ENU position, FLU twist)."""
+    ``nav_msgs/Odometry`` ``o`` as the odometry sensor kind writes an agent's
+    (``coquad_model.sensor_kinds.odometry.fill_motion``: ENU position, FLU twist)."""
     o.header.stamp.sec, o.header.stamp.nanosec = sec, nsec
-    return fill_odometry_motion(o, x[ly.POSITION], q, x[ly.VELOCITY].tolist(),
-                                x[ly.BODY_RATE].tolist())
-
-
-def fill_odometry_motion(o, position_ned_m, q, velocity_ned_m_s, body_rate_frd_rad_s):
-    """Write a body's motion (NED position and velocity, attitude ``q`` FRD -> NED, FRD body
-    rates) into the ``nav_msgs/Odometry`` ``o`` as REP-103 has it: pose in the world ENU
-    frame, twist in the child frame (the body's FLU). Header and covariances are the
-    caller's."""
-    pose = o.pose.pose
-    n, e, d = position_ned_m
-    pose.position.x, pose.position.y, pose.position.z = float(e), float(n), float(-d)
-    qo = pose.orientation
-    qo.w, qo.x, qo.y, qo.z = enu_flu_quaternion(q)
-    lin, ang = odometry_twist(q, velocity_ned_m_s, body_rate_frd_rad_s)
-    tw = o.twist.twist
-    tw.linear.x, tw.linear.y, tw.linear.z = lin
-    tw.angular.x, tw.angular.y, tw.angular.z = ang
-    return o
+    return fill_motion(o, x[ly.POSITION], q, x[ly.VELOCITY].tolist(), x[ly.BODY_RATE].tolist())
 
 
 def fill_wind(w, wind_ned_m_s, sec: int, nsec: int):

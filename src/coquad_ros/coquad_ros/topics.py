@@ -5,6 +5,8 @@ resolve to ``/coquad/state``, ``/agent_1/cmd`` and so on. ``/clock`` is absolute
 rclpy's time source always listens there.
 """
 
+from coquad_model.sensor_kinds import CHANNELS
+
 STATE = "coquad/state"                      # coquad_interfaces/SystemState, NED
 ODOMETRY = "coquad/odom"                    # nav_msgs/Odometry, REP-103 ENU/FLU
 MARKERS = "coquad/markers"                  # visualization_msgs/MarkerArray, ENU
@@ -60,42 +62,19 @@ MESSAGE_TYPES = {
 AGENT_COMMAND_TYPE = "coquad_interfaces/msg/AgentCommand"
 
 
-def agent_mocap(j: int) -> str:
-    """``agent_j/mocap/pose``: geometry_msgs/PoseStamped, the agent frame in ``map`` (ENU/FLU)."""
-    return f"agent_{j}/mocap/pose"
-
-
-def agent_imu(j: int) -> str:
-    """``agent_j/imu``: sensor_msgs/Imu, rates and specific force in ``agent_j`` (FLU)."""
-    return f"agent_{j}/imu"
-
-
-def agent_gnss_fix(j: int) -> str:
-    """``agent_j/gnss/fix``: sensor_msgs/NavSatFix of the agent's antenna."""
-    return f"agent_{j}/gnss/fix"
-
-
-def agent_gnss_velocity(j: int) -> str:
-    """``agent_j/gnss/velocity``: geometry_msgs/TwistStamped, linear velocity in ``map`` (ENU)."""
-    return f"agent_{j}/gnss/velocity"
-
-
-def agent_baro(j: int) -> str:
-    """``agent_j/baro``: sensor_msgs/FluidPressure [Pa]."""
-    return f"agent_{j}/baro"
-
-
-def agent_mag(j: int) -> str:
-    """``agent_j/mag``: sensor_msgs/MagneticField [T] in ``agent_j`` (FLU)."""
-    return f"agent_{j}/mag"
-
-
-def agent_odometry(j: int) -> str:
-    """``agent_j/odometry``: nav_msgs/Odometry of agent j (its autopilot's estimate: the PX4
-    bridge publishes it), pose in ``map`` (ENU), twist in ``agent_flu_frame(j)``."""
-    return f"agent_{j}/odometry"
+#: the topic of agent j of each sensor channel, ``agent_j/...``: the kinds own the names,
+#: message types and frames (``coquad_model.sensor_kinds``); ``agent_odometry`` is also what
+#: the PX4 bridge publishes
+agent_mocap = CHANNELS["mocap"].topic
+agent_imu = CHANNELS["imu"].topic
+agent_gnss_fix = CHANNELS["gnss"].topic
+agent_gnss_velocity = CHANNELS["gnss_velocity"].topic
+agent_baro = CHANNELS["baro"].topic
+agent_mag = CHANNELS["mag"].topic
+agent_odometry = CHANNELS["odometry"].topic
 
 
 def agent_flu_frame(j: int) -> str:
-    """REP-103 body frame (FLU) of agent ``j``, the child frame of ``agent_j/odometry``."""
+    """REP-103 body frame (FLU) of agent ``j``, the child frame of ``agent_j/odometry`` (a
+    channel's ``body_child``)."""
     return f"agent_{j}/base_link"

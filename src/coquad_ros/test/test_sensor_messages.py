@@ -11,7 +11,7 @@ from coquad_model.rotations import quat_from_euler
 from coquad_model.sensing import PROFILE_KINDS
 from coquad_ros import topics
 from coquad_ros.sensor_messages import (
-    KINDS,
+    KIND_CHANNELS,
     SensorMessageConfig,
     fill_manifest,
     new_manifest,
@@ -43,12 +43,12 @@ def sample(kind: str, agent: int = 1, stamp_ns: int = 1_234_000_000):
     return SimpleNamespace(kind=kind, agent=agent, stamp_ns=stamp_ns, data=DATA[kind])
 
 
-@pytest.mark.parametrize("kind", sorted(KINDS))
+@pytest.mark.parametrize("kind", sorted(KIND_CHANNELS))
 def test_a_sample_comes_back_through_its_messages(kind):
     out = sample_messages([sample(kind)], CONFIG)
-    assert [name for name, _ in out] == [ch.topic(2) for ch in KINDS[kind]]
+    assert [name for name, _ in out] == [ch.topic(2) for ch in KIND_CHANNELS[kind]]
     back = {}
-    for (_name, msg), ch in zip(out, KINDS[kind]):
+    for (_name, msg), ch in zip(out, KIND_CHANNELS[kind]):
         assert msg.header.stamp.sec == 1 and msg.header.stamp.nanosec == 234_000_000
         assert msg.header.frame_id == (topics.WORLD_FRAME_ENU if ch.world
                                        else topics.agent_frame(2))
@@ -69,8 +69,8 @@ def test_a_sample_comes_back_through_its_messages(kind):
 
 def test_the_topics_follow_the_profiles_and_the_manifest_counts_them():
     names = [t.name for t in sensor_topics("outdoor", 2)]
-    assert names == [ch.topic(j) for kind in PROFILE_KINDS["outdoor"] for ch in KINDS[kind]
-                     for j in (1, 2)]
+    assert names == [ch.topic(j) for kind in PROFILE_KINDS["outdoor"]
+                     for ch in KIND_CHANNELS[kind] for j in (1, 2)]
     assert sensor_topics("ideal", 2) == []
     m = new_manifest(names)
     sent = sample_messages([sample("gnss", 0), sample("imu", 0), sample("imu", 1)], CONFIG)

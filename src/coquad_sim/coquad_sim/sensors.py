@@ -62,6 +62,7 @@ from coquad_model.geodesy import (
 from coquad_model.model import VehicleModel
 from coquad_model.rotations import quat_from_matrix, rot_z, rotation_from_quat
 from coquad_model.sensing import PROFILE_KINDS
+from coquad_model.sensor_kinds import KINDS as SENSOR_KINDS
 from coquad_sim.sensor_params import (
     SENSING_PROFILES,
     SENSOR_PARAMETERS,
@@ -88,13 +89,8 @@ class Truth:
 
 @dataclass(frozen=True)
 class Sample:
-    """One measurement of one agent's sensor. ``kind``: mocap, imu, gnss, baro, mag.
-
-    mocap: ``position_ned_m``, ``quaternion`` (agent FRD -> NED); imu: ``gyro_frd_rad_s``,
-    ``accel_frd_m_s2`` (agent frame); gnss: ``position_ned_m`` (antenna), ``velocity_ned_m_s``;
-    baro: ``pressure_pa``; mag: ``field_frd_t`` (agent frame); odometry: ``position_ned_m``,
-    ``quaternion`` (agent FRD -> NED), ``velocity_ned_m_s`` (agent's point, world),
-    ``rate_frd_rad_s`` (agent frame)."""
+    """One measurement of one agent's sensor: ``kind`` one of ``KINDS``, ``data`` the keys
+    its module of ``coquad_model.sensor_kinds`` names (what its channels' ``fill`` reads)."""
 
     kind: str
     agent: int              # 0-based
@@ -102,7 +98,8 @@ class Sample:
     data: dict
 
 
-KINDS = ("mocap", "imu", "gnss", "baro", "mag", "odometry")
+#: the registry's order (a new kind goes at its end and here among the late kinds)
+KINDS = tuple(SENSOR_KINDS)
 #: the generators of these kinds come after the IMU biases' (so that adding a kind changed
 #: no other kind's noise)
 _LATE_KINDS = ("odometry",)

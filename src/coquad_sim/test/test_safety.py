@@ -7,9 +7,14 @@ import pytest
 
 from coquad_model.model import VehicleModel
 from coquad_model.params import load_node_parameters
-from coquad_model.rotations import quat_ned_frd_to_enu_flu, rotation_from_quat
+from coquad_model.rotations import (
+    enu_flu_quaternion,
+    quat_ned_frd_to_enu_flu,
+    rotation_from_quat,
+)
+from coquad_model.sensor_kinds.odometry import odometry_twist
 from coquad_model.vehicle import VehicleDescription
-from coquad_ros.frames import enu_flu_quaternion, marker_poses, odometry_twist
+from coquad_ros.frames import marker_poses
 from coquad_sim.config import SIM_PARAMETERS, NodeConfig, PlantConfig, configs_from_parameters
 from coquad_sim.lockstep import Arrival, RealtimeArrivals, StepBarrier
 from coquad_sim.plant import Plant
