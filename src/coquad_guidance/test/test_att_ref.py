@@ -17,7 +17,7 @@ def run(ref, sp, dt, n):
     return out
 
 
-def test_unsaturated_step_is_the_closed_form_second_order():
+def test_unsaturated_step_is_the_closed_form_second_order(second_order_step):
     p = AttRefParams()
     dt = 1.0 / 250.0
     ref = AttitudeRef(p)
@@ -25,11 +25,8 @@ def test_unsaturated_step_is_the_closed_form_second_order():
     out = run(ref, (0.1, -0.1, 0.2), dt, n)   # small steps: far from the saturations
     t = dt * np.arange(1, n + 1)
     for i, a in enumerate((0.1, -0.1, 0.2)):
-        w, z = p.omega_rad_s[i], p.zeta[i]
-        wd = w * math.sqrt(1 - z * z)
-        e = np.exp(-z * w * t)
-        x = a * (1 - e * (np.cos(wd * t) + z * w / wd * np.sin(wd * t)))
-        v = a * e * w * w / wd * np.sin(wd * t)
+        w = p.omega_rad_s[i]
+        x, v = second_order_step(t, a, w, p.zeta[i])
         assert np.max(np.abs(out[:, 0, i] - x)) < 2 * w * dt * abs(a)
         assert np.max(np.abs(out[:, 1, i] - v)) < 2 * w * dt * abs(a) * w
 

@@ -9,15 +9,6 @@ from coquad_guidance.checks import GuidanceConfigError
 from coquad_guidance.h_ref import HorizontalRef, HRefParams
 
 
-def second_order_step(t, amplitude, omega, zeta):
-    """Closed-form step response (position, speed) of x_dd = w^2 (A - x) - 2 z w x_d."""
-    wd = omega * math.sqrt(1.0 - zeta ** 2)
-    e = np.exp(-zeta * omega * t)
-    x = amplitude * (1.0 - e * (np.cos(wd * t) + zeta * omega / wd * np.sin(wd * t)))
-    v = amplitude * e * omega ** 2 / wd * np.sin(wd * t)
-    return x, v
-
-
 def run_pos(ref, sp, dt, n):
     out = np.empty((n, 6))
     for k in range(n):
@@ -27,7 +18,7 @@ def run_pos(ref, sp, dt, n):
 
 
 @pytest.mark.parametrize("form", ["cascade", "route"])
-def test_unsaturated_step_is_the_closed_form_second_order(form):
+def test_unsaturated_step_is_the_closed_form_second_order(form, second_order_step):
     p = HRefParams(form=form)
     errors = []
     for dt in (1.0 / 250.0, 1.0 / 500.0):

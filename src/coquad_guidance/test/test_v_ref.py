@@ -9,15 +9,6 @@ from coquad_guidance.checks import GRAVITY_M_S2, GuidanceConfigError
 from coquad_guidance.v_ref import VerticalRef, VRefParams
 
 
-def second_order_step(t, amplitude, omega, zeta):
-    """Closed-form step response (position, speed) of x_dd = w^2 (A - x) - 2 z w x_d."""
-    wd = omega * math.sqrt(1.0 - zeta ** 2)
-    e = np.exp(-zeta * omega * t)
-    x = amplitude * (1.0 - e * (np.cos(wd * t) + zeta * omega / wd * np.sin(wd * t)))
-    v = amplitude * e * omega ** 2 / wd * np.sin(wd * t)
-    return x, v
-
-
 def run(ref, z_sp, dt, n):
     out = np.empty((n, 3))
     for k in range(n):
@@ -26,7 +17,7 @@ def run(ref, z_sp, dt, n):
     return out
 
 
-def test_unsaturated_step_is_the_closed_form_second_order():
+def test_unsaturated_step_is_the_closed_form_second_order(second_order_step):
     p = VRefParams()
     errors = []
     for dt in (1.0 / 250.0, 1.0 / 500.0):
