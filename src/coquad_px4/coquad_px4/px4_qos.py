@@ -14,15 +14,13 @@ a best-effort writer, hence:
 The PX4 stand-in (``coquad_testing.px4_standin``) uses them the other way round, as PX4 does.
 """
 
-from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
+from rclpy.qos import DurabilityPolicy, ReliabilityPolicy
 
-TO_PX4 = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1,
-                    reliability=ReliabilityPolicy.BEST_EFFORT,
-                    durability=DurabilityPolicy.VOLATILE)
+from coquad_ros.qos import keep_last
 
-FROM_PX4 = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1,
-                      reliability=ReliabilityPolicy.BEST_EFFORT,
-                      durability=DurabilityPolicy.TRANSIENT_LOCAL)
+TO_PX4 = keep_last(1, ReliabilityPolicy.BEST_EFFORT, DurabilityPolicy.VOLATILE)
+
+FROM_PX4 = keep_last(1, ReliabilityPolicy.BEST_EFFORT, DurabilityPolicy.TRANSIENT_LOCAL)
 
 #: PX4's own side: its readers (fmu/in) and writers (fmu/out).
 PX4_READER = TO_PX4

@@ -11,6 +11,15 @@ from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPo
 
 _DEPTH = 100
 
+
+def keep_last(depth: int, reliability: ReliabilityPolicy,
+              durability: DurabilityPolicy) -> QoSProfile:
+    """A keep-last profile (every topic profile of coquad and of its PX4 bridge is one): the
+    newest ``depth`` samples, with ``reliability`` and ``durability``."""
+    return QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=depth, reliability=reliability,
+                      durability=durability)
+
+
 #: state, references, system command, per-agent commands. TRANSIENT_LOCAL because DDS matches
 #: a writer and a reader separately on each side: a reader can see the writer (and the graph
 #: be "connected") before the writer has matched the reader, and a volatile sample written in
@@ -18,43 +27,29 @@ _DEPTH = 100
 #: With transient-local writer and reader, the writer sends its history when it matches.
 #: A reader that joins late (a restarted node) first gets up to _DEPTH old samples: every
 #: message carries its step, and the step protocol ignores stale ones.
-CONTROL = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=_DEPTH,
-                     reliability=ReliabilityPolicy.RELIABLE,
-                     durability=DurabilityPolicy.TRANSIENT_LOCAL)
+CONTROL = keep_last(_DEPTH, ReliabilityPolicy.RELIABLE, DurabilityPolicy.TRANSIENT_LOCAL)
 
 #: telemetry for tools (odometry, markers, tracking errors, diagnostics): reliable too, so that
 #: the recorder loses nothing and RViz/Foxglove's default (reliable) subscriptions match.
-TELEMETRY = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=_DEPTH,
-                       reliability=ReliabilityPolicy.RELIABLE,
-                       durability=DurabilityPolicy.VOLATILE)
+TELEMETRY = keep_last(_DEPTH, ReliabilityPolicy.RELIABLE, DurabilityPolicy.VOLATILE)
 
 #: /clock: rclpy's time source subscribes best-effort, which matches a reliable writer.
-CLOCK = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=_DEPTH,
-                   reliability=ReliabilityPolicy.RELIABLE,
-                   durability=DurabilityPolicy.VOLATILE)
+CLOCK = keep_last(_DEPTH, ReliabilityPolicy.RELIABLE, DurabilityPolicy.VOLATILE)
 
 #: goals: reliable, transient-local so that a goal published just before the guidance
 #: subscribed is still delivered once.
-GOAL = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1,
-                  reliability=ReliabilityPolicy.RELIABLE,
-                  durability=DurabilityPolicy.TRANSIENT_LOCAL)
+GOAL = keep_last(1, ReliabilityPolicy.RELIABLE, DurabilityPolicy.TRANSIENT_LOCAL)
 
 #: recorder subscriptions: deep queue so that a burst while writing loses nothing.
-RECORDER = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1000,
-                      reliability=ReliabilityPolicy.RELIABLE,
-                      durability=DurabilityPolicy.VOLATILE)
+RECORDER = keep_last(1000, ReliabilityPolicy.RELIABLE, DurabilityPolicy.VOLATILE)
 
 #: observers that only want the newest sample and take it when they poll (the launcher's
 #: monitor): best effort keep-last 1 matches the reliable writers and costs them nothing.
-LATEST = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1,
-                    reliability=ReliabilityPolicy.BEST_EFFORT,
-                    durability=DurabilityPolicy.VOLATILE)
+LATEST = keep_last(1, ReliabilityPolicy.BEST_EFFORT, DurabilityPolicy.VOLATILE)
 
 #: observers that take every sample of the last moments when they poll (the launcher's view of
 #: the diagnostics): best effort, so a slow poller costs the writers nothing.
-POLLED = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=50,
-                    reliability=ReliabilityPolicy.BEST_EFFORT,
-                    durability=DurabilityPolicy.VOLATILE)
+POLLED = keep_last(50, ReliabilityPolicy.BEST_EFFORT, DurabilityPolicy.VOLATILE)
 
 #: service servers: every request kept until it is answered (rcl's default keeps 10, and a
 #: burst of calls then goes unanswered)

@@ -6,8 +6,9 @@ import os
 import time
 
 import rclpy
-from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
+from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 
+from coquad_ros.qos import keep_last
 from coquad_ros.topics import CLOCK
 
 SPIN_SLICE_S = 0.05
@@ -158,8 +159,5 @@ def subscription_qos(publishers, history: bool = True) -> QoSProfile:
         p.qos_profile.reliability == ReliabilityPolicy.RELIABLE for p in publishers)
     latched = history and bool(publishers) and all(
         p.qos_profile.durability == DurabilityPolicy.TRANSIENT_LOCAL for p in publishers)
-    return QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=10,
-                      reliability=ReliabilityPolicy.RELIABLE if reliable
-                      else ReliabilityPolicy.BEST_EFFORT,
-                      durability=DurabilityPolicy.TRANSIENT_LOCAL if latched
-                      else DurabilityPolicy.VOLATILE)
+    return keep_last(10, ReliabilityPolicy.RELIABLE if reliable else ReliabilityPolicy.BEST_EFFORT,
+                     DurabilityPolicy.TRANSIENT_LOCAL if latched else DurabilityPolicy.VOLATILE)

@@ -214,14 +214,12 @@ class Recorder(Node):
         if infos and all(i.qos_profile.reliability == ReliabilityPolicy.BEST_EFFORT
                          for i in infos):
             # a reliable reader does not match a best-effort writer (PX4's uXRCE-DDS ones)
-            return QoSProfile(history=qos.RECORDER.history, depth=qos.RECORDER.depth,
-                              reliability=ReliabilityPolicy.BEST_EFFORT,
-                              durability=DurabilityPolicy.VOLATILE)
+            return qos.keep_last(qos.RECORDER.depth, ReliabilityPolicy.BEST_EFFORT,
+                                 DurabilityPolicy.VOLATILE)
         if infos and all(i.qos_profile.durability == DurabilityPolicy.TRANSIENT_LOCAL
                          for i in infos):
-            return QoSProfile(history=qos.RECORDER.history, depth=qos.RECORDER.depth,
-                              reliability=qos.RECORDER.reliability,
-                              durability=DurabilityPolicy.TRANSIENT_LOCAL)
+            return qos.keep_last(qos.RECORDER.depth, qos.RECORDER.reliability,
+                                 DurabilityPolicy.TRANSIENT_LOCAL)
         return qos.RECORDER
 
     def _tracker(self, topic: str):
