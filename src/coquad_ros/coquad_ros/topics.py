@@ -5,6 +5,8 @@ resolve to ``/coquad/state``, ``/agent_1/cmd`` and so on. ``/clock`` is absolute
 rclpy's time source always listens there.
 """
 
+from collections.abc import Callable
+
 STATE = "coquad/state"                      # coquad_interfaces/SystemState, NED
 ODOMETRY = "coquad/odom"                    # nav_msgs/Odometry, REP-103 ENU/FLU
 MARKERS = "coquad/markers"                  # visualization_msgs/MarkerArray, ENU
@@ -27,16 +29,22 @@ BODY_FRAME_FLU = "base_link"
 BODY_FRAME_FRD = "base_frd"
 
 
+def _agent(j: int, rest: str = "") -> str:
+    """Agent ``j``'s name, ``agent_j``, and ``rest`` after it: the one form of every topic in
+    its namespace and of its frames."""
+    return f"agent_{j}{rest}"
+
+
 def agent_command(j: int) -> str:
     """Command topic of agent ``j`` (1-based): ``agent_j/cmd``, coquad_interfaces/AgentCommand."""
     if j < 1:
         raise ValueError(f"agent index is 1-based, got {j}")
-    return f"agent_{j}/cmd"
+    return _agent(j, "/cmd")
 
 
 def agent_frame(j: int) -> str:
     """Frame id of agent ``j`` (its own FRD frame)."""
-    return f"agent_{j}"
+    return _agent(j)
 
 
 # -- sensing (a sensing profile: mocap, outdoor or odometry) ------------------------------------
@@ -60,42 +68,26 @@ MESSAGE_TYPES = {
 AGENT_COMMAND_TYPE = "coquad_interfaces/msg/AgentCommand"
 
 
-def agent_mocap(j: int) -> str:
-    """``agent_j/mocap/pose``: geometry_msgs/PoseStamped, the agent frame in ``map`` (ENU/FLU)."""
-    return f"agent_{j}/mocap/pose"
+def _per_agent(rest: str, carries: str) -> Callable[[int], str]:
+    """The name of agent ``j``'s topic or frame ``agent_j<rest>`` as a function of ``j``;
+    ``carries``: what it is (its docstring, after the name)."""
+    def name(j: int) -> str:
+        return _agent(j, rest)
+
+    name.__doc__ = f"``agent_j{rest}``: {carries}."
+    return name
 
 
-def agent_imu(j: int) -> str:
-    """``agent_j/imu``: sensor_msgs/Imu, rates and specific force in ``agent_j`` (FLU)."""
-    return f"agent_{j}/imu"
-
-
-def agent_gnss_fix(j: int) -> str:
-    """``agent_j/gnss/fix``: sensor_msgs/NavSatFix of the agent's antenna."""
-    return f"agent_{j}/gnss/fix"
-
-
-def agent_gnss_velocity(j: int) -> str:
-    """``agent_j/gnss/velocity``: geometry_msgs/TwistStamped, linear velocity in ``map`` (ENU)."""
-    return f"agent_{j}/gnss/velocity"
-
-
-def agent_baro(j: int) -> str:
-    """``agent_j/baro``: sensor_msgs/FluidPressure [Pa]."""
-    return f"agent_{j}/baro"
-
-
-def agent_mag(j: int) -> str:
-    """``agent_j/mag``: sensor_msgs/MagneticField [T] in ``agent_j`` (FLU)."""
-    return f"agent_{j}/mag"
-
-
-def agent_odometry(j: int) -> str:
-    """``agent_j/odometry``: nav_msgs/Odometry of agent j (its autopilot's estimate: the PX4
-    bridge publishes it), pose in ``map`` (ENU), twist in ``agent_flu_frame(j)``."""
-    return f"agent_{j}/odometry"
-
-
-def agent_flu_frame(j: int) -> str:
-    """REP-103 body frame (FLU) of agent ``j``, the child frame of ``agent_j/odometry``."""
-    return f"agent_{j}/base_link"
+agent_mocap = _per_agent(
+    "/mocap/pose", "geometry_msgs/PoseStamped, the agent frame in ``map`` (ENU/FLU)")
+agent_imu = _per_agent("/imu", "sensor_msgs/Imu, rates and specific force in ``agent_j`` (FLU)")
+agent_gnss_fix = _per_agent("/gnss/fix", "sensor_msgs/NavSatFix of the agent's antenna")
+agent_gnss_velocity = _per_agent(
+    "/gnss/velocity", "geometry_msgs/TwistStamped, linear velocity in ``map`` (ENU)")
+agent_baro = _per_agent("/baro", "sensor_msgs/FluidPressure [Pa]")
+agent_mag = _per_agent("/mag", "sensor_msgs/MagneticField [T] in ``agent_j`` (FLU)")
+agent_odometry = _per_agent(
+    "/odometry", "nav_msgs/Odometry of agent j (its autopilot's estimate: the PX4 bridge "
+    "publishes it), pose in ``map`` (ENU), twist in ``agent_flu_frame(j)``")
+agent_flu_frame = _per_agent(
+    "/base_link", "REP-103 body frame (FLU) of agent j, the child frame of ``agent_j/odometry``")
