@@ -78,6 +78,13 @@ class NodeConfig:
         check_fields(self)
 
 
+def _noise(name: str, unit: str, quantity: str) -> Any:
+    """A ``noise.`` field: the std of the white noise on one published quantity, 0 (off) by
+    default, >= 0."""
+    return param(0.0, f"{unit} white noise on the published {quantity}", 0.0, None,
+                 name="noise." + name)
+
+
 @dataclass(frozen=True)
 class PlantConfig:
     """Integration, initial condition, disturbance and noise settings of the plant core.
@@ -101,18 +108,10 @@ class PlantConfig:
     gust_time_constant_s: float = param(
         1.0, "[s] correlation time of the first-order Gauss-Markov gust", 1e-3, None,
         name="disturbance.gust_time_constant_s")
-    position_std_m: float = param(
-        0.0, "[m] white noise on the published position (0: off)", 0.0, None,
-        name="noise.position_std_m")
-    velocity_std_m_s: float = param(
-        0.0, "[m/s] white noise on the published velocity", 0.0, None,
-        name="noise.velocity_std_m_s")
-    attitude_std_rad: float = param(
-        0.0, "[rad] white noise on the published Euler angles", 0.0, None,
-        name="noise.attitude_std_rad")
-    rate_std_rad_s: float = param(
-        0.0, "[rad/s] white noise on the published body rates", 0.0, None,
-        name="noise.rate_std_rad_s")
+    position_std_m: float = _noise("position_std_m", "[m]", "position (0: off)")
+    velocity_std_m_s: float = _noise("velocity_std_m_s", "[m/s]", "velocity")
+    attitude_std_rad: float = _noise("attitude_std_rad", "[rad]", "Euler angles")
+    rate_std_rad_s: float = _noise("rate_std_rad_s", "[rad/s]", "body rates")
     seed: int = param(0, "[-] seed of the disturbance and noise generators", 0, 2**31 - 1)
     #: aerodynamics, wind and the truth vehicle (air_config.py; off by default)
     air: AirConfig = field(default_factory=AirConfig)
