@@ -8,8 +8,10 @@ from coquad_model.model import VehicleModel
 from coquad_model.vehicle import AgentPlacement, PayloadSpec, QuadrotorSpec, VehicleDescription
 
 
-def _default_model() -> VehicleModel:
-    return VehicleModel.from_description(VehicleDescription())
+def _default_model(lag_s: float = 0.0) -> VehicleModel:
+    """The default two-agent vehicle; ``lag_s``: its motors' time constant (0: no lag)."""
+    return VehicleModel.from_description(VehicleDescription(
+        quad=QuadrotorSpec(motor_time_constant_s=lag_s)))
 
 
 def _irregular_model(lag_s: float = 0.0) -> VehicleModel:
@@ -23,7 +25,7 @@ def _irregular_model(lag_s: float = 0.0) -> VehicleModel:
 
 @pytest.fixture
 def default_model():
-    """``default_model()``: the default two-agent vehicle."""
+    """``default_model(lag_s=0.0)``: the default two-agent vehicle."""
     return _default_model
 
 

@@ -263,10 +263,9 @@ def test_rotor_clipping_never_gives_negative_squared_speeds():
             plant.rotors.produced_commands(plant.rotors.squared_speeds(u)), u, atol=1e-12)
 
 
-def test_motor_lag_is_first_order():
+def test_motor_lag_is_first_order(default_model):
     tau = 0.02
-    model = VehicleModel.from_description(VehicleDescription(
-        quad=QuadrotorSpec(motor_time_constant_s=tau)))
+    model = default_model(lag_s=tau)
     plant = Plant(model, AIR)
     u = hover_commands(model)
     target = plant.rotors.speeds(u)
@@ -315,11 +314,9 @@ def test_initial_yaw_and_position(default_model):
     assert plant.landed
 
 
-def test_motor_lag_spin_up_reaction_torque():
+def test_motor_lag_spin_up_reaction_torque(default_model):
     """With lag, ``I w_dot = M - h_dot e_z - w x (I w + h)``: rotors spun up react on the body."""
-    tau = 0.05
-    model = VehicleModel.from_description(VehicleDescription(
-        quad=QuadrotorSpec(motor_time_constant_s=tau)))
+    model = default_model(lag_s=0.05)
     plant = Plant(model, AIR)
     u = hover_commands(model)
     for _ in range(250):
@@ -336,9 +333,9 @@ def test_motor_lag_spin_up_reaction_torque():
                                atol=1e-6)
 
 
-def test_float_set_commands_equals_numpy_rotor_model():
+def test_float_set_commands_equals_numpy_rotor_model(default_model):
     """Without motor lag the plant's plain-float command path gives RotorModel's wrench."""
-    model = VehicleModel.from_description(VehicleDescription())
+    model = default_model()
     plant = Plant(model)
     u = hover_commands(model) * 1.2
     u[:, 1:] = [[0.3, -0.2, 0.05], [-0.1, 0.4, -0.02]][: model.n_agents]
@@ -351,10 +348,10 @@ def test_float_set_commands_equals_numpy_rotor_model():
                                plant.rotors.angular_momentum_z(np.sqrt(omega2)), rtol=1e-12)
 
 
-def test_true_state_matches_rotations():
+def test_true_state_matches_rotations(default_model):
     """The plain-float true_state is coquad_model.rotations' Euler angles and rates (eq. 6)."""
     from coquad_model.rotations import body_rates_to_euler_rates, euler_from_quat
-    plant = Plant(VehicleModel.from_description(VehicleDescription()))
+    plant = Plant(default_model())
     q = quat_from_euler(np.array([0.3, -0.4, 2.5]))
     plant.set_state((1.0, -2.0, -3.0), (0.1, 0.2, -0.3), q, (0.4, -0.5, 0.6))
     x = plant.true_state()

@@ -166,19 +166,25 @@ def test_realtime_arrivals():
 
 
 # ---------------------------------------------------------------- determinism
-def run(seed, n=300):
+NOISE = dict(position_std_m=0.01, velocity_std_m_s=0.01, attitude_std_rad=0.001,
+             rate_std_rad_s=0.01)
+
+
+def run(seed, noise=True, n=300):
+    """Observed and true states of ``n`` wobbling hover steps in a steady wind with gusts, with
+    the state noise of ``NOISE`` or without noise."""
     cfg = PlantConfig(initial_position_ned_m=(0, 0, -5.0), force_ned_n=(0.5, 0.0, 0.0),
-                      gust_std_n=1.0, gust_time_constant_s=0.2, position_std_m=0.01,
-                      velocity_std_m_s=0.01, attitude_std_rad=0.001, rate_std_rad_s=0.01,
-                      seed=seed)
+                      gust_std_n=1.0, gust_time_constant_s=0.2, seed=seed,
+                      **(NOISE if noise else {}))
     plant = Plant(MODEL, cfg)
-    out = []
+    observed, true = [], []
     for k in range(n):
         u = HOVER.copy()
         u[:, 1] = 0.01 * np.sin(0.05 * k)
         plant.advance(u)
-        out.append(plant.observed_state())
-    return np.array(out), plant.true_state()
+        observed.append(plant.observed_state())
+        true.append(plant.true_state())
+    return np.array(observed), np.array(true)
 
 
 def test_same_seed_gives_the_same_run():
@@ -187,22 +193,9 @@ def test_same_seed_gives_the_same_run():
     c, tc = run(8)
     np.testing.assert_array_equal(a, b)
     np.testing.assert_array_equal(ta, tb)
-    assert np.abs(a - c).max() > 1e-3 and np.abs(ta - tc).max() > 1e-4
+    assert np.abs(a - c).max() > 1e-3 and np.abs(ta[-1] - tc[-1]).max() > 1e-4
     # noise is on the published state only: true and observed differ by about its std
-    assert 0.001 < np.std(a[:, 0] - run_truth(7)[:, 0]) < 0.02
-
-
-def run_truth(seed, n=300):
-    cfg = PlantConfig(initial_position_ned_m=(0, 0, -5.0), force_ned_n=(0.5, 0.0, 0.0),
-                      gust_std_n=1.0, gust_time_constant_s=0.2, seed=seed)
-    plant = Plant(MODEL, cfg)
-    out = []
-    for k in range(n):
-        u = HOVER.copy()
-        u[:, 1] = 0.01 * np.sin(0.05 * k)
-        plant.advance(u)
-        out.append(plant.true_state())
-    return np.array(out)
+    assert 0.001 < np.std(a[:, 0] - run(7, noise=False)[1][:, 0]) < 0.02
 
 
 def test_disturbance_and_noise_off_by_default():
