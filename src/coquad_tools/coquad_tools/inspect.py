@@ -177,6 +177,27 @@ def _subscribe(ins: Inspector, topic: str, timeout_s: float, callback, raw: bool
                                         raw=raw)
 
 
+def _subscribe_first(ins: Inspector, topic: str, timeout_s: float, callback, got_first,
+                     raw: bool, history: bool = True, since: float | None = None) -> int | None:
+    """Subscribe to ``topic`` (``_subscribe``) and spin until ``got_first()``: None once a
+    message is in, else the exit code, its reason on stderr (2: the type cannot be loaded, 1:
+    no publisher or no message in time). The first message is waited for until ``timeout_s``
+    after ``since`` (a monotonic time; None: from when the subscription is made)."""
+    try:
+        sub = _subscribe(ins, topic, timeout_s, callback, raw=raw, history=history)
+    except (ImportError, ValueError) as exc:
+        print(f"coquad_inspect: cannot load the type of {topic}: {exc}", file=sys.stderr)
+        return 2
+    if sub is None:
+        print(f"coquad_inspect: no publisher of {topic} within {timeout_s} s", file=sys.stderr)
+        return 1
+    left = timeout_s if since is None else max(timeout_s - (time.monotonic() - since), 0.0)
+    if not ins.spin_until(got_first, left):
+        print(f"coquad_inspect: no message on {topic} within {timeout_s} s", file=sys.stderr)
+        return 1
+    return None
+
+
 def cmd_echo(ins: Inspector, args) -> int:
     topic = ins.resolve(args.topic)
     limit = 1 if args.once else args.count
@@ -193,20 +214,10 @@ def cmd_echo(ins: Inspector, args) -> int:
             print("\n".join(to_yaml(msg)))
         print("---", flush=True)
 
-    try:
-        sub = _subscribe(ins, topic, args.timeout, on_msg, raw=False)
-    except (ImportError, ValueError) as exc:
-        print(f"coquad_inspect: cannot load the type of {topic}: {exc}", file=sys.stderr)
-        return 2
-    if sub is None:
-        print(f"coquad_inspect: no publisher of {topic} within {args.timeout} s",
-              file=sys.stderr)
-        return 1
-    left = max(args.timeout - (time.monotonic() - start), 0.0)
-    if not ins.spin_until(lambda: received[0] > 0, left):
-        print(f"coquad_inspect: no message on {topic} within {args.timeout} s",
-              file=sys.stderr)
-        return 1
+    failed = _subscribe_first(ins, topic, args.timeout, on_msg, lambda: received[0] > 0,
+                              raw=False, since=start)
+    if failed is not None:
+        return failed
     ins.spin_until(lambda: limit is not None and received[0] >= limit, math.inf)
     return 0
 
@@ -239,21 +250,12 @@ def cmd_hz(ins: Inspector, args) -> int:
         stamps.append(now())
         total[0] += 1
 
-    try:
-        sub = _subscribe(ins, topic, args.timeout, on_msg, raw=True, history=False)
-    except (ImportError, ValueError) as exc:
-        print(f"coquad_inspect: cannot load the type of {topic}: {exc}", file=sys.stderr)
-        return 2
-    if sub is None:
-        print(f"coquad_inspect: no publisher of {topic} within {args.timeout} s",
-              file=sys.stderr)
-        return 1
     # the measuring window starts at the first message: matching takes a moment after the
     # subscription is created, and that moment is not the topic's rate
-    if not ins.spin_until(lambda: total[0] > 0, args.timeout):
-        print(f"coquad_inspect: no message on {topic} within {args.timeout} s",
-              file=sys.stderr)
-        return 1
+    failed = _subscribe_first(ins, topic, args.timeout, on_msg, lambda: total[0] > 0,
+                              raw=True, history=False)
+    if failed is not None:
+        return failed
     start = now()
     end = start + args.duration if args.duration else math.inf
     next_print = start + 1.0
