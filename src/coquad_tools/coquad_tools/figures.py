@@ -50,6 +50,22 @@ def _finish(fig, axes, path: Path, title: str) -> Path:
     return path
 
 
+def _styled(runs):
+    """Each ``(label, flight)`` of ``runs`` as ``(index, colour, prefix, flight)``: the colour
+    cycle's colour of its place, its label as the prefix of its lines' labels."""
+    for ci, (label, f) in enumerate(runs):
+        yield ci, _COLORS[ci % len(_COLORS)], f"{label} " if label else "", f
+
+
+def _positions(series: Series | None) -> np.ndarray | None:
+    """The ``position_ned_m`` of ``series`` (the state or the position reference) decimated
+    for a path plot; None without the series."""
+    if series is None:
+        return None
+    p = series["position_ned_m"]
+    return p[_dec(len(p))]
+
+
 def _rows(n: int, height: float = 2.2):
     fig, axes = plt.subplots(n, 1, figsize=(9, height * n + 0.6), sharex=True, squeeze=False)
     axes = axes[:, 0]
@@ -65,9 +81,7 @@ def _angles(path: Path, runs: Sequence[tuple[str, Flight]], field: str, unit: st
     if not any(f.state is not None for _, f in runs):
         return None
     fig, axes = _rows(3)
-    for ci, (label, f) in enumerate(runs):
-        color = _COLORS[ci % len(_COLORS)]
-        prefix = f"{label} " if label else ""
+    for _, color, prefix, f in _styled(runs):
         for ax, (name, i) in zip(axes, _EULER):
             if f.state is not None:
                 _line(ax, f.state.t_s, f.state[field][:, i] * _DEG, color=color,
@@ -92,15 +106,14 @@ def control_inputs(path, runs, title="Control inputs U_F, U_Mx, U_My, U_Mz") -> 
         return None
     fig, axes = _rows(4)
     names = [("U_F", "N"), ("U_Mx", "N m"), ("U_My", "N m"), ("U_Mz", "N m")]
-    for ci, (label, f) in enumerate(runs):
+    for _, color, prefix, f in _styled(runs):
         c = f.system_command
         if c is None:
             continue
-        color = _COLORS[ci % len(_COLORS)]
         cols = [c["thrust_n"], c["moment_frd_nm"][:, 0], c["moment_frd_nm"][:, 1],
                 c["moment_frd_nm"][:, 2]]
         for ax, (name, unit), y in zip(axes, names, cols):
-            _line(ax, c.t_s, y, color=color, label=f"{label} {name}".strip())
+            _line(ax, c.t_s, y, color=color, label=f"{prefix}{name}")
             ax.set_ylabel(f"{name} [{unit}]")
     return _finish(fig, axes, path, title)
 
@@ -125,9 +138,7 @@ def position(path, runs, title="Position and reference", bands: dict | None = No
     fig, axes = _rows(3)
     axes_def = [("X north", 0, 1.0, "x"), ("Y east", 1, 1.0, "y"),
                 ("altitude", 2, -1.0, "altitude")]
-    for ci, (label, f) in enumerate(runs):
-        color = _COLORS[ci % len(_COLORS)]
-        prefix = f"{label} " if label else ""
+    for ci, color, prefix, f in _styled(runs):
         sp = _setpoint_track(f)
         for ax, (name, i, sign, key) in zip(axes, axes_def):
             if f.state is not None:
@@ -157,18 +168,13 @@ def trajectory_3d(path, runs, title="3-D trajectory") -> Path | None:
         return None
     fig = plt.figure(figsize=(8, 7))
     ax = fig.add_subplot(projection="3d")
-    for ci, (label, f) in enumerate(runs):
-        color = _COLORS[ci % len(_COLORS)]
-        prefix = f"{label} " if label else ""
-        if f.state is not None:
-            p = f.state["position_ned_m"]
-            s = _dec(len(p))
-            ax.plot(p[s, 0], p[s, 1], -p[s, 2], color=color, label=f"{prefix}CG")
+    for ci, color, prefix, f in _styled(runs):
+        p, r = _positions(f.state), _positions(f.position_reference)
+        if p is not None:
+            ax.plot(p[:, 0], p[:, 1], -p[:, 2], color=color, label=f"{prefix}CG")
             ax.scatter([p[0, 0]], [p[0, 1]], [-p[0, 2]], color=color, marker="o", s=20)
-        if f.position_reference is not None:
-            r = f.position_reference["position_ned_m"]
-            s = _dec(len(r))
-            ax.plot(r[s, 0], r[s, 1], -r[s, 2], color=color, ls="--", lw=1.0,
+        if r is not None:
+            ax.plot(r[:, 0], r[:, 1], -r[:, 2], color=color, ls="--", lw=1.0,
                     label=f"{prefix}reference")
         sp = _setpoint_track(f)
         if sp is not None and ci == 0:
@@ -190,17 +196,12 @@ def trajectory_top(path, runs, title="Trajectory, top view") -> Path | None:
     if not any(f.state is not None for _, f in runs):
         return None
     fig, ax = plt.subplots(figsize=(7, 7))
-    for ci, (label, f) in enumerate(runs):
-        color = _COLORS[ci % len(_COLORS)]
-        prefix = f"{label} " if label else ""
-        if f.state is not None:
-            p = f.state["position_ned_m"]
-            s = _dec(len(p))
-            ax.plot(p[s, 1], p[s, 0], color=color, label=f"{prefix}CG")
-        if f.position_reference is not None:
-            r = f.position_reference["position_ned_m"]
-            s = _dec(len(r))
-            ax.plot(r[s, 1], r[s, 0], color=color, ls="--", lw=1.0, label=f"{prefix}reference")
+    for _, color, prefix, f in _styled(runs):
+        p, r = _positions(f.state), _positions(f.position_reference)
+        if p is not None:
+            ax.plot(p[:, 1], p[:, 0], color=color, label=f"{prefix}CG")
+        if r is not None:
+            ax.plot(r[:, 1], r[:, 0], color=color, ls="--", lw=1.0, label=f"{prefix}reference")
     ax.set_xlabel("Y east [m]")
     ax.set_ylabel("X north [m]")
     ax.set_aspect("equal", adjustable="datalim")
@@ -231,11 +232,10 @@ def agent_thrust_compare(path, runs, title="Per-agent thrust") -> Path | None:
         return None
     n_agents = max((max(f.agents) for _, f in runs if f.agents), default=0)
     fig, axes = _rows(n_agents)
-    for ci, (label, f) in enumerate(runs):
-        color = _COLORS[ci % len(_COLORS)]
+    for _, color, prefix, f in _styled(runs):
         for j, a in f.agents.items():
             ax = axes[j - 1]
-            _line(ax, a.t_s, a["thrust_n"], color=color, label=f"{label} agent_{j}")
+            _line(ax, a.t_s, a["thrust_n"], color=color, label=f"{prefix}agent_{j}")
             ax.set_ylabel(f"agent_{j} thrust [N]")
     return _finish(fig, axes, Path(path), title)
 
