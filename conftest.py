@@ -76,6 +76,31 @@ def ros_context(ros_domain):
         ctx.try_shutdown()
 
 
+@pytest.fixture
+def spin_nodes(ros_context):
+    """``spin_nodes(*nodes) -> executor``: a single-threaded executor on the test's context
+    with ``nodes`` added (the nodes under test and their peers); at the test's end each
+    executor is shut down and its nodes destroyed."""
+    from coquad_ros.executors import make_executor
+
+    made = []
+
+    def spin(*nodes):
+        ex = make_executor(ros_context, kind="single")
+        for node in nodes:
+            ex.add_node(node)
+        made.append((ex, nodes))
+        return ex
+
+    try:
+        yield spin
+    finally:
+        for ex, nodes in made:
+            ex.shutdown()
+            for node in nodes:
+                node.destroy_node()
+
+
 def _clean_fastdds_shm() -> None:
     """Killed processes leave Fast DDS shared-memory segments behind; drop the zombies only."""
     tool = shutil.which("fastdds")

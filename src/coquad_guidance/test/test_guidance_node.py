@@ -11,7 +11,6 @@ from coquad_guidance.guidance_node import GuidanceNode
 from coquad_interfaces.msg import AttitudeReference, PositionReference, SystemState
 from coquad_interfaces.srv import SetGoal
 from coquad_ros import qos, topics
-from coquad_ros.executors import make_executor
 
 TIMEOUT_S = 10.0
 
@@ -25,19 +24,11 @@ def spin_until(executor, predicate, what):
 
 
 @pytest.fixture
-def graph(ros_context):
+def graph(ros_context, spin_nodes):
     node = GuidanceNode(context=ros_context, parameter_overrides=[
         Parameter("mission", value="setpoint")])
     peer = Node("peer", context=ros_context)
-    ex = make_executor(ros_context, kind="single")
-    ex.add_node(node)
-    ex.add_node(peer)
-    try:
-        yield node, peer, ex
-    finally:
-        ex.shutdown()
-        peer.destroy_node()
-        node.destroy_node()
+    return node, peer, spin_nodes(node, peer)
 
 
 def test_reference_answers_the_state_and_goals_are_validated(graph):
