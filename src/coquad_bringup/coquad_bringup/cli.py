@@ -14,9 +14,11 @@ from coquad_bringup.exits import EXIT_USAGE
 from coquad_bringup.placement import DEFAULT_CPUS, DEFAULT_PRIORITY, defaults_text
 from coquad_bringup.planning import (
     DEFAULTS,
+    WALL_SECONDS,
     LaunchRequest,
     UsageError,
     check_request,
+    wall_option,
 )
 
 DESCRIPTION = "Launch the coquad graph: every node its own process, a flight record, a report."
@@ -61,8 +63,7 @@ def _request(a: argparse.Namespace) -> LaunchRequest:
         agents=a.agents, params=a.params, sets=tuple(a.set), sensing=a.sensing, out=a.out,
         domain_id=a.domain_id, namespace=a.namespace, without=tuple(a.without),
         only=tuple(a.only), respawn=tuple(a.respawn), max_respawns=a.max_respawns,
-        connect_timeout_s=a.connect_timeout, settle_s=a.settle, death_grace_s=a.death_grace,
-        stall_timeout_s=a.stall_timeout, census_wait_s=a.census_wait, figures=not a.no_report,
+        **{name: getattr(a, name) for name in WALL_SECONDS}, figures=not a.no_report,
         compare=a.compare, quiet=a.quiet, priority=tuple(getattr(a, "priority", ())),
         cpus=tuple(getattr(a, "cpus", ())), pin_chain=a.pin_chain, fifo=a.fifo,
         cpu_latency_us=a.cpu_latency)
@@ -100,19 +101,10 @@ def _parser(raising: bool = False) -> _Parser:
                    help="start only these nodes (distributed runs); repeatable")
     p.add_argument("--set", action="append", default=[], metavar="NODE:NAME=VALUE",
                    help="override one parameter of one node (or '**'), e.g. sim:failsafe=hold")
-    p.add_argument("--connect-timeout", type=float, default=d["connect_timeout_s"],
-                   help="wall seconds to wait for the graph to connect")
-    p.add_argument("--settle", type=float, default=d["settle_s"],
-                   help="wall seconds the graph must stay connected before the start: DDS "
-                        "matches endpoints shortly after discovery, and a message sent "
-                        "before matching is lost")
-    p.add_argument("--death-grace", type=float, default=d["death_grace_s"],
-                   help="wall seconds the other nodes keep running after a node dies in "
-                        "flight, so that the sim's watchdog and failsafe act (and are "
-                        "recorded) before the graph is stopped")
-    p.add_argument("--stall-timeout", type=float, default=d["stall_timeout_s"],
-                   help="wall seconds without a state in flight before the launcher gives up "
-                        "(exit 2)")
+    for name, text in WALL_SECONDS.items():
+        option = wall_option(name)
+        p.add_argument(option, type=float, default=d[name], help=text, dest=name,
+                       metavar=option[2:].upper().replace("-", "_"))
     p.add_argument("--no-report", action="store_true",
                    help="no figures: metrics.json, report.md and the verdict only")
     p.add_argument("--respawn", action="append", default=[], metavar="NODE",
@@ -120,10 +112,6 @@ def _parser(raising: bool = False) -> _Parser:
                         "the failsafe interval is in the verdict); repeatable")
     p.add_argument("--max-respawns", type=int, default=d["max_respawns"],
                    help="respawns of one node before its death ends the run")
-    p.add_argument("--census-wait", type=float, default=d["census_wait_s"],
-                   help="wall seconds of discovery before anything starts, to find another "
-                        "graph's nodes on the same domain and namespace (counted from the "
-                        "launcher's start: the input checks run meanwhile)")
     p.add_argument("--compare", action="store_true",
                    help="fly the mission with TLQR and PD and overlay the results")
     p.add_argument("--quiet", action="store_true", help="no progress lines")

@@ -78,6 +78,28 @@ class LaunchRequest:
         return self.sets + sensing.profile_sets(self.sensing)
 
 
+#: the request's wall-clock durations [s]: field -> what it bounds (the option's help); the
+#: option is the field's name without ``_s`` (``connect_timeout_s``: ``--connect-timeout``)
+WALL_SECONDS = {
+    "connect_timeout_s": "wall seconds to wait for the graph to connect",
+    "settle_s": "wall seconds the graph must stay connected before the start: DDS matches "
+                "endpoints shortly after discovery, and a message sent before matching is lost",
+    "death_grace_s": "wall seconds the other nodes keep running after a node dies in flight, "
+                     "so that the sim's watchdog and failsafe act (and are recorded) before the "
+                     "graph is stopped",
+    "stall_timeout_s": "wall seconds without a state in flight before the launcher gives up "
+                       "(exit 2)",
+    "census_wait_s": "wall seconds of discovery before anything starts, to find another "
+                     "graph's nodes on the same domain and namespace (counted from the "
+                     "launcher's start: the input checks run meanwhile)",
+}
+
+
+def wall_option(name: str) -> str:
+    """The command-line option of the ``WALL_SECONDS`` field ``name``."""
+    return "--" + name.removesuffix("_s").replace("_", "-")
+
+
 def _field_default(name: str):
     f = LaunchRequest.__dataclass_fields__[name]
     return f.default_factory() if callable(f.default_factory) else f.default
@@ -125,12 +147,10 @@ def check_request(r: LaunchRequest) -> None:
                          f"(0, {MAX_DURATION_S:g}]")
     if r.domain_id is not None and not 0 <= r.domain_id <= 232:
         raise UsageError(f"--domain-id {number(r.domain_id)}: must be in 0..232")
-    for name in ("connect_timeout_s", "settle_s", "death_grace_s", "stall_timeout_s",
-                 "census_wait_s"):
+    for name in WALL_SECONDS:
         v = getattr(r, name)
         if not (math.isfinite(v) and v >= 0):
-            option = name.removesuffix("_s").replace("_", "-")
-            raise UsageError(f"--{option} {v:g}: must be a finite number >= 0")
+            raise UsageError(f"{wall_option(name)} {v:g}: must be a finite number >= 0")
     if Path(r.params).is_dir():
         raise UsageError(f"--params {r.params}: is a directory, not a parameters file")
     if not Path(r.params).is_file():
