@@ -63,8 +63,10 @@ def test_every_sensor_channel_is_in_the_contract_with_its_type():
     profiles that sample its kind, is a row of the contract with the channel's type."""
     from coquad_model.sensing import PROFILE_KINDS
     from coquad_model.sensor_kinds import KINDS
+    from coquad_ros.topics import agent_topic
     for profile, kinds in PROFILE_KINDS.items():
         doc = DOC.sensing_topics(2, profile)
         for ch in (ch for k in kinds for ch in KINDS[k].channels):
             for j in (1, 2):
-                assert doc[resolve(ch.topic(j))]["type"] == ch.type_name, (profile, ch.name)
+                row = doc[resolve(agent_topic(j, ch.path))]
+                assert row["type"] == ch.type_name, (profile, ch.name)

@@ -32,9 +32,9 @@ def test_a_kind_names_only_its_own_parameters(name):
 def test_channels_and_topics_are_unique_and_types_are_message_names():
     channels = [ch for k in KINDS.values() for ch in k.channels]
     assert len(CHANNELS) == len(channels)
-    assert len({ch.topic(1) for ch in channels}) == len(channels)
+    assert len({ch.path for ch in channels}) == len(channels)
     for ch in channels:
-        assert re.fullmatch(r"agent_1/[a-z_/]+", ch.topic(1)), ch.name
+        assert re.fullmatch(r"[a-z_]+(/[a-z_]+)*", ch.path), ch.name
         assert re.fullmatch(r"[a-z_]+/msg/[A-Z][A-Za-z]+", ch.type_name), ch.name
 
 

@@ -62,12 +62,15 @@ class Channel:
     msg_type: type
 
     name = property(lambda self: self.spec.name)
-    topic = property(lambda self: self.spec.topic)
     type_name = property(lambda self: self.spec.type_name)
     world = property(lambda self: self.spec.world)
     body_child = property(lambda self: self.spec.body_child)
     fill = property(lambda self: self.spec.fill)
     parse = property(lambda self: self.spec.parse)
+
+    def topic(self, j: int) -> str:
+        """The topic of agent ``j`` (1-based), relative: ``agent_j/<path>``."""
+        return topics.agent_topic(j, self.spec.path)
 
 
 #: the channels of each sensor kind, with their message classes

@@ -5,6 +5,8 @@ resolve to ``/coquad/state``, ``/agent_1/cmd`` and so on. ``/clock`` is absolute
 rclpy's time source always listens there.
 """
 
+from collections.abc import Callable
+
 from coquad_model.sensor_kinds import CHANNELS
 
 STATE = "coquad/state"                      # coquad_interfaces/SystemState, NED
@@ -29,16 +31,22 @@ BODY_FRAME_FLU = "base_link"
 BODY_FRAME_FRD = "base_frd"
 
 
+def _agent(j: int, rest: str = "") -> str:
+    """Agent ``j``'s name, ``agent_j``, and ``rest`` after it: the one form of every topic in
+    its namespace and of its frames."""
+    return f"agent_{j}{rest}"
+
+
 def agent_command(j: int) -> str:
     """Command topic of agent ``j`` (1-based): ``agent_j/cmd``, coquad_interfaces/AgentCommand."""
     if j < 1:
         raise ValueError(f"agent index is 1-based, got {j}")
-    return f"agent_{j}/cmd"
+    return _agent(j, "/cmd")
 
 
 def agent_frame(j: int) -> str:
     """Frame id of agent ``j`` (its own FRD frame)."""
-    return f"agent_{j}"
+    return _agent(j)
 
 
 # -- sensing (a sensing profile: mocap, outdoor or odometry) ------------------------------------
@@ -62,19 +70,37 @@ MESSAGE_TYPES = {
 AGENT_COMMAND_TYPE = "coquad_interfaces/msg/AgentCommand"
 
 
-#: the topic of agent j of each sensor channel, ``agent_j/...``: the kinds own the names,
-#: message types and frames (``coquad_model.sensor_kinds``); ``agent_odometry`` is also what
-#: the PX4 bridge publishes
-agent_mocap = CHANNELS["mocap"].topic
-agent_imu = CHANNELS["imu"].topic
-agent_gnss_fix = CHANNELS["gnss"].topic
-agent_gnss_velocity = CHANNELS["gnss_velocity"].topic
-agent_baro = CHANNELS["baro"].topic
-agent_mag = CHANNELS["mag"].topic
-agent_odometry = CHANNELS["odometry"].topic
+def _per_agent(rest: str, carries: str) -> Callable[[int], str]:
+    """The name of agent ``j``'s topic or frame ``agent_j<rest>`` as a function of ``j``;
+    ``carries``: what it is (its docstring, after the name)."""
+    def name(j: int) -> str:
+        return _agent(j, rest)
+
+    name.__doc__ = f"``agent_j{rest}``: {carries}."
+    return name
 
 
-def agent_flu_frame(j: int) -> str:
-    """REP-103 body frame (FLU) of agent ``j``, the child frame of ``agent_j/odometry`` (a
-    channel's ``body_child``)."""
-    return f"agent_{j}/base_link"
+def agent_topic(j: int, path: str) -> str:
+    """Agent ``j``'s topic ``path`` in its namespace, ``agent_j/<path>`` (a sensor channel's
+    path: ``coquad_model.sensor_kinds``)."""
+    return _agent(j, "/" + path)
+
+
+def _sensor(channel: str) -> Callable[[int], str]:
+    """The topic of agent j of a sensor channel: its kind's module owns its path, message
+    type and frame."""
+    ch = CHANNELS[channel]
+    frame = "``map``" if ch.world else "``agent_j``"
+    return _per_agent("/" + ch.path, f"{ch.type_name}, header frame {frame}")
+
+
+agent_mocap = _sensor("mocap")
+agent_imu = _sensor("imu")
+agent_gnss_fix = _sensor("gnss")
+agent_gnss_velocity = _sensor("gnss_velocity")
+agent_baro = _sensor("baro")
+agent_mag = _sensor("mag")
+#: agent j's own autopilot estimate (the PX4 bridge publishes it)
+agent_odometry = _sensor("odometry")
+agent_flu_frame = _per_agent(
+    "/base_link", "REP-103 body frame (FLU) of agent j, the child frame of ``agent_j/odometry``")

@@ -25,7 +25,8 @@ class Channel:
     """One topic per agent of a sensor kind.
 
     ``name``: the reading's name (the kind, or e.g. ``gnss_velocity`` for a kind's second
-    topic); ``path``: agent j's topic is ``agent_j/<path>``; ``type_name``: the message type
+    topic); ``path``: agent j's topic is ``agent_j/<path>`` (``coquad_ros.topics.agent_topic``:
+    the graph's names are formed there); ``type_name``: the message type
     (``pkg/msg/Type``); ``world``: the header frame is the world's ``map`` (else the agent's
     ``agent_j``); ``body_child``: the message's ``child_frame_id`` is the agent's REP-103 body
     frame (FLU; nav_msgs/Odometry); ``fill(msg, data, config)``: a sample's data into the
@@ -39,10 +40,6 @@ class Channel:
     fill: Callable[[Any, dict, Any], None]
     parse: Callable[[Any, Any], dict | None]
     body_child: bool = False
-
-    def topic(self, j: int) -> str:
-        """The topic of agent ``j`` (1-based), relative."""
-        return f"agent_{j}/{self.path}"
 
 
 @dataclass(frozen=True)
