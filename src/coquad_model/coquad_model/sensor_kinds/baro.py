@@ -10,7 +10,7 @@ from __future__ import annotations
 
 from coquad_model.geodesy import altitude_from_pressure
 from coquad_model.schema import ParameterSpec
-from coquad_model.sensor_kinds.kind import Channel, SensorKind
+from coquad_model.sensor_kinds.kind import Channel, SensorKind, timing
 
 
 def fill(msg, d: dict, c) -> None:
@@ -33,8 +33,7 @@ KIND = SensorKind(
     (Channel("baro", "baro", "sensor_msgs/msg/FluidPressure", False, fill, parse),),
     FIGURES,
     (
-        ParameterSpec("baro.rate_hz", 50.0, "[Hz] barometer rate", 0.1, 1000.0),
-        ParameterSpec("baro.latency_s", 0.0, "[s] barometer latency", 0.0, 1.0),
+        *timing("baro", "barometer", 50.0, (0.1, 1000.0), 0.0),
         ParameterSpec("baro.noise_std_pa", 1.2, "[Pa] pressure noise (1.2 Pa ~ 0.1 m)",
                       0.0, None),
         *FIGURES,

@@ -11,7 +11,7 @@ from __future__ import annotations
 
 from coquad_model.geodesy import geodetic_to_ned, ned_to_geodetic
 from coquad_model.schema import ParameterSpec
-from coquad_model.sensor_kinds.kind import Channel, SensorKind, enu, ned, noise
+from coquad_model.sensor_kinds.kind import Channel, SensorKind, enu, ned, noise, timing
 
 
 def fill_fix(msg, d: dict, c) -> None:
@@ -62,8 +62,7 @@ KIND = SensorKind(
              fill_velocity, parse_velocity)),
     FIGURES,
     (
-        ParameterSpec("gnss.rate_hz", 10.0, "[Hz] GNSS rate", 0.1, 100.0),
-        ParameterSpec("gnss.latency_s", 0.1, "[s] GNSS latency", 0.0, 1.0),
+        *timing("gnss", "GNSS", 10.0, (0.1, 100.0), 0.1),
         *FIGURES,
     ),
     message_fields=("gnss.origin_lat_deg", "gnss.origin_lon_deg", "gnss.origin_alt_m",

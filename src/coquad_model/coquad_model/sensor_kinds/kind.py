@@ -63,6 +63,14 @@ def noise(name: str, default: float, description: str) -> ParameterSpec:
     return ParameterSpec(name, default, description, 0.0, None)
 
 
+def timing(kind: str, what: str, rate_hz: float, rate_range_hz: tuple[float, float],
+           latency_s: float) -> tuple[ParameterSpec, ParameterSpec]:
+    """The sim's ``<kind>.rate_hz`` (bounded by ``rate_range_hz``) and ``<kind>.latency_s``
+    (0 .. 1 s) of the sensor ``what``."""
+    return (ParameterSpec(f"{kind}.rate_hz", rate_hz, f"[Hz] {what} rate", *rate_range_hz),
+            ParameterSpec(f"{kind}.latency_s", latency_s, f"[s] {what} latency", 0.0, 1.0))
+
+
 def outage(kind: str, what: str) -> tuple[ParameterSpec, ...]:
     """The outage of one agent's (or every agent's) ``kind`` source, for the tests."""
     return (

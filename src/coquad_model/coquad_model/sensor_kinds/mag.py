@@ -7,7 +7,7 @@ Sample data: ``field_frd_t`` (agent frame). Message: sensor_msgs/MagneticField [
 from __future__ import annotations
 
 from coquad_model.schema import ParameterSpec
-from coquad_model.sensor_kinds.kind import Channel, SensorKind, flu, frd, noise
+from coquad_model.sensor_kinds.kind import Channel, SensorKind, flu, frd, noise, timing
 
 
 def fill(msg, d: dict, _c) -> None:
@@ -31,8 +31,7 @@ KIND = SensorKind(
     (Channel("mag", "mag", "sensor_msgs/msg/MagneticField", False, fill, parse),),
     FIGURES,
     (
-        ParameterSpec("mag.rate_hz", 50.0, "[Hz] magnetometer rate", 0.1, 1000.0),
-        ParameterSpec("mag.latency_s", 0.0, "[s] magnetometer latency", 0.0, 1.0),
+        *timing("mag", "magnetometer", 50.0, (0.1, 1000.0), 0.0),
         *FIGURES,
     ),
 )

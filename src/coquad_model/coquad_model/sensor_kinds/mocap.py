@@ -9,7 +9,16 @@ from __future__ import annotations
 
 from coquad_model.rotations import quat_ned_frd_to_enu_flu
 from coquad_model.schema import ParameterSpec
-from coquad_model.sensor_kinds.kind import Channel, SensorKind, enu, ned, ned_frd, noise, outage
+from coquad_model.sensor_kinds.kind import (
+    Channel,
+    SensorKind,
+    enu,
+    ned,
+    ned_frd,
+    noise,
+    outage,
+    timing,
+)
 
 
 def fill(msg, d: dict, _c) -> None:
@@ -34,8 +43,7 @@ KIND = SensorKind(
     (Channel("mocap", "mocap/pose", "geometry_msgs/msg/PoseStamped", True, fill, parse),),
     FIGURES,
     (
-        ParameterSpec("mocap.rate_hz", 120.0, "[Hz] motion-capture rate", 1.0, 1000.0),
-        ParameterSpec("mocap.latency_s", 0.008, "[s] motion-capture latency", 0.0, 1.0),
+        *timing("mocap", "motion-capture", 120.0, (1.0, 1000.0), 0.008),
         *FIGURES,
         ParameterSpec("mocap.dropout_probability", 0.01,
                       "[-] probability that one sample of one agent is lost", 0.0, 1.0),
