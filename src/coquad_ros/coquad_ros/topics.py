@@ -7,6 +7,8 @@ rclpy's time source always listens there.
 
 from collections.abc import Callable
 
+from coquad_model.sensor_kinds import CHANNELS
+
 STATE = "coquad/state"                      # coquad_interfaces/SystemState, NED
 ODOMETRY = "coquad/odom"                    # nav_msgs/Odometry, REP-103 ENU/FLU
 MARKERS = "coquad/markers"                  # visualization_msgs/MarkerArray, ENU
@@ -78,16 +80,27 @@ def _per_agent(rest: str, carries: str) -> Callable[[int], str]:
     return name
 
 
-agent_mocap = _per_agent(
-    "/mocap/pose", "geometry_msgs/PoseStamped, the agent frame in ``map`` (ENU/FLU)")
-agent_imu = _per_agent("/imu", "sensor_msgs/Imu, rates and specific force in ``agent_j`` (FLU)")
-agent_gnss_fix = _per_agent("/gnss/fix", "sensor_msgs/NavSatFix of the agent's antenna")
-agent_gnss_velocity = _per_agent(
-    "/gnss/velocity", "geometry_msgs/TwistStamped, linear velocity in ``map`` (ENU)")
-agent_baro = _per_agent("/baro", "sensor_msgs/FluidPressure [Pa]")
-agent_mag = _per_agent("/mag", "sensor_msgs/MagneticField [T] in ``agent_j`` (FLU)")
-agent_odometry = _per_agent(
-    "/odometry", "nav_msgs/Odometry of agent j (its autopilot's estimate: the PX4 bridge "
-    "publishes it), pose in ``map`` (ENU), twist in ``agent_flu_frame(j)``")
+def agent_topic(j: int, path: str) -> str:
+    """Agent ``j``'s topic ``path`` in its namespace, ``agent_j/<path>`` (a sensor channel's
+    path: ``coquad_model.sensor_kinds``)."""
+    return _agent(j, "/" + path)
+
+
+def _sensor(channel: str) -> Callable[[int], str]:
+    """The topic of agent j of a sensor channel: its kind's module owns its path, message
+    type and frame."""
+    ch = CHANNELS[channel]
+    frame = "``map``" if ch.world else "``agent_j``"
+    return _per_agent("/" + ch.path, f"{ch.type_name}, header frame {frame}")
+
+
+agent_mocap = _sensor("mocap")
+agent_imu = _sensor("imu")
+agent_gnss_fix = _sensor("gnss")
+agent_gnss_velocity = _sensor("gnss_velocity")
+agent_baro = _sensor("baro")
+agent_mag = _sensor("mag")
+#: agent j's own autopilot estimate (the PX4 bridge publishes it)
+agent_odometry = _sensor("odometry")
 agent_flu_frame = _per_agent(
     "/base_link", "REP-103 body frame (FLU) of agent j, the child frame of ``agent_j/odometry``")
