@@ -1,4 +1,5 @@
-"""One diagnostic status as a DiagnosticArray: the form every coquad node publishes."""
+"""One diagnostic status as a DiagnosticArray: the form every coquad node publishes, and the
+publisher every node publishes it with."""
 
 from __future__ import annotations
 
@@ -6,6 +7,8 @@ from collections.abc import Iterable
 from typing import Any
 
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
+
+from coquad_ros import qos, topics
 
 OK, WARN, ERROR = DiagnosticStatus.OK, DiagnosticStatus.WARN, DiagnosticStatus.ERROR
 
@@ -25,3 +28,18 @@ def status_message(status, stamp_ns: int | None = None) -> DiagnosticArray:
     if stamp_ns is not None:
         arr.header.stamp.sec, arr.header.stamp.nanosec = divmod(stamp_ns, 1_000_000_000)
     return arr
+
+
+class DiagnosticsPublisher:
+    """A node's publisher of its ``coquad_model.status.Status`` on ``topic`` (``/diagnostics``,
+    QoS TELEMETRY), one status per message."""
+
+    def __init__(self, node, topic: str = topics.DIAGNOSTICS) -> None:
+        self.node = node
+        self.publisher = node.create_publisher(DiagnosticArray, topic, qos.TELEMETRY)
+
+    def publish(self, status, stamp_ns: int | None = None) -> None:
+        """Publish ``status`` stamped ``stamp_ns`` (default: the node's clock now)."""
+        if stamp_ns is None:
+            stamp_ns = self.node.get_clock().now().nanoseconds
+        self.publisher.publish(status_message(status, stamp_ns))

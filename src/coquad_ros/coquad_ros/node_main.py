@@ -13,7 +13,7 @@ from coquad_model.vehicle import VehicleConfigError
 from coquad_ros.executors import make_executor
 
 # make_executor: kept here for existing importers
-__all__ = ["configure_or_destroy", "log_events", "make_executor", "run_node"]
+__all__ = ["configure_or_destroy", "log_events", "make_executor", "node_main", "run_node"]
 
 
 def run_node(make_node: Callable[[], Node], args: list[str] | None = None) -> int:
@@ -43,6 +43,12 @@ def run_node(make_node: Callable[[], Node], args: list[str] | None = None) -> in
         rclpy.try_shutdown()
     return code
 
+
+def node_main(make_node: Callable[[], Node]) -> Callable[[list[str] | None], int]:
+    """A node module's ``main(args=None)`` (its console entry point): ``run_node(make_node)``."""
+    def main(args: list[str] | None = None) -> int:
+        return run_node(make_node, args)
+    return main
 
 
 def log_events(logger, events, throttle_s: float | None = None) -> None:

@@ -1,0 +1,259 @@
+"""The sim's run control around ``SimCore``: start, the lockstep barrier, the record gate, dead
+nodes, timeouts and pacing, and when the status is due. Pure (no ROS): the ``sim`` node feeds
+it the messages' numbers and the launcher's events, and it answers through ``SimOutput``.
+
+    driver = SimDriver(core, graph, output)   # graph: coquad_sim.graph_ros.GraphChecks
+    driver.request_start()                    # the start service: (started, message)
+    driver.command(j, step, thrust_n, mx, my, mz)   # agent j's (0-based) command
+    driver.progress(step)                     # the recorder's coquad/record_progress
+    driver.node_event(name, event)            # the launcher's word: (accepted, message)
+    driver.check()                            # the slow timer: timeouts, pacing, autostart
+    driver.tick()                             # real time: the step timer
+
+Lockstep has no step timer: the command that completes step k's barrier integrates and
+publishes k+1 (docs/interfaces.md, "The step protocol"). ``wall`` is the wall clock [s]
+(monotonic) of the timeouts, the pacing, the step rate and, in real time, the watchdog.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+import time
+from typing import Protocol
+
+from coquad_model.status import Event, Status
+from coquad_sim.core import SimCore, SimFacts, SimStep
+from coquad_sim.lockstep import Arrival, LostPacer, RealtimeArrivals, RecordGate, StepBarrier
+
+
+class SimOutput(Protocol):
+    """What the driver asks of the node."""
+
+    def publish(self, out: SimStep) -> None: ...            # the messages of one step
+    def diagnostics(self, status: Status, stamp_ns: int) -> None: ...
+    def log(self, event: Event) -> None: ...   # keys "rejected", "timeout": throttled
+    def ticking(self, on: bool) -> None: ...   # real time: the step timer runs or stops
+
+
+class GraphView(Protocol):
+    """The graph as the sim sees it (``coquad_sim.graph_ros.GraphChecks``)."""
+
+    def recorder_present(self) -> bool: ...
+    def connected(self) -> bool: ...
+    def unmatched(self) -> list[str]: ...
+    def unrecorded(self) -> list[str]: ...
+    def conflicts(self) -> list[str]: ...
+
+
+class SimDriver:
+    """Runs ``core`` from commands, progress, events and timers (see the module)."""
+
+    def __init__(self, core: SimCore, graph: GraphView, output: SimOutput,
+                 waiting_for: str = "the start",
+                 wall: Callable[[], float] = time.monotonic) -> None:
+        c, n = core.config, core.n_agents
+        self.core, self.graph, self.output, self.wall = core, graph, output, wall
+        self.waiting_for = waiting_for
+        self.lockstep = c.mode == "lockstep"
+        self.barrier, self.arrivals = StepBarrier(n), RealtimeArrivals(n)
+        self.gate, self.pacer = RecordGate(c.record_window_steps), LostPacer(core.rate_hz)
+        self._diag_steps = max(1, round(c.diagnostics_period_s * core.rate_hz))
+        self._running = self._finished = False
+        self._published_wall, self._diag_wall = 0.0, wall()
+        self._diag_step = self._ignored_idle = 0
+        self._held: tuple[int, ...] | None = None     # the step waiting for the recorder
+        self._dead: set[str] = set()      # dead nodes whose death is the failsafe
+        self._ignored_dead = 0             # commands not applied while one is dead
+        self._rejoin_until = 0.0           # [s] wall: after a respawn, wait for the answers
+        self._conflicts: list[str] = []
+
+    @property
+    def running(self) -> bool:
+        return self._running
+
+    @property
+    def finished(self) -> bool:
+        return self._finished
+
+    @property
+    def dead_nodes(self) -> tuple[str, ...]:
+        return tuple(sorted(self._dead))
+
+    # ------------------------------------------------------------------ run control
+    def request_start(self) -> tuple[bool, str]:
+        """The start service: start now if the graph is ready; (started, why not)."""
+        g = self.graph
+        unmatched = [] if self._running or self._finished else g.unmatched() + g.unrecorded()
+        conflicts = g.conflicts()
+        if conflicts:
+            return False, "refused: " + "; ".join(conflicts)
+        if self._finished:
+            return False, "the run has finished"
+        if self._running:
+            return False, f"already running (step {self.core.step})"
+        if unmatched:
+            return False, "not matched yet, call again: " + "; ".join(unmatched)
+        self.start()
+        return True, f"started ({self.core.config.mode})"
+
+    def start(self) -> None:
+        self._running = True
+        self._diag_step, self._diag_wall = 0, self.wall()
+        self.output.log(Event("start", "info", f"start: {self.core.config.mode}, t = 0"))
+        self._emit(self.core.start(0.0 if self.lockstep else self.wall()))
+        if self._running and not self.lockstep:
+            self.output.ticking(True)
+
+    def _finish(self) -> None:
+        self._running, self._finished = False, True
+        self.output.ticking(False)
+        self.output.log(Event("finished", "info",
+                              f"finished: duration_s = {self.core.config.duration_s:g} s reached "
+                              f"at step {self.core.step}; the sim stops stepping and keeps "
+                              "spinning"))
+        self.publish_diagnostics()
+
+    # ------------------------------------------------------------------ hot path
+    def command(self, j: int, step: int, thrust_n: float, mx: float, my: float,
+                mz: float) -> None:
+        """Agent ``j``'s (0-based) command answering ``step``."""
+        if not self._running:
+            self._ignored_idle += 1
+            return
+        if self._dead:
+            # a path without the dead node (a controller on its last reference, on the last
+            # state): its commands are not the mission's
+            self._ignored_dead += 1
+            return
+        if self.lockstep:
+            if self.barrier.offer(j, step) is not Arrival.ACCEPTED:
+                return
+            now = self.core.sim_time_s
+        else:
+            self.arrivals.offer(j, step, self.core.step)
+            now = self.wall()
+        if not self.core.offer(j, thrust_n, mx, my, mz, now):
+            reason, count = self.core.rejection(j)
+            self.output.log(Event("rejected", "warning", f"agent_{j + 1}: command of step "
+                                  f"{step} rejected ({reason}); {count} so far"))
+        if self.lockstep and self.barrier.complete:
+            self._advance(self.barrier.lost_agents())
+
+    def tick(self) -> None:
+        """Real time: the step timer."""
+        if self._running:
+            self.arrivals.tick(self.core.step)
+            self._advance(())
+
+    def _advance(self, force_failsafe: tuple[int, ...]) -> None:
+        core = self.core
+        if self.lockstep and not self.gate.allows(core.step + 1, self.graph.recorder_present()):
+            self._held = force_failsafe      # released by the recorder's progress
+            self.gate.waits += 1
+            return
+        changed = core.apply(core.sim_time_s if self.lockstep else self.wall(), force_failsafe)
+        if changed:
+            for e in core.failsafe_events(changed):
+                self.output.log(e)
+            self.publish_diagnostics()     # the record then has the exact step of the change
+        self._emit(core.advance())
+
+    def _emit(self, out: SimStep) -> None:
+        self.output.publish(out)
+        if out.step - self._diag_step >= self._diag_steps:
+            self.publish_diagnostics()
+        if out.final:
+            self._finish()
+        elif self.lockstep:
+            self.barrier.begin(out.step)
+            self._published_wall = self.wall()
+
+    # ------------------------------------------------------------------ slow path
+    def progress(self, step: int) -> None:
+        """The recorder has written the states up to ``step``."""
+        self.gate.record(step)
+        self._release_held()
+
+    def _release_held(self) -> None:
+        held = self._held
+        if held is not None and self._running and self.gate.allows(
+                self.core.step + 1, self.graph.recorder_present()):
+            self._held = None
+            self._advance(held)
+
+    def node_event(self, node: str, event: str, fails_safe: bool | None) -> tuple[bool, str]:
+        """The launcher's word on ``node``'s death or respawn (``event``); ``fails_safe``:
+        its death is the failsafe (``coquad_ros.graph.on_death``; None: not a graph node)."""
+        if fails_safe is None or event not in ("died", "respawned"):
+            return False, f"unknown node or event: {node!r} {event!r}"
+        if event == "respawned":
+            self._dead.discard(node)
+            # hold the current step a moment: paced on at real time, a busy host's answers
+            # would always come a step late and the agents never rejoin
+            self._rejoin_until = self.wall() + min(1.0, self.core.config.lockstep_timeout_s)
+            message = f"{node} back: the agents rejoin when they answer"
+        elif fails_safe:
+            self._dead.add(node)
+            message = (f"{node} dead: failsafe '{self.core.config.failsafe}' for every agent "
+                       "until it is respawned; stepping on in real time")
+            self.check()        # at once, not at the next check
+        else:
+            message = f"{node} dead: nothing to wait for"
+        self.output.log(Event("launcher", "warning", f"launcher: {node} {event}; {message}"))
+        return True, message
+
+    def check(self) -> None:
+        """The slow timer: the recorder gone, foreign writers, dead or lost agents (paced at
+        real time), the lockstep timeout; idle: autostart and the idle status."""
+        now, c = self.wall(), self.core.config
+        if self._running and self.lockstep:
+            self._release_held()                 # the recorder may have gone away
+            conflicts = self.graph.conflicts()
+            if conflicts != self._conflicts:
+                self._conflicts = conflicts
+                if conflicts:
+                    self.output.log(Event("conflicts", "error", "commands of another graph: "
+                                          + "; ".join(conflicts)
+                                          + f"; failsafe '{c.failsafe}' until it is gone"))
+            if (self._dead or conflicts) and self._held is None:
+                missing = self.barrier.time_out()
+                if missing:
+                    self._advance(missing)
+            if (self.barrier.complete and self.barrier.lost_agents() and self._held is None
+                    and now >= self._rejoin_until):
+                # every agent lost: nobody answers, so step on here, at real time
+                for _ in range(min(self.pacer.steps_due(now, self.core.step),
+                                   round(self.core.rate_hz))):
+                    if not (self._running and self.barrier.complete) or self._held:
+                        break
+                    self._advance(self.barrier.lost_agents())
+            else:
+                self.pacer.reset()
+            if now - self._published_wall > c.lockstep_timeout_s and self._held is None:
+                missing = self.barrier.time_out()
+                names = ", ".join(f"agent_{j + 1}" for j in missing)
+                self.output.log(Event("timeout", "warning",
+                                      f"step {self.core.step}: no command from {names} after "
+                                      f"{c.lockstep_timeout_s:g} s; applying failsafe "
+                                      f"'{c.failsafe}'"))
+                self._advance(missing)
+        elif not self._running:
+            g = self.graph
+            if (c.autostart and not self._finished and (not self.lockstep or (
+                    g.connected() and not g.unrecorded()))):
+                self.start()
+            elif now - self._diag_wall >= c.diagnostics_period_s:
+                self.publish_diagnostics()
+
+    def publish_diagnostics(self) -> None:
+        now = self.wall()
+        step = self.core.step
+        rate = ((step - self._diag_step) / max(now - self._diag_wall, 1e-9)
+                if self._running or self._finished else 0.0)
+        self._diag_step, self._diag_wall = step, now
+        facts = SimFacts(
+            "finished" if self._finished else "running" if self._running else "idle", rate,
+            self._ignored_idle, self._ignored_dead, self.gate.waits, self.gate.recorded,
+            tuple(self._dead), tuple(self._conflicts), self.barrier, self.arrivals,
+            self.waiting_for)
+        self.output.diagnostics(self.core.status(facts), self.core.stamp_ns(step))
