@@ -3,7 +3,9 @@
 carried to the tick's time, a lost agent reported, a NaN sample ignored and counted; the
 timer refused on sim time. Stepped by the odometry itself, one silent agent does not stall
 the state, and its backlog delivered late does not take the state's stamp back. Stepped by
-the sim's manifest, a command late in real time acts from the sim's next step."""
+the sim's manifest, a command late in real time acts from the sim's next step. The last two
+drive the node's step assembler (``coquad_estimation.assembly``) in-process, in an order of
+arrival the test chooses."""
 
 from __future__ import annotations
 
@@ -16,16 +18,25 @@ import pytest
 from rclpy.parameter import Parameter
 from rclpy.serialization import deserialize_message, serialize_message
 
+from coquad_estimation.assembly import StepAssembler
+from coquad_estimation.core import EstimatorCore, read
 from coquad_estimation.estimator import Measurement
 from coquad_estimation.estimator_node import EstimatorNode
 from coquad_estimation.odometry_fusion import OdometryFusion
-from coquad_interfaces.msg import AgentCommand, SensorStep, SystemState
+from coquad_estimation.params import ESTIMATOR_NODE_PARAMETERS, estimator_config
+from coquad_interfaces.msg import SystemState
 from coquad_model.model import VehicleModel
+from coquad_model.params import vehicle_from_parameters
 from coquad_model.rotations import quat_from_euler, quat_from_matrix
 from coquad_model.vehicle import VehicleDescription
 from coquad_ros import qos, topics
 from coquad_ros.conversions import fill_state, state_to_list
-from coquad_ros.sensor_messages import SensorMessageConfig, fill_agent_odometry, odometry_data
+from coquad_ros.sensor_messages import (
+    SensorMessageConfig,
+    fill_agent_odometry,
+    odometry_data,
+    sensor_topics,
+)
 from coquad_sim.sensors import SensorSuite, Truth, sensor_config
 from coquad_sim.watchdog import hover_commands
 from coquad_testing.standins import spin_in_thread
@@ -42,6 +53,47 @@ def _params(step_source: str = "timer", use_sim_time: bool = False,
             Parameter("use_sim_time", value=use_sim_time)]
 
 
+def agent_odometry() -> list[Odometry]:
+    """Both agents' odometry of the vehicle at rest at ``POSITION_NED_M``, yaw ``YAW_RAD``."""
+    model = VehicleModel.from_description(VehicleDescription())
+    config = sensor_config({"sensing.profile": "odometry"})
+    suite = SensorSuite(model, config, 100.0)
+    x = Truth(0, np.array(POSITION_NED_M), np.zeros(3),
+              quat_from_euler(np.array([0.0, 0.0, YAW_RAD])), np.zeros(3), np.zeros(3),
+              np.zeros(3))
+    messages = []
+    for j in range(2):
+        p, r_wa = suite.agent_pose(x, j)
+        msg = Odometry()
+        fill_agent_odometry(msg, {"position_ned_m": p, "quaternion": quat_from_matrix(r_wa),
+                                  "velocity_ned_m_s": np.zeros(3),
+                                  "rate_frd_rad_s": np.zeros(3)},
+                            SensorMessageConfig.from_sensing(config))
+        msg.header.frame_id = topics.WORLD_FRAME_ENU
+        msg.child_frame_id = topics.agent_flu_frame(j + 1)
+        messages.append(msg)
+    return messages
+
+
+def _assembler(step_source: str, lockstep: bool = False) -> StepAssembler:
+    """The estimator node's core and step assembler for ``_params(step_source, lockstep)``,
+    in-process; its clock is sim time as the node's step clock keeps it (the stamp of the
+    last step fused, 0 before)."""
+    values = {s.name: s.default for s in ESTIMATOR_NODE_PARAMETERS}
+    values.update({p.name: p.value for p in _params(step_source, lockstep=lockstep)
+                   if p.name != "use_sim_time"})
+    config = estimator_config(values)
+    core = EstimatorCore(VehicleModel.from_description(vehicle_from_parameters(values)), config)
+    asm = StepAssembler(core, sensor_topics(config.profile, core.n),
+                        lambda: asm.last_fused_ns or 0)
+    return asm
+
+
+def _reading(asm: StepAssembler, name: str, msg):
+    topic = next(t for t in sensor_topics(asm.config.profile, asm.n) if t.name == name)
+    return read(topic, msg, asm.config)
+
+
 class Vehicles:
     """Both agents' odometry of a vehicle at rest at a known pose, stamped on the system
     clock at 100 Hz, the first ``invalid_ticks`` of them NaN; agent 2 falls silent when told,
@@ -51,23 +103,7 @@ class Vehicles:
     def __init__(self, ctx, invalid_ticks: int = 0) -> None:
         import rclpy
         self.node = rclpy.create_node("test_vehicles", context=ctx)
-        model = VehicleModel.from_description(VehicleDescription())
-        config = sensor_config({"sensing.profile": "odometry"})
-        suite = SensorSuite(model, config, 100.0)
-        x = Truth(0, np.array(POSITION_NED_M), np.zeros(3),
-                  quat_from_euler(np.array([0.0, 0.0, YAW_RAD])), np.zeros(3), np.zeros(3),
-                  np.zeros(3))
-        self.messages = []
-        for j in range(2):
-            p, r_wa = suite.agent_pose(x, j)
-            msg = Odometry()
-            fill_agent_odometry(msg, {"position_ned_m": p, "quaternion": quat_from_matrix(r_wa),
-                                      "velocity_ned_m_s": np.zeros(3),
-                                      "rate_frd_rad_s": np.zeros(3)},
-                                SensorMessageConfig.from_sensing(config))
-            msg.header.frame_id = topics.WORLD_FRAME_ENU
-            msg.child_frame_id = topics.agent_flu_frame(j + 1)
-            self.messages.append(msg)
+        self.messages = agent_odometry()
         self.pubs = [self.node.create_publisher(Odometry, topics.agent_odometry(j + 1),
                                                 qos.CONTROL) for j in range(2)]
         self.invalid_ticks = invalid_ticks
@@ -199,103 +235,90 @@ def test_a_silent_agent_does_not_stall_the_odometry_steps(ros_context):
         estimator.destroy_node()
 
 
-def test_a_replayed_backlog_does_not_take_the_state_back(ros_context):
+def test_a_replayed_backlog_does_not_take_the_state_back():
     """Agent 2's samples of steps already fused, delivered again (a reconnected writer's
     transient-local history) while agent 1's queue is empty: dropped and counted, no step
-    (called directly: the order of arrival is the test's)."""
-    estimator = EstimatorNode(context=ros_context, parameter_overrides=_params("odometry"))
-    try:
-        template = Vehicles(ros_context)
-        names = [topics.agent_odometry(j) for j in (1, 2)]
+    (the estimator's step assembler in-process: the order of arrival is the test's)."""
+    asm = _assembler("odometry")
+    names = [topics.agent_odometry(j) for j in (1, 2)]
+    template = agent_odometry()
 
-        def sample(j: int, k: int) -> Odometry:
-            m = deserialize_message(serialize_message(template.messages[j]), Odometry)
-            m.header.stamp.sec, m.header.stamp.nanosec = 1, k * 10_000_000
-            return m
+    def sample(j: int, k: int):
+        m = deserialize_message(serialize_message(template[j]), Odometry)
+        m.header.stamp.sec, m.header.stamp.nanosec = 1, k * 10_000_000
+        return _reading(asm, names[j], m)
 
-        fused = []
-        for k in range(1, 21):
-            for j in (0, 1):
-                estimator._on_sensor(names[j], sample(j, k))
-            fused.append(estimator._last_fused_ns)
-        assert fused == [1_000_000_000 + k * 10_000_000 for k in range(1, 21)]
-        for k in range(1, 21):
-            estimator._on_sensor(names[1], sample(1, k))
-        assert estimator._last_fused_ns == fused[-1], "a step back in time"
-        assert estimator.core.fusion.counters.too_old == 20
-        template.node.destroy_node()
-    finally:
-        estimator.destroy_node()
+    fused = []
+    for k in range(1, 21):
+        steps = [f for j in (0, 1) for f in asm.sensor(names[j], sample(j, k))]
+        assert [f.step for f in steps] == [k - 1] and steps[0].out.state is not None
+        fused.append(asm.last_fused_ns)
+    assert fused == [1_000_000_000 + k * 10_000_000 for k in range(1, 21)]
+    for k in range(1, 21):
+        assert asm.sensor(names[1], sample(1, k)) == [], "a step back in time"
+    assert asm.last_fused_ns == fused[-1]
+    assert asm.core.fusion.counters.too_old == 20
 
 
-def _late_command(ctx, lockstep: bool) -> tuple[np.ndarray, np.ndarray]:
+def _late_command(lockstep: bool) -> tuple[np.ndarray, np.ndarray]:
     """The estimator's state at t_3 when the commands of state 1 (a roll moment) arrive after
     the manifest of step 2, and the odometry fusion's with them applied from t_2 (real time)
-    or t_1 (lockstep)."""
-    estimator = EstimatorNode(context=ctx, parameter_overrides=_params(
-        "manifest", use_sim_time=True, lockstep=lockstep))
-    template = Vehicles(ctx)
-    try:
-        model = VehicleModel.from_description(VehicleDescription())
-        core = OdometryFusion(model, estimator.config)
-        published = []
-        estimator._state_pub.publish = lambda msg: published.append(state_to_list(msg))
-        names = [topics.agent_odometry(j) for j in (1, 2)]
-        t = [1_000_000_000 + k * 4_000_000 for k in range(4)]
-        hover = hover_commands(model)
-        roll = hover.copy()
-        roll[:, 1] = 0.5                                 # [N m]
+    or t_1 (lockstep); the estimator's step assembler in-process, stepped by manifests."""
+    asm = _assembler("manifest", lockstep=lockstep)
+    model = VehicleModel.from_description(VehicleDescription())
+    core = OdometryFusion(model, asm.config)
+    published = []
+    names = [topics.agent_odometry(j) for j in (1, 2)]
+    t = [1_000_000_000 + k * 4_000_000 for k in range(4)]
+    hover = hover_commands(model)
+    roll = hover.copy()
+    roll[:, 1] = 0.5                                 # [N m]
 
-        def manifest(k: int) -> None:
-            m = SensorStep(step=k, topics=names, counts=[1 if k == 0 else 0] * 2)
-            m.header.stamp.sec, m.header.stamp.nanosec = divmod(t[k], 1_000_000_000)
-            estimator._on_manifest(m)
+    def fused(out) -> None:
+        published.extend(f.out.state for f in out if f.step is not None)
 
-        def commands(k: int, u) -> None:
-            for j in (0, 1):
-                c = AgentCommand(step=k, thrust_n=u[j, 0], moment_x_nm=u[j, 1],
-                                 moment_y_nm=u[j, 2], moment_z_nm=u[j, 3])
-                c.header.stamp.sec, c.header.stamp.nanosec = divmod(t[k], 1_000_000_000)
-                estimator._on_command(j, c)
+    def manifest(k: int) -> None:
+        fused(asm.manifest(k, t[k], dict(zip(names, [1 if k == 0 else 0] * 2))))
 
-        samples = []
+    def commands(k: int, u) -> None:
         for j in (0, 1):
-            m = deserialize_message(serialize_message(template.messages[j]), Odometry)
-            m.header.stamp.sec, m.header.stamp.nanosec = divmod(t[0], 1_000_000_000)
-            estimator._on_sensor(names[j], m)
-            samples.append(Measurement("odometry", j, t[0],
-                                       odometry_data(m, estimator.config)))
-        manifest(0)
-        commands(0, hover)
-        manifest(1)
-        manifest(2)                           # real time: fused at once, under hover
-        commands(1, roll)                     # lockstep: step 2 fused now, under the roll
-        commands(2, roll)
-        manifest(3)
-        assert len(published) == 4
-        core.step(t[0], samples)
-        core.add_commands(t[0], hover)
-        core.step(t[1], [])
-        core.add_commands(t[1] if lockstep else t[2], roll)
-        core.step(t[2], [])
-        core.add_commands(t[2], roll)
-        expected = SystemState()
-        fill_state(expected, core.step(t[3], []))
-        return np.array(published[-1]), np.array(state_to_list(expected))
-    finally:
-        template.node.destroy_node()
-        estimator.destroy_node()
+            fused(asm.command(j, t[k], u[j].tolist()))
+
+    samples = []
+    for j, m in enumerate(agent_odometry()):
+        m.header.stamp.sec, m.header.stamp.nanosec = divmod(t[0], 1_000_000_000)
+        fused(asm.sensor(names[j], _reading(asm, names[j], m)))
+        samples.append(Measurement("odometry", j, t[0], odometry_data(m, asm.config)))
+    manifest(0)
+    commands(0, hover)
+    manifest(1)
+    manifest(2)                           # real time: fused at once, under hover
+    commands(1, roll)                     # lockstep: step 2 fused now, under the roll
+    commands(2, roll)
+    manifest(3)
+    assert len(published) == 4
+    core.step(t[0], samples)
+    core.add_commands(t[0], hover)
+    core.step(t[1], [])
+    core.add_commands(t[1] if lockstep else t[2], roll)
+    core.step(t[2], [])
+    core.add_commands(t[2], roll)
+    expected = SystemState()
+    fill_state(expected, core.step(t[3], []))
+    state = SystemState()
+    fill_state(state, published[-1])          # as the node publishes it
+    return np.array(state_to_list(state)), np.array(state_to_list(expected))
 
 
-def test_a_late_command_acts_from_the_sims_next_step_in_real_time(ros_context):
+def test_a_late_command_acts_from_the_sims_next_step_in_real_time():
     """In real time the sim holds a command that arrives after its next step until then
     (coquad_sim.lockstep.RealtimeArrivals): the predictor carries the odometry under it from
     the newest manifest's time; in lockstep the plant waits for it: from its state's. Either
     way the state is the odometry fusion's under the commands at those times, bit for bit
-    (called directly: the order of arrival is the test's)."""
-    realtime, expected = _late_command(ros_context, lockstep=False)
+    (the step assembler in-process: the order of arrival is the test's)."""
+    realtime, expected = _late_command(lockstep=False)
     assert np.array_equal(realtime, expected)
-    lockstep, expected = _late_command(ros_context, lockstep=True)
+    lockstep, expected = _late_command(lockstep=True)
     assert np.array_equal(lockstep, expected)
     # rolled for 4 ms against 8 ms from rest: half the roll rate
     assert lockstep[12] > 1e-3 and realtime[12] == pytest.approx(0.5 * lockstep[12], rel=0.02)

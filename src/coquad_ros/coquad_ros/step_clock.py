@@ -13,6 +13,7 @@ time, the time source's new ``/clock`` reader is dropped again.
 
 from __future__ import annotations
 
+from rclpy.clock import ClockType
 from rclpy.node import Node
 from rclpy.time import Time
 from rclpy.time_source import CLOCK_TOPIC
@@ -41,3 +42,8 @@ class StepClock:
     def tick(self, stamp) -> None:
         """The node now handles the step stamped ``stamp`` (builtin_interfaces/Time)."""
         self._clock.set_ros_time_override(Time.from_msg(stamp))
+
+    def tick_ns(self, stamp_ns: int) -> None:
+        """The node now handles the step stamped ``stamp_ns`` [ns]."""
+        self._clock.set_ros_time_override(Time(nanoseconds=stamp_ns,
+                                               clock_type=ClockType.ROS_TIME))
