@@ -102,8 +102,8 @@ def test_reference_answers_the_state_and_goals_are_validated(graph):
     g.header.frame_id = "base_link"
     g.point.x = 1.0
     goal_pub.publish(g)
-    spin_until(ex, lambda: node._goals_refused == 3, "the refusal of a goal not in map")
-    assert "frame_id" in node._last_refusal and c.y_sp_m == 7.0
+    spin_until(ex, lambda: node.desk.goals_refused == 3, "the refusal of a goal not in map")
+    assert "frame_id" in node.desk.last_refusal and c.y_sp_m == 7.0
 
 
 def test_parameters_validated_at_runtime(graph):
