@@ -10,23 +10,20 @@ from __future__ import annotations
 
 import math
 
-from diagnostic_msgs.msg import DiagnosticArray
 import numpy as np
 from rcl_interfaces.msg import SetParametersResult
 from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
 
 from coquad_control.allocator import Allocator
-from coquad_control.params import (
-    ALLOCATOR_NODE_PARAMETERS,
-    allocator_config,
-)
+from coquad_control.params import ALLOCATOR_NODE_PARAMETERS, allocator_config
 from coquad_interfaces.msg import AgentCommand, SystemCommand
 from coquad_model.model import VehicleModel
 from coquad_model.params import vehicle_from_parameters
-from coquad_ros import diagnostics as diag
+from coquad_model.status import ERROR, OK, WARN, Status
 from coquad_ros import qos, topics
-from coquad_ros.node_main import run_node
+from coquad_ros.diagnostics import DiagnosticsPublisher
+from coquad_ros.node_main import node_main
 from coquad_ros.parameters import declare_specs, dynamic_changes
 from coquad_ros.step_clock import StepClock
 
@@ -50,8 +47,7 @@ class AllocatorNode(Node):
             self._pubs.append(self.create_publisher(AgentCommand, topics.agent_command(j),
                                                     qos.CONTROL))
         self._u = np.zeros(4)
-        self._diag_pub = self.create_publisher(DiagnosticArray, topics.DIAGNOSTICS,
-                                               qos.TELEMETRY)
+        self._diagnostics = DiagnosticsPublisher(self)
         self.create_subscription(SystemCommand, topics.SYSTEM_COMMAND, self._on_command,
                                  qos.CONTROL)
         self._step_clock = StepClock(self)
@@ -111,24 +107,20 @@ class AllocatorNode(Node):
 
     def _publish_diagnostics(self) -> None:
         if self.invalid_commands:
-            level, message = diag.ERROR, "non-finite system commands"
+            level, message = ERROR, "non-finite system commands"
         elif self.saturated_commands:
-            level, message = diag.WARN, "saturation"
+            level, message = WARN, "saturation"
         else:
-            level, message = diag.OK, "ok"
+            level, message = OK, "ok"
         kv = {"mode": self.allocator.config.mode, "moment_force_weight_ratio":
               f"{self.allocator.ratio:.6g}", "commands": self.commands,
               "saturated_commands": self.saturated_commands, "yaw_reduced": self.yaw_reduced,
               "roll_pitch_reduced": self.roll_pitch_reduced,
               "thrust_clipped": self.thrust_clipped, "invalid_commands": self.invalid_commands}
-        arr = diag.status_array("allocator", level, message, kv.items())
-        arr.header.stamp = self.get_clock().now().to_msg()
-        self._diag_pub.publish(arr)
+        self._diagnostics.publish(Status("allocator", level, message, tuple(kv.items())))
 
 
-def main(args: list[str] | None = None) -> int:
-    return run_node(AllocatorNode, args)
-
+main = node_main(AllocatorNode)
 
 if __name__ == "__main__":
     raise SystemExit(main())

@@ -31,6 +31,7 @@ from coquad_control.lqr_design import TlqrGains, TlqrWeights
 from coquad_model import layout as ly
 from coquad_model.model import VehicleModel
 from coquad_model.params import DEFAULT_CONTROL_RATE_HZ
+from coquad_model.status import ERROR, OK, WARN, Status
 
 #: Default PD gains (roll, pitch, yaw, altitude) from ``python -m coquad_control.tune_pd``.
 PD_KP = (6.49, 21.4, 1.35, 11.3)
@@ -144,6 +145,25 @@ class ControllerCore:
     @property
     def degraded(self) -> bool:
         return self.mode in (HOLD, FAILSAFE)
+
+    def status(self, steps: int, matcher) -> Status:
+        """The controller's status (``controller`` on /diagnostics) after ``steps`` steps,
+        with the step protocol's ``matcher`` (``reference_matcher.ReferenceMatcher``)."""
+        if self.mode == FAILSAFE:
+            level, message = ERROR, "failsafe: non-finite input"
+        elif self.mode == HOLD:
+            level, message = WARN, "holding last good command"
+        elif matcher.pending is not None:
+            level, message = WARN, "waiting for reference"
+        else:
+            level, message = OK, self.mode
+        c = self.config
+        return Status("controller", level, message, (
+            ("controller", c.controller), ("tlqr.design", c.tlqr.design),
+            ("control_rate_hz", f"{c.rate_hz:g}"), ("mode", self.mode), ("steps", steps),
+            ("bad_input_steps", self.bad_input_steps), ("failsafe_steps", self.failsafe_steps),
+            ("reference_timeouts", matcher.timeouts),
+            ("newest_reference_step", matcher.newest_step)))
 
     def update(self, t_s: float, x: np.ndarray, ref: np.ndarray | None) -> str:
         """One control step at sim time ``t_s``; returns the mode (see class).

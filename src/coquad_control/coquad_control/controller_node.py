@@ -10,24 +10,20 @@ commands zero thrust at once.
 
 from __future__ import annotations
 
-from diagnostic_msgs.msg import DiagnosticArray
 from rcl_interfaces.msg import SetParametersResult
 from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
 
 from coquad_control.controller_core import ControllerCore
-from coquad_control.params import (
-    CONTROLLER_NODE_PARAMETERS,
-    controller_config,
-)
+from coquad_control.params import CONTROLLER_NODE_PARAMETERS, controller_config
 from coquad_control.reference_matcher import ReferenceMatcher
 from coquad_interfaces.msg import AttitudeReference, SystemCommand, SystemState, TrackingError
 from coquad_model.model import VehicleModel
 from coquad_model.params import vehicle_from_parameters
-from coquad_ros import diagnostics as diag
 from coquad_ros import qos, topics
 from coquad_ros.conversions import reference_to_list, state_to_list
-from coquad_ros.node_main import run_node
+from coquad_ros.diagnostics import DiagnosticsPublisher
+from coquad_ros.node_main import node_main
 from coquad_ros.parameters import declare_specs, dynamic_changes
 from coquad_ros.step_clock import StepClock
 
@@ -52,8 +48,7 @@ class ControllerNode(Node):
         self._cmd_pub = self.create_publisher(SystemCommand, topics.SYSTEM_COMMAND, qos.CONTROL)
         self._err_pub = self.create_publisher(TrackingError, topics.TRACKING_ERROR,
                                               qos.TELEMETRY)
-        self._diag_pub = self.create_publisher(DiagnosticArray, topics.DIAGNOSTICS,
-                                               qos.TELEMETRY)
+        self._diagnostics = DiagnosticsPublisher(self)
         self.create_subscription(SystemState, topics.STATE, self._on_state, qos.CONTROL)
         self.create_subscription(AttitudeReference, topics.REFERENCE, self._on_reference,
                                  qos.CONTROL)
@@ -66,7 +61,7 @@ class ControllerNode(Node):
         self._timeout_timer = self.create_timer(self._ref_timeout_s, self._on_ref_timeout,
                                                 clock=steady, autostart=False)
         self.create_timer(1.0, self._publish_diagnostics, clock=steady)
-        self.get_logger().info(self._describe())
+        self.get_logger().info(self.core.describe())
 
     # --- parameters -------------------------------------------------------------------
     @staticmethod
@@ -88,11 +83,8 @@ class ControllerNode(Node):
         if timeout != self._ref_timeout_s:
             self._ref_timeout_s = timeout
             self._timeout_timer.timer_period_ns = int(timeout * 1e9)
-        self.get_logger().info("parameters accepted: " + self._describe())
+        self.get_logger().info("parameters accepted: " + self.core.describe())
         return SetParametersResult(successful=True)
-
-    def _describe(self) -> str:
-        return self.core.describe()
 
     # --- step protocol (coquad_control.reference_matcher) ------------------------------
     @property
@@ -154,32 +146,12 @@ class ControllerNode(Node):
                 f"({core.bad_input_steps} bad steps, {core.failsafe_steps} in failsafe)",
                 throttle_duration_sec=_THROTTLE_S)
 
-    # --- diagnostics ------------------------------------------------------------------
     def _publish_diagnostics(self) -> None:
-        core = self.core
-        self._reported_mode = core.mode
-        if core.mode == "failsafe":
-            level, message = diag.ERROR, "failsafe: non-finite input"
-        elif core.mode == "hold":
-            level, message = diag.WARN, "holding last good command"
-        elif self.matcher.pending is not None:
-            level, message = diag.WARN, "waiting for reference"
-        else:
-            level, message = diag.OK, core.mode
-        c = core.config
-        kv = {"controller": c.controller, "tlqr.design": c.tlqr.design,
-              "control_rate_hz": f"{c.rate_hz:g}", "mode": core.mode, "steps": self.steps,
-              "bad_input_steps": core.bad_input_steps, "failsafe_steps": core.failsafe_steps,
-              "reference_timeouts": self.matcher.timeouts,
-              "newest_reference_step": self.matcher.newest_step}
-        arr = diag.status_array("controller", level, message, kv.items())
-        arr.header.stamp = self.get_clock().now().to_msg()
-        self._diag_pub.publish(arr)
+        self._reported_mode = self.core.mode
+        self._diagnostics.publish(self.core.status(self.steps, self.matcher))
 
 
-def main(args: list[str] | None = None) -> int:
-    return run_node(ControllerNode, args)
-
+main = node_main(ControllerNode)
 
 if __name__ == "__main__":
     raise SystemExit(main())
