@@ -88,6 +88,16 @@ class BridgeConfig:
         ns = self.graph_namespace.strip("/")
         return f"/{ns}/{name}" if ns else f"/{name}"
 
+    def describe(self, scale, namespace: str) -> str:
+        """The bridge's start-up line: its PX4, geometry, setpoint ``scale`` (``Px4Allocation
+        .scale``) and whether it arms."""
+        return (f"agent_{self.agent_index} -> PX4 system {self.sequencer.target_system} in "
+                f"{namespace}; CA_ROTORn_* "
+                f"{'from vehicle.quad' if self.geometry_from_vehicle else 'configured, checked'}"
+                f"; scale roll/pitch {scale[0]:.5g} 1/(N m), yaw {scale[2]:.5g} 1/(N m), thrust "
+                f"{scale[5]:.5g} 1/N; "
+                f"{'arming once the heartbeat flows' if self.arm else 'not arming (~/engage)'}")
+
 
 def configured_geometry(values: dict[str, Any], quad: QuadrotorSpec,
                         tolerance: float) -> tuple[RotorGeometry, bool]:
