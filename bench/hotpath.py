@@ -3,12 +3,14 @@
 
 Builds the real ``sim``, ``guidance``, ``controller`` and ``allocator`` nodes (default
 parameters, own domain, nothing spun) and drives one lockstep step at a time by calling their
-subscription callbacks directly, chaining the messages each one publishes: state k ->
+subscription callbacks directly (found by topic in ``node.subscriptions``, rclpy's public
+API), chaining the messages each one publishes: state k ->
 guidance -> reference k; state k + reference k-1 -> controller -> system command k ->
 allocator -> agent_j/cmd k -> sim (step k+1). The recorder's callback is timed on the raw
 bytes of every per-step message.
 
-``--publish stub`` (default) replaces every publisher's ``publish`` with a capture, so the
+``--publish stub`` (default) replaces every publisher's ``publish`` (``node.publishers``) with a
+capture, so the
 numbers are the Python in the callbacks (message conversion, cores, bookkeeping);
 ``--publish real`` keeps rclpy's publish (serialisation and DDS write, no subscriber).
 
@@ -43,27 +45,45 @@ def _capture(pub, sink: list, real: bool):
     pub.publish = publish
 
 
+def _absolute(topic: str) -> str:
+    return topic if topic.startswith("/") else "/" + topic
+
+
+def _publishers(node, topic: str) -> list:
+    """``node``'s publishers of ``topic`` (a graph name, relative to the root)."""
+    return [p for p in node.publishers if p.topic_name == _absolute(topic)]
+
+
+def _callback(node, topic: str):
+    """The callback of ``node``'s subscription to ``topic``: what the executor calls."""
+    subs = [s.callback for s in node.subscriptions if s.topic_name == _absolute(topic)]
+    assert len(subs) == 1, (node.get_name(), topic, len(subs))
+    return subs[0]
+
+
 def build(ctx, real: bool):
+    from rclpy.parameter import Parameter
+
     from coquad_control.allocator_node import AllocatorNode
     from coquad_control.controller_node import ControllerNode
     from coquad_guidance.guidance_node import GuidanceNode
     from coquad_sim.sim_node import SimNode
-    sim, gui = SimNode(context=ctx), GuidanceNode(context=ctx)
-    ctl, alc = ControllerNode(context=ctx), AllocatorNode(context=ctx)
+    # no back-pressure: nothing spins the recorder's progress
+    sim = SimNode(context=ctx, parameter_overrides=[Parameter("record_window_steps", value=0)])
+    gui, ctl, alc = (GuidanceNode(context=ctx), ControllerNode(context=ctx),
+                     AllocatorNode(context=ctx))
     out = {"state": [], "clock": [], "odom": [], "ref": [], "pos": [], "cmd": [], "err": [],
            "agent": [], "other": []}
-    _capture(sim._state_pub, out["state"], real)
-    _capture(sim._clock_pub, out["clock"], real)
-    _capture(sim._odom_pub, out["odom"], real)
-    _capture(sim._marker_pub, out["other"], real)
-    _capture(sim._diag_pub, out["other"], real)
-    _capture(gui._ref_pub, out["ref"], real)
-    _capture(gui._pos_pub, out["pos"], real)
-    _capture(gui._diag_pub, out["other"], real)
-    _capture(ctl._cmd_pub, out["cmd"], real)
-    _capture(ctl._err_pub, out["err"], real)
-    for p in alc._pubs:
-        _capture(p, out["agent"], real)
+    for node, topic, key in (
+            (sim, topics.STATE, "state"), (sim, topics.CLOCK, "clock"),
+            (sim, topics.ODOMETRY, "odom"), (sim, topics.MARKERS, "other"),
+            (sim, topics.DIAGNOSTICS, "other"), (gui, topics.REFERENCE, "ref"),
+            (gui, topics.POSITION_REFERENCE, "pos"), (gui, topics.DIAGNOSTICS, "other"),
+            (ctl, topics.SYSTEM_COMMAND, "cmd"), (ctl, topics.TRACKING_ERROR, "err"),
+            *((alc, topics.agent_command(j + 1), "agent") for j in range(sim.core.n_agents))):
+        pubs = _publishers(node, topic)
+        assert len(pubs) == 1, (node.get_name(), topic, len(pubs))
+        _capture(pubs[0], out[key], real)
     return sim, gui, ctl, alc, out
 
 
@@ -71,26 +91,26 @@ def run(steps: int, real: bool, ctx) -> dict[str, float]:
     sim, gui, ctl, alc, out = build(ctx, real)
     tmp = tempfile.NamedTemporaryFile(suffix=".mcap", delete=False)
     rec = Recorder(Path(tmp.name), ".*", context=ctx)
-    rec_cbs = {}
-    for s in rec._subs:
-        rec_cbs[s.topic_name] = s.callback
+    rec_cbs = {s.topic_name: s.callback for s in rec.subscriptions}
+    gui_state, ctl_state = _callback(gui, topics.STATE), _callback(ctl, topics.STATE)
+    ctl_ref, alc_cmd = _callback(ctl, topics.REFERENCE), _callback(alc, topics.SYSTEM_COMMAND)
+    n = sim.core.n_agents
+    sim_cmds = [_callback(sim, topics.agent_command(j + 1)) for j in range(n)]
     pc = time.perf_counter_ns
     t = {"sim": 0, "guidance": 0, "controller": 0, "allocator": 0, "recorder": 0}
-    sim.gate.window_steps = 0      # no back-pressure: nothing spins the recorder's progress
-    sim._start()                                   # publishes state 0
+    sim.driver.start()              # publishes state 0 (not waiting for the graph's matches)
     for _ in range(steps):
         state = out["state"][-1]
         t0 = pc()
-        gui._on_state(state)
+        gui_state(state)
         t1 = pc()
-        ctl._on_state(state)
-        ctl._on_reference(out["ref"][-1])           # reference k, used by state k+1
+        ctl_state(state)
+        ctl_ref(out["ref"][-1])                     # reference k, used by state k+1
         t3 = pc()
-        alc._on_command(out["cmd"][-1])
+        alc_cmd(out["cmd"][-1])
         t4 = pc()
-        n = sim.n_agents
-        for j, m in enumerate(out["agent"][-n:]):
-            sim._on_command(j, m)
+        for cb, m in zip(sim_cmds, out["agent"][-n:]):
+            cb(m)
         t5 = pc()
         t["guidance"] += t1 - t0
         t["controller"] += t3 - t1
@@ -112,6 +132,7 @@ def run(steps: int, real: bool, ctx) -> dict[str, float]:
         for v in out.values():
             if len(v) > 64:
                 del v[:-32]
+    assert sim.step == steps, f"the sim stepped {sim.step} of {steps} steps"
     rec.destroy_node()
     os.unlink(tmp.name)
     for node in (sim, gui, ctl, alc):

@@ -182,8 +182,8 @@ def test_cpu_latency_request_is_written_and_held_until_released(tmp_path):
     req = CpuLatency(0, device=str(device))
     with req:
         assert device.read_bytes() == struct.pack("i", 0)   # a signed 32-bit value in us
-        assert req._fd is not None                          # held: the file stays open
-    assert req._fd is None
+        assert req.held                                     # the file stays open
+    assert not req.held
     CpuLatency(None, device=str(tmp_path / "absent")).hold()   # no request: nothing opened
     with pytest.raises(ValueError, match=">= 0"):
         CpuLatency(-1)

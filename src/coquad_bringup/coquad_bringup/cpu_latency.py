@@ -36,6 +36,11 @@ class CpuLatency:
         self.us, self.device = us, device
         self._fd: int | None = None
 
+    @property
+    def held(self) -> bool:
+        """The request is held: the device file is open."""
+        return self._fd is not None
+
     def hold(self) -> None:
         """Make the request (OSError, with the device's reason, if the kernel refuses)."""
         if self.us is not None and self._fd is None:

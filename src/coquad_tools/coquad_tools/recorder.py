@@ -143,11 +143,12 @@ class Recorder(Node):
             self.set_parameters([Parameter("use_sim_time", Parameter.Type.BOOL, False)])
         self.create_timer(PROGRESS_PERIOD_S, self._publish_progress, clock=rclpy.clock.Clock())
         self.create_timer(FLUSH_PERIOD_S, self._flush, clock=rclpy.clock.Clock())
-        self.create_timer(DISCOVERY_PERIOD_S, self._discover,
+        self.create_timer(DISCOVERY_PERIOD_S, self.discover,
                           clock=rclpy.clock.Clock())  # wall clock: discovery before /clock runs
-        self._discover()
+        self.discover()
 
-    def _discover(self) -> None:
+    def discover(self) -> None:
+        """Subscribe to the topics that have appeared (every ``DISCOVERY_PERIOD_S``)."""
         if self.failed is not None:
             return
         for name, types in self.get_topic_names_and_types():

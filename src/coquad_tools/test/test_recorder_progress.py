@@ -18,11 +18,12 @@ def test_progress_is_the_slowest_topic_reported_once_per_block(ros_context, tmp_
     pubs = [helper.create_publisher(t, name, qos.CONTROL) for name, t in writers]
     rec = Recorder(tmp_path / "run.mcap", ".*", context=ros_context)
     try:
-        rec._discover()
-        callbacks = {s.topic_name: s.callback for s in rec._subs}
+        rec.discover()
+        callbacks = {s.topic_name: s.callback for s in rec.subscriptions}
         assert {"/" + name for name, _ in writers} <= set(callbacks)
         sent = []
-        rec._progress_pub.publish = lambda m: sent.append((m.step, m.messages))   # reused msg
+        progress, = (p for p in rec.publishers if p.topic_name == "/" + topics.RECORD_PROGRESS)
+        progress.publish = lambda m: sent.append((m.step, m.messages))   # reused msg
 
         def batch(state_to: int, reference_to: int) -> None:
             for name, t, last in ((topics.STATE, SystemState, state_to),
