@@ -1,0 +1,101 @@
+"""The sim's run control (coquad_sim.driver.SimDriver), pure: the lockstep barrier steps the
+core when every agent has answered, the record gate holds a step until the recorder's
+progress, a dead command-path node's commands are not applied, and the run ends at
+``duration_s`` with a final status."""
+
+from __future__ import annotations
+
+from coquad_sim.config import SIM_NODE_PARAMETERS
+from coquad_sim.core import SimCore
+from coquad_sim.driver import SimDriver
+
+
+class Graph:
+    recorder = False
+
+    def recorder_present(self) -> bool:
+        return self.recorder
+
+    def connected(self) -> bool:
+        return True
+
+    def unmatched(self) -> list[str]:
+        return []
+
+    def unrecorded(self) -> list[str]:
+        return []
+
+    def conflicts(self) -> list[str]:
+        return []
+
+
+class Output:
+    def __init__(self) -> None:
+        self.steps, self.statuses, self.events, self.ticking_calls = [], [], [], []
+
+    def publish(self, out) -> None:
+        self.steps.append(out.step)
+
+    def diagnostics(self, status, stamp_ns: int) -> None:
+        self.statuses.append(dict(status.values)["state"])
+
+    def log(self, event) -> None:
+        self.events.append(event.key)
+
+    def ticking(self, on: bool) -> None:
+        self.ticking_calls.append(on)
+
+
+def _driver(**values) -> tuple[SimDriver, Graph, Output]:
+    v = {s.name: s.default for s in SIM_NODE_PARAMETERS}
+    v.update(values)
+    core = SimCore(v)
+    graph, out = Graph(), Output()
+    return SimDriver(core, graph, out, wall=lambda: 0.0), graph, out
+
+
+def _answer(d: SimDriver, step: int) -> None:
+    hover = d.core.model.weight_n / d.core.n_agents
+    for j in range(d.core.n_agents):
+        d.command(j, step, hover, 0.0, 0.0, 0.0)
+
+
+def test_lockstep_steps_when_every_agent_answered():
+    d, _, out = _driver(duration_s=0.02)           # 5 steps at 250 Hz
+    d.command(0, 0, 1.0, 0.0, 0.0, 0.0)            # before the start: not applied
+    assert d.request_start() == (True, "started (lockstep)") and out.steps == [0]
+    d.command(0, 0, 1.0, 0.0, 0.0, 0.0)
+    d.command(0, 0, 1.0, 0.0, 0.0, 0.0)            # a duplicate completes nothing
+    d.command(1, 1, 1.0, 0.0, 0.0, 0.0)            # a future step: ignored
+    assert out.steps == [0] and d.barrier.duplicate == [1, 0] and d.barrier.future == [0, 1]
+    d.command(1, 0, 1.0, 0.0, 0.0, 0.0)
+    assert out.steps == [0, 1]
+    for k in range(1, 5):
+        _answer(d, k)
+    assert out.steps == [0, 1, 2, 3, 4, 5] and d.finished and not d.running
+    assert out.statuses[-1] == "finished" and out.ticking_calls == [False]
+    assert d.request_start() == (False, "the run has finished")
+
+
+def test_the_record_gate_holds_a_step_until_the_recorders_progress():
+    d, graph, out = _driver(record_window_steps=2)
+    graph.recorder = True
+    d.start()
+    _answer(d, 0)
+    assert out.steps == [0, 1]                     # 0..1 within the window of nothing recorded
+    _answer(d, 1)
+    assert out.steps == [0, 1] and d.gate.waits == 1
+    d.progress(0)
+    assert out.steps == [0, 1, 2]
+
+
+def test_a_dead_command_path_node_stops_the_commands_and_engages_the_failsafe():
+    d, _, out = _driver()
+    d.start()
+    assert d.node_event("allocator", "bogus", True)[0] is False
+    accepted, message = d.node_event("controller", "died", True)
+    assert accepted and "failsafe" in message and d.dead_nodes == ("controller",)
+    assert out.steps == [0, 1]                     # the check stepped on at once, agents lost
+    _answer(d, 1)
+    assert out.steps == [0, 1] and "failsafe 0" in out.events
+    assert d.node_event("controller", "respawned", True)[0] and d.dead_nodes == ()
