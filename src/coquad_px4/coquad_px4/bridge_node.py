@@ -3,9 +3,9 @@
 Thin: ``Px4Allocation`` (``normalisation.py``) turns the eq. 21 command of ``agent_j/cmd``
 into PX4's normalised thrust and torque setpoints, ``OffboardSequencer`` (``offboard.py``)
 decides when the heartbeat flows and which VehicleCommand to send, ``px4_to_rep103``
-(``odometry.py``) converts PX4's odometry. This node converts messages, keeps the clocks and
-reports counters in ``/diagnostics``. Setpoints carry ``timestamp_sample`` = the command's
-``header.stamp`` (the state it answers) in microseconds.
+(``odometry.py``) converts PX4's odometry, ``messages_ros.py`` builds the messages and the
+status. This node keeps the clocks and the counters and publishes. Setpoints carry
+``timestamp_sample`` = the command's ``header.stamp`` (the state it answers) in microseconds.
 """
 
 from __future__ import annotations
