@@ -29,6 +29,7 @@ from coquad_ros import qos, topics
 from coquad_ros.node_main import run_node
 from coquad_ros.parameters import declare_specs, dynamic_changes
 from coquad_ros.step_clock import StepClock
+from coquad_ros.writer_gate import WriterGate, msg_step
 
 
 class AllocatorNode(Node):
@@ -52,8 +53,10 @@ class AllocatorNode(Node):
         self._u = np.zeros(4)
         self._diag_pub = self.create_publisher(DiagnosticArray, topics.DIAGNOSTICS,
                                                qos.TELEMETRY)
-        self.create_subscription(SystemCommand, topics.SYSTEM_COMMAND, self._on_command,
-                                 qos.CONTROL)
+        self.writers = WriterGate(self)     # only the contract's writers are heard
+        self.create_subscription(
+            SystemCommand, topics.SYSTEM_COMMAND,
+            self.writers.wrap(topics.SYSTEM_COMMAND, self._on_command, msg_step), qos.CONTROL)
         self._step_clock = StepClock(self)
         self.commands = 0
         self.invalid_commands = 0
@@ -120,7 +123,8 @@ class AllocatorNode(Node):
               f"{self.allocator.ratio:.6g}", "commands": self.commands,
               "saturated_commands": self.saturated_commands, "yaw_reduced": self.yaw_reduced,
               "roll_pitch_reduced": self.roll_pitch_reduced,
-              "thrust_clipped": self.thrust_clipped, "invalid_commands": self.invalid_commands}
+              "thrust_clipped": self.thrust_clipped, "invalid_commands": self.invalid_commands,
+              **dict(self.writers.values())}
         arr = diag.status_array("allocator", level, message, kv.items())
         arr.header.stamp = self.get_clock().now().to_msg()
         self._diag_pub.publish(arr)

@@ -30,6 +30,7 @@ from coquad_ros.conversions import reference_to_list, state_to_list
 from coquad_ros.node_main import run_node
 from coquad_ros.parameters import declare_specs, dynamic_changes
 from coquad_ros.step_clock import StepClock
+from coquad_ros.writer_gate import WriterGate, msg_step
 
 _THROTTLE_S = 2.0
 
@@ -54,8 +55,11 @@ class ControllerNode(Node):
                                               qos.TELEMETRY)
         self._diag_pub = self.create_publisher(DiagnosticArray, topics.DIAGNOSTICS,
                                                qos.TELEMETRY)
-        self.create_subscription(SystemState, topics.STATE, self._on_state, qos.CONTROL)
-        self.create_subscription(AttitudeReference, topics.REFERENCE, self._on_reference,
+        self.writers = gate = WriterGate(self)     # only the contract's writers are heard
+        self.create_subscription(SystemState, topics.STATE,
+                                 gate.wrap(topics.STATE, self._on_state, msg_step), qos.CONTROL)
+        self.create_subscription(AttitudeReference, topics.REFERENCE,
+                                 gate.wrap(topics.REFERENCE, self._on_reference, msg_step),
                                  qos.CONTROL)
         self._step_clock = StepClock(self)
 
@@ -171,7 +175,7 @@ class ControllerNode(Node):
               "control_rate_hz": f"{c.rate_hz:g}", "mode": core.mode, "steps": self.steps,
               "bad_input_steps": core.bad_input_steps, "failsafe_steps": core.failsafe_steps,
               "reference_timeouts": self.matcher.timeouts,
-              "newest_reference_step": self.matcher.newest_step}
+              "newest_reference_step": self.matcher.newest_step, **dict(self.writers.values())}
         arr = diag.status_array("controller", level, message, kv.items())
         arr.header.stamp = self.get_clock().now().to_msg()
         self._diag_pub.publish(arr)

@@ -50,6 +50,7 @@ from coquad_ros.node_main import configure_or_destroy, log_events, run_node
 from coquad_ros.parameters import declare_specs
 from coquad_ros.sensor_messages import sensor_topics, stamp_ns
 from coquad_ros.step_clock import StepClock
+from coquad_ros.writer_gate import WriterGate, msg_step, with_values
 
 
 class EstimatorNode(Node):
@@ -73,13 +74,16 @@ class EstimatorNode(Node):
         #: the sensor topics read, by name
         self.sensor_topics = {t.name: t for t in sensor_topics(c.profile, n)}
         self._queues: dict[str, deque] = {}
+        self.writers = gate = WriterGate(self)     # only the contract's writers are heard
         for name, t in self.sensor_topics.items():
             self._queues[name] = deque()
-            self.create_subscription(t.channel.msg_type, name, partial(self._on_sensor, name),
+            self.create_subscription(t.channel.msg_type, name,
+                                     gate.wrap(name, partial(self._on_sensor, name)),
                                      qos.CONTROL)
         self._manifests: dict[int, SensorStep] = {}
         if c.step_source == "manifest":
-            self.create_subscription(SensorStep, topics.SENSOR_STEP, self._on_manifest,
+            self.create_subscription(SensorStep, topics.SENSOR_STEP,
+                                     gate.wrap(topics.SENSOR_STEP, self._on_manifest, msg_step),
                                      qos.CONTROL)
         self._stepping = {"imu": topics.agent_imu,
                           "odometry": topics.agent_odometry}.get(c.step_source)
@@ -95,8 +99,9 @@ class EstimatorNode(Node):
         self._plant_ns = -1                           # stamp of the newest manifest
         if c.profile == "odometry":
             for j in range(n):
-                self.create_subscription(AgentCommand, topics.agent_command(j + 1),
-                                         partial(self._on_command, j), qos.CONTROL)
+                self.create_subscription(AgentCommand, topics.agent_command(j + 1), gate.wrap(
+                    topics.agent_command(j + 1), partial(self._on_command, j), msg_step),
+                    qos.CONTROL)
         self._step_clock = StepClock(self)
         self._next_step = None
         self._hw_step = 0
@@ -117,7 +122,8 @@ class EstimatorNode(Node):
             msg.step = k
             self._state_pub.publish(fill_state(msg, out.state))
         if out.status is not None:
-            self._diag_pub.publish(status_message(out.status, t_ns))
+            self._diag_pub.publish(status_message(with_values(out.status, self.writers),
+                                                  t_ns))
         self._last_fused_ns = t_ns
 
     # ------------------------------------------------------------------ commands

@@ -30,6 +30,7 @@ from coquad_ros.conversions import fill_position_reference, fill_reference, stat
 from coquad_ros.node_main import run_node
 from coquad_ros.parameters import declare_specs, dynamic_changes
 from coquad_ros.step_clock import StepClock
+from coquad_ros.writer_gate import WriterGate, msg_step
 
 #: [s] at most one goal log line per this (the counters in /diagnostics count all)
 _LOG_THROTTLE_S = 1.0
@@ -70,7 +71,10 @@ class GuidanceNode(Node):
                                               qos.TELEMETRY)
         self._diag_pub = self.create_publisher(DiagnosticArray, topics.DIAGNOSTICS,
                                                qos.TELEMETRY)
-        self.create_subscription(SystemState, topics.STATE, self._on_state, qos.CONTROL)
+        self.writers = WriterGate(self)     # only the contract's writers are heard
+        self.create_subscription(SystemState, topics.STATE,
+                                 self.writers.wrap(topics.STATE, self._on_state, msg_step),
+                                 qos.CONTROL)
         self._step_clock = StepClock(self)
         self.create_subscription(PointStamped, topics.GOAL, self._on_goal_topic, qos.GOAL)
         self.create_service(SetGoal, topics.SET_GOAL, self._on_set_goal,
@@ -184,6 +188,7 @@ class GuidanceNode(Node):
             "last_refusal": self._last_refusal,
             "callback_mean_us": f"{self._cb_ns_total / n / 1e3:.1f}",
             "callback_max_us": f"{self._cb_ns_max / 1e3:.1f}",
+            **dict(self.writers.values()),
         }
         arr = diag.status_array("guidance: mission", level, message, kv.items())
         arr.header.stamp = self.get_clock().now().to_msg()

@@ -61,8 +61,11 @@ class SimFacts:
     ``running``, ``finished``), the step rate it measured [Hz], commands received before the
     start and while a node whose death is the failsafe was dead (not applied), the
     recorder's back-pressure (waits, newest recorded step), the nodes it was told are dead,
-    the foreign writers it found, and the per-agent lockstep and real-time arrival counters
-    (``StepBarrier``, ``RealtimeArrivals``); what an idle sim waits for (its start service).
+    the allocators of another graph it found (``conflicts``), the per-agent lockstep and
+    real-time arrival counters (``StepBarrier``, ``RealtimeArrivals``), what an idle sim waits
+    for (its start service), and the writers its subscriptions refused (``writers``: status
+    values, ``coquad_ros.writers.TopicWriters.values``: ``foreign_writer TOPIC WRITER`` ->
+    messages refused).
     """
 
     run_state: str
@@ -76,6 +79,7 @@ class SimFacts:
     barrier: object
     arrivals: object
     waiting_for: str = "the start"
+    writers: tuple[tuple[str, int], ...] = ()
 
 
 class SimCore:
@@ -216,6 +220,7 @@ class SimCore:
             ("recorded_step", facts.recorded_step),
             ("dead_nodes", ",".join(sorted(facts.dead_nodes))),
             ("conflicts", "; ".join(facts.conflicts)),
+            *facts.writers,
         ]
         br, ar = facts.barrier, facts.arrivals
         for j in range(n):

@@ -35,6 +35,7 @@ from coquad_ros.sensor_messages import (
     sample_messages,
     sensor_topics,
 )
+from coquad_ros.writer_gate import WriterGate, msg_step
 from coquad_sim.config import SIM_DYNAMIC_PARAMETERS, SIM_NODE_PARAMETERS
 from coquad_sim.core import SimCore, SimFacts
 from coquad_sim.graph_ros import GraphChecks
@@ -91,11 +92,14 @@ class SimNode(Node):
         self._marker_pub = pub(MarkerArray, topics.MARKERS, qos.TELEMETRY)
         self._diag_pub = pub(DiagnosticArray, topics.DIAGNOSTICS, qos.TELEMETRY)
         self._wind_pub = pub(Vector3Stamped, topics.WIND, qos.TELEMETRY)
-        cmd_subs = [self.create_subscription(AgentCommand, topics.agent_command(j + 1),
-                                             partial(self._on_command, j), qos.CONTROL)
-                    for j in range(n)]
-        progress = self.create_subscription(RecordProgress, topics.RECORD_PROGRESS,
-                                            self._on_progress, qos.CONTROL)
+        self.writers = gate = WriterGate(self)      # only the contract's writers are heard
+        cmd_subs = [self.create_subscription(
+            AgentCommand, topics.agent_command(j + 1),
+            gate.wrap(topics.agent_command(j + 1), partial(self._on_command, j), msg_step),
+            qos.CONTROL) for j in range(n)]
+        progress = self.create_subscription(
+            RecordProgress, topics.RECORD_PROGRESS,
+            gate.wrap(topics.RECORD_PROGRESS, self._on_progress), qos.CONTROL)
         self.checks = GraphChecks(self, self._state_pub, cmd_subs, progress)
         self.create_service(NodeEvent, topics.NODE_EVENT, self._on_node_event,
                             qos_profile=qos.SERVICE)
@@ -324,7 +328,8 @@ class SimNode(Node):
         facts = SimFacts(
             "finished" if self._finished else "running" if self._running else "idle", rate,
             self._ignored_idle, self._ignored_dead, self.gate.waits, self.gate.recorded,
-            tuple(self._dead), tuple(self._conflicts), self.barrier, self.arrivals, topics.START)
+            tuple(self._dead), tuple(self._conflicts), self.barrier, self.arrivals, topics.START,
+            tuple(self.writers.values()))
         self._diag_pub.publish(status_message(self.core.status(facts),
                                               self.core.stamp_ns(step)))
 
