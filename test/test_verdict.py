@@ -31,9 +31,10 @@ def _sim_status(t_ns: int, engaged: bool) -> DiagnosticArray:
 
 def flight(tmp_path, final_error_m=0.0, drop_cmd=(), failsafe=None, exit_code=0,
            duration_s=N * DT_NS * 1e-9, degraded=None, sensing=None, setpoint=None,
-           planned=GOAL, metrics=False):
+           planned=GOAL, metrics=False, statuses=(), metadata=None):
     """A set-point flight reaching GOAL + final_error_m in x; ``failsafe``: (t0, t1) [s] of
-    the sim's; ``degraded``: (t0, t1) [s] the controller answered degraded (tracking error)."""
+    the sim's; ``degraded``: (t0, t1) [s] the controller answered degraded (tracking error);
+    ``statuses``: (name, {key: value}) published once at 5 s; ``metadata``: the record's."""
     rec = SyntheticRecord()
     for k in range(N):
         t = k * DT_NS
@@ -56,13 +57,19 @@ def flight(tmp_path, final_error_m=0.0, drop_cmd=(), failsafe=None, exit_code=0,
             e = TrackingError(step=k, degraded=degraded[0] <= t * 1e-9 < degraded[1])
             stamp(e, t)
             rec.add("/coquad/tracking_error", t, e)
+        for name, values in statuses if k == N // 2 else ():
+            d = DiagnosticArray()
+            stamp(d, t, "")
+            d.status = [DiagnosticStatus(name=name, values=[
+                KeyValue(key=key, value=str(v)) for key, v in values.items()])]
+            rec.add("/diagnostics", t, d)
         if failsafe and k % 50 == 0:
             rec.add("/diagnostics", t, _sim_status(t, failsafe[0] <= t * 1e-9 < failsafe[1]))
     run = {"scenario": "setpoint", "duration_s": duration_s, "goal_ned_m": list(planned),
            "exit": {"code": exit_code, "reason": "test"}}
     if sensing:
         run["sensing"] = sensing
-    d = rec.write(tmp_path / "run", run)
+    d = rec.write(tmp_path / "run", run, metadata=metadata)
     m = compute_metrics(read_run(d))
     return m if metrics else m["verdict"]
 
@@ -137,7 +144,9 @@ def test_tolerances_are_checked_and_codes_are_the_launchers():
     with pytest.raises(ValueError, match="final_altitude_error_m"):
         Tolerances(final_altitude_error_m=-1.0)
     assert SEVERITY == {"node_died": exits.EXIT_NODE_DIED, "interrupted": exits.EXIT_INTERRUPTED,
-                        "not_connected": exits.EXIT_CONNECT, "data_lost": exits.EXIT_DATA_LOST,
+                        "not_connected": exits.EXIT_CONNECT,
+                        "foreign_writer": exits.EXIT_FOREIGN_WRITER,
+                        "data_lost": exits.EXIT_DATA_LOST,
                         "failsafe": exits.EXIT_FAILSAFE,
                         "out_of_tolerance": exits.EXIT_OUT_OF_TOLERANCE}
     json.dumps(SEVERITY)
@@ -222,3 +231,30 @@ def test_goals_set_in_flight_are_judged_named_and_listed(tmp_path):
     assert "## Set-points flown" in md and "102 set-point(s), 101 change(s)" in md
     assert "10.000, 0.000, -3.000" in md          # the last one is shown
     assert flight(tmp_path / "same")["findings"] == []
+
+
+def test_a_foreign_writer_is_never_within_tolerances(tmp_path):
+    """A flight flown within its tolerances, but a reader refused a foreign writer's messages:
+    exit 10, one finding per topic and writer, naming both and every reader that refused."""
+    sim = ("sim: plant", {"foreign_writer /agent_1/cmd /probe": 1146, "conflicts": ""})
+    guidance = ("guidance: mission", {"foreign_writer /coquad/state /evil": 6000})
+    refused = {"coquad.refused_writers": {"foreign_writer /coquad/state /evil": "6117",
+                                          "second_writer /agent_2/cmd": "3"}}
+    v = flight(tmp_path, statuses=(sim, guidance), metadata=refused)
+    assert (v["status"], v["exit_code"]) == ("foreign_writer", 10), v
+    found = {(f["topic"], f["writer"]): f for f in v["findings"] if f["kind"] == "foreign_writer"}
+    assert set(found) == {("/agent_1/cmd", "/probe"), ("/coquad/state", "/evil")}
+    assert found["/coquad/state", "/evil"]["refused"] == 6117
+    assert found["/coquad/state", "/evil"]["readers"] == ["guidance: mission", "recorder"]
+    assert found["/agent_1/cmd", "/probe"]["readers"] == ["sim: plant"]
+    assert "/coquad/state written by /evil" in v["summary"] and "/probe" in v["summary"]
+    (note,) = [f for f in v["findings"] if f["kind"] == "writers"]
+    assert note["refused"] == {"second_writer /agent_2/cmd (recorder)": 3}
+
+
+def test_refusals_of_no_foreign_writer_are_a_note(tmp_path):
+    """A step refused from a second writer (a respawned node's answer), or from a writer the
+    graph did not name yet, is said, not judged: the flight stays within its tolerances."""
+    v = flight(tmp_path, statuses=(("sim: plant", {"second_writer /agent_1/cmd": 1}),))
+    assert (v["status"], v["exit_code"]) == ("flown", 0), v
+    assert "second_writer /agent_1/cmd (sim: plant) 1" in v["summary"]

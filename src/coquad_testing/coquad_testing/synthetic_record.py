@@ -34,7 +34,7 @@ class SyntheticRecord:
         self.messages.append((topic, t_ns, msg))
 
     def write(self, directory: Path, run: dict | None = None,
-              chunk_size: int = 1024 * 1024) -> Path:
+              chunk_size: int = 1024 * 1024, metadata: dict | None = None) -> Path:
         from rclpy.serialization import serialize_message
 
         from coquad_tools.record_writer import write_mcap
@@ -42,7 +42,7 @@ class SyntheticRecord:
         write_mcap(directory / "run.mcap", "coquad_testing.synthetic_record", self.types,
                    ((topic, t_ns, serialize_message(msg)) for topic, t_ns, msg in self.messages),
                    channel_name=lambda t: t if t == topics.CLOCK else self.prefix + t,
-                   chunk_size=chunk_size)
+                   chunk_size=chunk_size, metadata=metadata)
         if run is not None:
             (directory / "run.json").write_text(json.dumps(run))
         return directory

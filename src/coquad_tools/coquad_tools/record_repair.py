@@ -119,6 +119,12 @@ def repair(path: Path) -> RepairResult:
                 count += 1
         except Exception as exc:  # noqa: BLE001 - a cut file ends with any of several errors
             error = f"{type(exc).__name__}: {exc}"
+        src.seek(0)
+        try:
+            for record in NonSeekingReader(src).iter_metadata():   # the refused writers
+                writer.add_metadata(record.name, dict(record.metadata))
+        except Exception:  # noqa: BLE001, S110 - what precedes the cut is kept
+            pass
         writer.finish()
         dst.flush()
         os.fsync(dst.fileno())

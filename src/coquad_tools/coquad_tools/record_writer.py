@@ -20,11 +20,12 @@ def type_name(cls) -> str:
 def write_mcap(path: Path, library: str, types: Mapping[str, type],
                messages: Iterable[tuple[str, int, bytes]], *,
                channel_name: Callable[[str], str] | None = None,
-               chunk_size: int = 1024 * 1024) -> Path:
+               chunk_size: int = 1024 * 1024,
+               metadata: Mapping[str, Mapping[str, str]] | None = None) -> Path:
     """Write ``path``: a channel per topic of ``types`` (topic -> message class, registered in
     its order, one schema per type), then ``messages`` ``(topic, t_ns, CDR bytes)``, their
     sequence numbers their order. ``channel_name`` maps a topic to the name written (default:
-    itself)."""
+    itself); ``metadata``: name -> key-values, metadata records written after the messages."""
     from mcap.writer import CompressionType, Writer
 
     with open(path, "wb") as f:
@@ -43,5 +44,7 @@ def write_mcap(path: Path, library: str, types: Mapping[str, type],
         for seq, (topic, t_ns, data) in enumerate(messages):
             w.add_message(channel_id=channels[topic], log_time=t_ns, publish_time=t_ns,
                           data=data, sequence=seq)
+        for name, values in (metadata or {}).items():
+            w.add_metadata(name, dict(values))
         w.finish()
     return Path(path)

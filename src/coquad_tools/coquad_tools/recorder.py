@@ -26,6 +26,12 @@ recorder killed, the machine down) loses at most that much; ``coquad_tools.recor
 makes such a file complete again (the launcher does it). A write that fails (disk full) stops
 the recording with one line and exit code 3; what was flushed before stays readable.
 
+A contract topic is recorded from its planned writer only (``coquad_ros.writer_gate``): a
+foreign writer's messages are not written, so they never count as the flight; who they came
+from and how many were refused is the record's metadata ``REFUSED_METADATA`` (topic and
+writer -> count; written at each flush that has news, and at the end), which the verdict
+reads.
+
 On SIGINT or SIGTERM it first drains what DDS has already delivered (until no message came
 for ``DRAIN_QUIET_S``), then closes the file and prints one line per topic with its count.
 """
@@ -57,6 +63,8 @@ from coquad_ros.graph import (
 )
 from coquad_ros.msgdefs import message_class, message_definition
 from coquad_ros.node_main import make_executor
+from coquad_ros.writer_gate import WriterGate
+from coquad_tools.recording import REFUSED_METADATA
 
 # Discovery is periodic: topics that appear later (a node started late) are still recorded.
 DISCOVERY_PERIOD_S = 0.2
@@ -116,6 +124,8 @@ class Recorder(Node):
         self.counts: dict[str, int] = {}
         self.received = 0          # messages taken, every topic (written or not)
         self._subs = []
+        self.writers = WriterGate(self)
+        self._refused_written: list = []    # the refusals the metadata holds
         self.last_message_wall = time.monotonic()
         self._sim_time = bool(self.get_parameter("use_sim_time").value)
         #: [ns] sim time: the stamp of the newest state or ground truth (sim time only)
@@ -187,6 +197,8 @@ class Recorder(Node):
             def stamp(_data) -> int:
                 return self.sim_time_ns
         track = self._tracker(topic)
+        step_of = header_step if (topic in self._step_topics
+                                  or self._agent_topic.match(topic)) else None
 
         def on_message(data: bytes, channel=channel, topic=topic) -> None:
             self.received += 1
@@ -202,8 +214,9 @@ class Recorder(Node):
             if track is not None:
                 track(data)
 
-        self._subs.append(self.create_subscription(msg_type, topic, on_message,
-                                                   self._profile_for(topic), raw=True))
+        self._subs.append(self.create_subscription(
+            msg_type, topic, self.writers.wrap(topic, on_message, step_of),
+            self._profile_for(topic), raw=True))
 
     def _profile_for(self, topic: str) -> QoSProfile:
         """RECORDER, transient local where every writer offers it: their history then reaches
@@ -288,9 +301,16 @@ class Recorder(Node):
         m.header.stamp.sec, m.header.stamp.nanosec = divmod(self.sim_time_ns, 1_000_000_000)
         self._progress_pub.publish(m)
 
+    def _write_refusals(self) -> None:
+        refused = self.writers.values()
+        if refused != self._refused_written:
+            self._writer.add_metadata(REFUSED_METADATA, {k: str(n) for k, n in refused})
+            self._refused_written = refused
+
     def _flush(self) -> None:
         if self.failed is None:
             try:
+                self._write_refusals()
                 self._writer.flush()
             except OSError as exc:
                 self._fail(exc)
@@ -308,6 +328,7 @@ class Recorder(Node):
             return
         if self.failed is None:
             try:
+                self._write_refusals()
                 self._writer.finish()
             except OSError as exc:
                 self.failed = exc
@@ -369,6 +390,9 @@ def main(argv: list[str] | None = None) -> int:
         rclpy.try_shutdown()
     print("recorded: " + ", ".join(f"{t} {n}" for t, n in sorted(rec.counts.items())),
           flush=True)
+    if refused := rec.writers.values():
+        print("not recorded (refused writers): " + ", ".join(f"{k} {n}" for k, n in refused),
+              flush=True)
     if rec.failed is not None:
         print(f"[FATAL] recorder: writing {args.out} failed: "
               f"{rec.failed.strerror or rec.failed}; the record ends there", flush=True)

@@ -23,6 +23,8 @@ from coquad_ros import topics
 
 MCAP_NAME = "run.mcap"
 RUN_JSON_NAME = "run.json"
+#: the recorder's metadata record of the writers it refused (coquad_tools.recorder)
+REFUSED_METADATA = "coquad.refused_writers"
 
 _AGENT_RE = re.compile(r"(?:^|/)agent_(\d+)/cmd$")
 # suffix -> key of the series it feeds
@@ -81,6 +83,9 @@ class Flight:
     status_history: dict[str, list[tuple[float, int, str, dict]]] = field(default_factory=dict)
     state_steps_raw: np.ndarray | None = None   # every state step as recorded (for gaps)
     truncated: bool = False                    # the file ended early (recorder killed)
+    # the writers the recorder refused (not recorded): its metadata ``REFUSED_METADATA``,
+    # ``coquad_ros.writers.TopicWriters.values``'s keys -> messages refused
+    refused_writers: dict[str, int] = field(default_factory=dict)
     warnings: list[str] = field(default_factory=list)
 
 
@@ -194,6 +199,20 @@ def add_diagnostics(flight: Flight, msg) -> None:
             flight.sim_status_history.append((t_s, values))
 
 
+def refused_writers(path: Path) -> dict[str, int]:
+    """The last ``REFUSED_METADATA`` record of the MCAP file ``path`` ({} if none; a file cut
+    short is read up to the cut)."""
+    out: dict[str, int] = {}
+    with open(path, "rb") as f:
+        try:
+            for record in NonSeekingReader(f).iter_metadata():
+                if record.name == REFUSED_METADATA:
+                    out = {k: int(v) for k, v in record.metadata.items()}
+        except Exception:  # noqa: BLE001, S110 - a cut file ends with any of several errors
+            pass
+    return out
+
+
 def read_run(directory: str | Path) -> Flight:
     """Read ``directory/run.mcap`` (required) and ``directory/run.json`` (optional).
 
@@ -260,6 +279,7 @@ def read_run(directory: str | Path) -> Flight:
     if not counts:
         raise RecordError(f"{path} holds no message")
     flight.truncated = truncated
+    flight.refused_writers = refused_writers(path)
     for key in rows:
         if key in ("diagnostics", "ground_truth"):
             continue

@@ -3,6 +3,11 @@
 Findings, each from the record or from how the launcher ended the run (run.json ``exit``):
 
 - ``node_died``, ``interrupted``, ``not_connected``: the launcher's reason;
+- ``foreign_writer``: a node that is not a contract topic's planned writer wrote it
+  (docs/interfaces.md, "Writers"): the readers refused its messages (the nodes' statuses,
+  ``foreign_writer TOPIC WRITER``, and the recorder's ``refused_writers``), so the flight and
+  its record are the graph's own, but the graph was not alone: never "within tolerances";
+  one finding per topic and writer;
 - ``data_lost``: per-step messages missing from the record (a state step without its
   reference, command or agent commands; odometry or /clock short of the states), or a
   record that ends before the flight's duration. A step inside one of the sim's failsafe
@@ -16,6 +21,8 @@ Findings, each from the record or from how the launcher ended the run (run.json 
   sensing profile's position accuracy: ``for_sensing``);
 - ``realtime`` (a note, no status of its own): the late and missing commands of a real-time
   run, which the sim replaced by the previous command;
+- ``writers`` (a note): messages refused from a writer the graph did not name yet, or of a
+  step another writer had already given;
 - ``goals`` (a note): the set-point the mission was judged against is not the goal of
   run.json (goals set in flight: ``coquad/set_goal``, ``coquad/goal``); the metrics'
   ``setpoints`` list every one the guidance flew.
@@ -34,12 +41,13 @@ import numpy as np
 from coquad_guidance.missions.registry import REGISTRY, tolerance_defaults
 from coquad_model.sensing import POSITION_ACCURACY_M
 from coquad_ros import topics
+from coquad_ros.writers import foreign_findings
 
 from .recording import Flight
 
 #: most severe first -> exit code of the launcher
-SEVERITY = {"node_died": 3, "interrupted": 4, "not_connected": 2, "data_lost": 8,
-            "failsafe": 7, "out_of_tolerance": 6}
+SEVERITY = {"node_died": 3, "interrupted": 4, "not_connected": 2, "foreign_writer": 10,
+            "data_lost": 8, "failsafe": 7, "out_of_tolerance": 6}
 FLOWN_CODE = 0
 _LAUNCHER_REASONS = {2: "not_connected", 3: "node_died", 4: "interrupted"}
 # per-step topics that carry the step of the state they answer (recording.Flight fields)
@@ -216,6 +224,32 @@ def _realtime_notes(f: Flight, m: dict) -> list[dict]:
                      "held the previous command)"}]
 
 
+def _writer_findings(f: Flight) -> list[dict]:
+    """One ``foreign_writer`` finding per topic and writer that a reader refused (the last
+    status of each node, the recorder's metadata); the other refusals as a note."""
+    sources = {name: d["values"] for name, d in f.diagnostics.items()}
+    sources["recorder"] = f.refused_writers
+    found: dict[tuple[str, str], dict[str, int]] = {}
+    others: dict[str, int] = {}
+    for reader, values in sources.items():
+        for topic, writer, n in foreign_findings(values):
+            found.setdefault((topic, writer), {})[reader] = n
+        for key, n in values.items():
+            if key.startswith(("unidentified_writer ", "second_writer ")) and \
+                    isinstance(n, int):
+                others[f"{key} ({reader})"] = n
+    out = [{"kind": "foreign_writer", "topic": topic, "writer": writer,
+            "refused": max(readers.values()), "readers": sorted(readers),
+            "text": f"{topic} written by {writer}, not its planned writer: "
+                    f"{max(readers.values())} messages refused ({', '.join(sorted(readers))})"}
+           for (topic, writer), readers in sorted(found.items())]
+    if others:
+        out.append({"kind": "writers", "refused": others,
+                    "text": "messages refused: " + ", ".join(
+                        f"{k} {n}" for k, n in sorted(others.items()))})
+    return out
+
+
 def _goal_notes(f: Flight, m: dict) -> list[dict]:
     """The mission is judged against the set-points of the record (the guidance's
     ``setpoint_ned_m``), which goals set in flight change: say so when run.json's differs."""
@@ -243,6 +277,7 @@ def judge(f: Flight, m: dict, tol: Tolerances | None = None) -> dict:
     reason = _LAUNCHER_REASONS.get(exit_info.get("code"))
     if reason:
         findings.append({"kind": reason, "text": exit_info.get("reason", reason)})
+    findings += _writer_findings(f)
     intervals, counts = failsafe_intervals(f)
     excused: dict[str, int] = {}
     findings += _data_findings(f, m, intervals, excused)
@@ -258,7 +293,7 @@ def judge(f: Flight, m: dict, tol: Tolerances | None = None) -> dict:
         summary = ("mission flown within its tolerances" if judged else
                    "flown; no set-point or circle in the record, so no mission tolerance")
         summary += "".join(f"; {x['text']}" for x in findings
-                           if x["kind"] in ("realtime", "goals"))
+                           if x["kind"] in ("realtime", "goals", "writers"))
     else:
         summary = f"{status.replace('_', ' ')}: " + "; ".join(
             x["text"] for x in findings if x["kind"] == status)
