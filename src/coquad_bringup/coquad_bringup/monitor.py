@@ -23,6 +23,7 @@ class Monitor:
         from coquad_interfaces.msg import PositionReference, SystemState
         from coquad_ros import qos, topics
         from coquad_ros.graph import SERVICES, resolve
+        from coquad_ros.writer_gate import WriterGate
 
         self.created = time.monotonic()   # discovery runs from here, spun or not
         self.rclpy = rclpy
@@ -33,6 +34,8 @@ class Monitor:
                                       if args.namespace else None)
         self.executor = SingleThreadedExecutor(context=self.ctx)
         self.executor.add_node(self.node)
+        # the progress and the end of the flight from the planned writer's states only
+        self.writers = WriterGate(self.node)
         self.ns = args.namespace
         self._args = args
         self.args = args
@@ -57,6 +60,7 @@ class Monitor:
         self._diag_sub = self.node.create_subscription(
             DiagnosticArray, topics.DIAGNOSTICS, lambda _m: None, qos.POLLED)
         self._failsafe: dict[str, str] = {}
+        self._foreign_said: set[tuple[str, str]] = set()
         from coquad_interfaces.msg import RecordProgress
         from coquad_interfaces.srv import NodeEvent
         self.recorded_step = -1
@@ -127,7 +131,7 @@ class Monitor:
                             (self._posref_sub, self._on_posref),
                             (self._progress_sub, self._on_progress)):
             taken = sub.handle.take_message(sub.msg_type, sub.raw)
-            if taken is not None:
+            if taken is not None and self.writers.admit(sub.topic_name, taken[1]):
                 on_msg(taken[0])
 
     def discover(self, seconds: float) -> list[tuple[str, str]]:
@@ -146,16 +150,23 @@ class Monitor:
         return found
 
     def failsafe_changes(self) -> list[str]:
-        """Failsafe engagements and releases the sim reported since the last call."""
+        """Failsafe engagements and releases the sim reported since the last call, and the
+        foreign writers any node refused (first report of each topic and writer)."""
+        from coquad_ros.writers import foreign_findings
         out = []
         sub = self._diag_sub
         while (taken := sub.handle.take_message(sub.msg_type, sub.raw)) is not None:
             arr = taken[0]
             for status in arr.status:
-                if not status.name.startswith("sim"):
-                    continue
                 values = {kv.key: kv.value for kv in status.values}
                 t = arr.header.stamp.sec + 1e-9 * arr.header.stamp.nanosec
+                for topic, writer, _n in foreign_findings(values):
+                    if (topic, writer) not in self._foreign_said:
+                        self._foreign_said.add((topic, writer))
+                        out.append(f"t = {t:.2f} s: foreign writer {writer} on {topic}: its "
+                                   f"messages refused ({status.name})")
+                if not status.name.startswith("sim"):
+                    continue
                 for key, value in values.items():
                     if not key.endswith(".watchdog") or self._failsafe.get(key, "ok") == value:
                         continue

@@ -178,5 +178,5 @@ def foreign_findings(values: dict) -> list[tuple[str, str, int]]:
     for key, n in values.items():
         parts = key.split(" ")
         if len(parts) == 3 and parts[0] == "foreign_writer":
-            out.append((parts[1], parts[2], int(n) if isinstance(n, (int, float)) else 0))
+            out.append((parts[1], parts[2], int(n) if str(n).isdigit() else 0))
     return out
