@@ -54,6 +54,16 @@ def ros_domain(monkeypatch) -> int:
         yield domain
 
 
+@pytest.fixture(scope="module")
+def ros_domain_module() -> int:
+    """``ros_domain`` for a module whose tests share one graph flight (a module fixture)."""
+    with _claimed_domain() as domain, pytest.MonkeyPatch.context() as mp:
+        mp.setenv("ROS_DOMAIN_ID", str(domain))
+        mp.setenv("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
+        mp.delenv("ROS_STATIC_PEERS", raising=False)
+        yield domain
+
+
 @pytest.fixture
 def ros_domain_pair(ros_domain) -> tuple[int, int]:
     """Two ROS_DOMAIN_IDs of this test's own (``ros_domain`` and one more), for graphs flown

@@ -47,14 +47,15 @@ class Monitor:
         self.first_state_wall = None
         self.last_state_wall = 0.0
         self.setpoint = None
-        # The monitor only needs the newest state: keep-last-1 readers it takes from when it
-        # polls (poll()), so it does not wake at every step of the graph: an observer must not
-        # cost the graph CPU per step.
+        # The monitor only needs the newest state: readers it takes from when it polls
+        # (poll()), so it does not wake at every step of the graph: an observer must not cost
+        # the graph CPU per step. The recent samples, not the newest only: the newest may be a
+        # foreign writer's (refused), the planned writer's is then among the others.
         self._own_subscriptions = ("/" + topics.STATE, "/" + topics.POSITION_REFERENCE)
         self._state_sub = self.node.create_subscription(SystemState, topics.STATE,
-                                                        self._on_state, qos.LATEST)
+                                                        self._on_state, qos.POLLED)
         self._posref_sub = self.node.create_subscription(
-            PositionReference, topics.POSITION_REFERENCE, self._on_posref, qos.LATEST)
+            PositionReference, topics.POSITION_REFERENCE, self._on_posref, qos.POLLED)
         # every status of the sim, taken when polled: failsafe engagements named as they come
         from diagnostic_msgs.msg import DiagnosticArray
         self._diag_sub = self.node.create_subscription(
@@ -126,13 +127,17 @@ class Monitor:
         self.executor.spin_once(timeout_sec=timeout_s)
 
     def poll(self) -> None:
-        """Take the newest state and position reference without spinning the executor."""
+        """Take the newest state and position reference of their planned writers, and the
+        record's progress, without spinning the executor."""
         for sub, on_msg in ((self._state_sub, self._on_state),
                             (self._posref_sub, self._on_posref),
                             (self._progress_sub, self._on_progress)):
-            taken = sub.handle.take_message(sub.msg_type, sub.raw)
-            if taken is not None and self.writers.admit(sub.topic_name, taken[1]):
-                on_msg(taken[0])
+            newest = None
+            while (taken := sub.handle.take_message(sub.msg_type, sub.raw)) is not None:
+                if self.writers.admit(sub.topic_name, taken[1]):
+                    newest = taken[0]
+            if newest is not None:
+                on_msg(newest)
 
     def discover(self, seconds: float) -> list[tuple[str, str]]:
         """Spin ``seconds`` (discovery of what is already there), then list the nodes."""

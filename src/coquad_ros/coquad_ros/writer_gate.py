@@ -56,10 +56,13 @@ class Gated:
             ok = self.gate.learn(self.writers, gid)
         if ok and (self.step_of is None or self.writers.check_step(self.step_of(msg), gid)):
             return self.callback(msg)
+        self.gate.refusals += 1
         if ok:
             self.gate.second_writer(self.writers)
         else:
-            self.gate.refused(self.writers, gid)
+            # counted only: a flood is refused at the cost of a dict lookup (its writer was
+            # logged once by name, the counts are in the node's status)
+            self.writers.refuse(gid)
         return None
 
 
@@ -71,6 +74,9 @@ class WriterGate:
         self.namespace = node.get_namespace()
         self.topics: dict[str, TopicWriters] = {}
         self._retry: dict[bytes, float] = {}
+        #: messages the wrapped callbacks refused, every topic (a reader that drains its
+        #: queue counts what it took: refused messages too)
+        self.refusals = 0
 
     def wrap(self, topic: str, callback: Callable, step_of: Callable | None = None):
         """``callback`` (one argument: the message) behind the gate of ``topic``; ``callback``
@@ -101,12 +107,6 @@ class WriterGate:
                 f"{writers.topic}: refusing the messages of {writers.names[gid]}, not a "
                 f"writer of this topic (the contract's: {', '.join(writers.roles)})")
         return ok
-
-    def refused(self, writers: TopicWriters, gid: bytes) -> None:
-        n = writers.refuse(gid)
-        name = writers.names.get(gid, "an unidentified writer")
-        self.node.get_logger().warning(f"{writers.topic}: {n} messages of {name} refused",
-                                       throttle_duration_sec=2.0)
 
     def second_writer(self, writers: TopicWriters) -> None:
         self.node.get_logger().warning(
