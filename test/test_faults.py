@@ -1,9 +1,10 @@
 """Faults: a node killed in flight, the launcher killed, bad commands, bad parameters.
 
 What a user relies on when something goes wrong: the plant's failsafe takes over, the
-launcher says which node died and leaves no process behind, garbage on a command topic is
-refused and counted without corrupting the state, and a bad parameter is refused (at start
-or at run time) with a message that names it.
+launcher says which node died and leaves no process behind, garbage on a command topic from a
+node that is not the allocator is refused and named without corrupting the state (the sim
+core's own refusal of malformed commands: src/coquad_sim/test/test_safety.py), and a bad
+parameter is refused (at start or at run time) with a message that names it.
 """
 
 from __future__ import annotations
@@ -139,12 +140,16 @@ def test_launcher_killed_takes_its_children(probe, ros_domain, tmp_path):
 
 
 # --------------------------------------------------------------------------- bad commands
-def test_bad_commands_rejected_counted_state_finite(probe, ros_domain, tmp_path):
-    """NaN and out-of-range commands on /agent_1/cmd while flying: refused, counted, finite.
+def test_bad_commands_of_a_foreign_writer_refused_named_state_finite(probe, ros_domain,
+                                                                     tmp_path):
+    """NaN and out-of-range commands on /agent_1/cmd from the test's node while flying: it is
+    not the allocator, so the sim refuses them before its core sees them, counts them under
+    the writer's name, and the state stays finite and flying.
 
-    Real time: every command the sim receives is validated (in lockstep an injected command
-    would race the allocator's for the step). The same graph also proves a run-time
-    parameter change refused by the controller with a reason naming the parameter.
+    Real time: every command the sim receives would be applied (in lockstep the barrier would
+    count an injected command as a duplicate of the allocator's for the step). The same graph
+    also proves a run-time parameter change refused by the controller with a reason naming
+    the parameter.
     """
     from rclpy.parameter import Parameter
     from rclpy.parameter_client import AsyncParameterClient
@@ -161,8 +166,8 @@ def test_bad_commands_rejected_counted_state_finite(probe, ros_domain, tmp_path)
         probe.spin_until(lambda: probe.altitude_m > 1.5, 90.0, "take-off above 1.5 m", launcher)
         probe.spin_until(lambda: pub.get_subscription_count() >= 2, 30.0,
                          "/agent_1/cmd matched by sim and recorder", launcher)
-        base = int(probe.sim_diag.get("agent_1.rejected", "0"))
-        assert base == 0, probe.sim_diag
+        assert int(probe.sim_diag.get("agent_1.rejected", "0")) == 0, probe.sim_diag
+        foreign = "foreign_writer /agent_1/cmd /fault_probe"
         bad = [(math.nan, 0.0, 0.0, 0.0), (11.0, math.inf, 0.0, 0.0), (11.0, 0.0, -math.nan, 0.0),
                (1.0e6, 0.0, 0.0, 0.0), (-50.0, 0.0, 0.0, 0.0), (11.0, 0.0, 50.0, 0.0),
                (11.0, 0.0, 0.0, -20.0)]
@@ -170,12 +175,13 @@ def test_bad_commands_rejected_counted_state_finite(probe, ros_domain, tmp_path)
             msg = AgentCommand(thrust_n=thrust, moment_x_nm=mx, moment_y_nm=my, moment_z_nm=mz)
             msg.header.frame_id = topics.agent_frame(1)
             pub.publish(msg)
-        probe.spin_until(lambda: int(probe.sim_diag.get("agent_1.rejected", "0")) >= len(bad),
-                         30.0, f"sim diagnostics counting {len(bad)} rejected agent_1 commands",
+        probe.spin_until(lambda: int(probe.sim_diag.get(foreign, "0")) >= len(bad), 30.0,
+                         f"sim diagnostics naming {len(bad)} refused commands of /fault_probe",
                          launcher)
-        assert int(probe.sim_diag["agent_1.rejected"]) == len(bad), probe.sim_diag
+        assert int(probe.sim_diag[foreign]) == len(bad), probe.sim_diag
+        # none reached the core: its validation counted nothing
+        assert probe.sim_diag["agent_1.rejected"] == "0", probe.sim_diag
         assert probe.sim_diag["agent_2.rejected"] == "0", probe.sim_diag
-        assert probe.sim_diag["agent_1.last_reject_reason"], probe.sim_diag
         states_then = probe.states
         probe.spin_until(lambda: probe.states > states_then + 250, 60.0,
                          "250 more states after the injection", launcher)

@@ -291,3 +291,36 @@ def test_marker_poses():
     np.testing.assert_allclose(poses[1][0][:2], [2.0, 1.5], atol=1e-12)   # agent 1: x = +0.5
     # facing north (NED yaw 0) is ENU yaw +90 deg
     np.testing.assert_allclose(poses[0][1], [1 / np.sqrt(2), 0, 0, 1 / np.sqrt(2)], atol=1e-12)
+
+
+def test_the_sim_core_refuses_malformed_commands_flying_on_the_last_valid_ones():
+    """SimCore as its node and the runner drive it: NaN, infinite and out-of-range agent
+    commands offered in flight are not applied, each counted and its reason kept (the status
+    the node publishes), and the states stay finite and hovering."""
+    from coquad_sim.config import SIM_NODE_PARAMETERS
+    from coquad_sim.core import SimCore, SimFacts
+
+    values = {s.name: s.default for s in SIM_NODE_PARAMETERS}
+    values["initial_position_ned_m"] = [0.0, 0.0, -5.0]
+    core = SimCore(values)
+    hover = hover_commands(core.model)
+    core.start(0.0)
+    bad = [(np.nan, 0.0, 0.0, 0.0), (11.0, np.inf, 0.0, 0.0), (11.0, 0.0, -np.nan, 0.0),
+           (1.0e6, 0.0, 0.0, 0.0), (-50.0, 0.0, 0.0, 0.0), (11.0, 0.0, 50.0, 0.0),
+           (11.0, 0.0, 0.0, -20.0)]
+    for k in range(50):
+        now = core.sim_time_s
+        for j, row in enumerate(hover):
+            assert core.offer(j, *row, now)
+        if k < len(bad):
+            assert not core.offer(0, *bad[k], now)       # after agent_1's valid one: refused
+        core.apply(now)
+        out = core.advance()
+        assert np.isfinite(out.state).all()
+    assert core.rejection(0)[1] == len(bad) and core.rejection(0)[0]
+    n = core.n_agents
+    status = dict(core.status(SimFacts("running", 250.0, 0, 0, 0, 0, (), (),
+                                       StepBarrier(n), RealtimeArrivals(n))).values)
+    assert status["agent_1.rejected"] == len(bad) and status["agent_2.rejected"] == 0
+    assert not status["failsafe_engaged"]
+    assert abs(out.state[2] + 5.0) < 0.01, "the vehicle left its hover"
