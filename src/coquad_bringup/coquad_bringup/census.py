@@ -41,15 +41,23 @@ def before_start(nodes: Iterable[tuple[str, str]], namespace: str,
 
 
 def duplicates(nodes: Iterable[tuple[str, str]], namespace: str, distributed: bool,
-               respawned: dict[str, int] | None = None) -> list[str]:
-    """Coquad node names that appear more than once in the namespace (two graphs met).
+               respawned: dict[str, int] | None = None,
+               planned: Iterable[str] | None = None) -> list[str]:
+    """Coquad node names that appear more than once in the namespace (two graphs met), and
+    with ``planned`` (the roles of this flight: started here or elsewhere) a role's name
+    that the flight does not have: such a node would be taken for that role's writer
+    (coquad_ros.writers: the estimator's ``coquad/state`` in a flight without estimator).
     ``respawned``: node -> times this launcher started it again; a killed process's node
     stays in the graph until DDS notices it is gone, so those extra copies are expected."""
     seen = _in_namespace(nodes, namespace)
     names = NODE_NAMES if distributed else (*NODE_NAMES, LAUNCHER)
     extra = respawned or {}
-    return [f"{_full(n, namespace)} x{seen[n]}" for n in names
-            if seen[n] > 1 + extra.get(n, 0)]
+    out = [f"{_full(n, namespace)} x{seen[n]}" for n in names
+           if seen[n] > 1 + extra.get(n, 0)]
+    if planned is not None:
+        out += [f"{_full(n, namespace)} (not in this flight)" for n in NODE_NAMES
+                if seen[n] and n not in set(planned)]
+    return out
 
 
 def refusal(found: list[str], domain: int | None) -> str:

@@ -210,7 +210,8 @@ def _connect(request, monitor: Monitor, children: list[Child], interrupted: dict
 
 def _check_alone(request, monitor: Monitor, children: list[Child]) -> None:
     twice = census.duplicates(monitor.nodes(), request.namespace, bool(request.only),
-                              {c.name: c.respawns for c in children if c.respawns})
+                              {c.name: c.respawns for c in children if c.respawns},
+                              request.started() | request.elsewhere())
     if twice:
         say(f"another graph shares this domain and namespace: {', '.join(twice)}; pick "
             "another --domain-id or --namespace")

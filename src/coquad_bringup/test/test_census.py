@@ -40,3 +40,15 @@ def test_a_respawned_nodes_ghost_is_expected():
     assert census.duplicates(ghost, "", False) == ["/controller x2"]
     assert census.duplicates(ghost, "", False, {"controller": 1}) == []
     assert census.duplicates(ghost + [("sim", "/")], "", False, {"controller": 1}) == ["/sim x2"]
+
+
+def test_a_role_the_flight_does_not_have_is_refused_in_flight():
+    """A node named ``estimator`` in a flight without one would be taken for the writer of
+    coquad/state (coquad_ros.writers): the census names it."""
+    planned = {"sim", "guidance", "controller", "allocator", "recorder"}
+    assert census.duplicates(GRAPH, "", False, planned=planned) == []
+    intruder = GRAPH + [("estimator", "/")]
+    assert census.duplicates(intruder, "", False, planned=planned) == [
+        "/estimator (not in this flight)"]
+    assert census.duplicates(intruder, "", False, planned=planned | {"estimator"}) == []
+    assert census.duplicates(intruder, "", False) == []        # no plan given: counts only
