@@ -201,6 +201,9 @@ class SimCore:
                                      if self.config.autostart else ""))
         elif engaged:
             level, message = WARN, f"failsafe '{wd.failsafe}' engaged: {', '.join(engaged)}"
+        elif foreign := [k.split(" ", 1)[1] for k, _n in facts.writers
+                         if k.startswith("foreign_writer ")]:
+            level, message = WARN, f"running, refusing foreign writers: {', '.join(foreign)}"
         else:
             level, message = OK, f"running ({self.config.mode})"
         values = [

@@ -324,3 +324,17 @@ def test_the_sim_core_refuses_malformed_commands_flying_on_the_last_valid_ones()
     assert status["agent_1.rejected"] == len(bad) and status["agent_2.rejected"] == 0
     assert not status["failsafe_engaged"]
     assert abs(out.state[2] + 5.0) < 0.01, "the vehicle left its hover"
+
+
+def test_the_sim_status_names_the_foreign_writers_its_node_refused():
+    from coquad_model.status import WARN
+    from coquad_sim.config import SIM_NODE_PARAMETERS
+    from coquad_sim.core import SimCore, SimFacts
+
+    core = SimCore({s.name: s.default for s in SIM_NODE_PARAMETERS})
+    core.start(0.0)
+    refused = (("foreign_writer /agent_1/cmd /probe", 12),)
+    status = core.status(SimFacts("running", 250.0, 0, 0, 0, 0, (), (), StepBarrier(2),
+                                  RealtimeArrivals(2), writers=refused))
+    assert status.level == WARN and "/agent_1/cmd /probe" in status.message
+    assert dict(status.values)["foreign_writer /agent_1/cmd /probe"] == 12
