@@ -11,6 +11,11 @@ from coquad_bringup.readiness import expected_endpoints
 if TYPE_CHECKING:
     from coquad_bringup.planning import LaunchRequest
 
+#: the state and position reference samples the monitor keeps between two polls: 1 s of a
+#: 1 kHz flood of a foreign writer, which must not push the planned writer's last states out
+#: (the flight ends on the state of the final step)
+RECENT_SAMPLES = 1000
+
 
 class Monitor:
     """The launcher's own rclpy node: graph checks, start, progress, end of mission."""
@@ -50,12 +55,17 @@ class Monitor:
         # The monitor only needs the newest state: readers it takes from when it polls
         # (poll()), so it does not wake at every step of the graph: an observer must not cost
         # the graph CPU per step. The recent samples, not the newest only: the newest may be a
-        # foreign writer's (refused), the planned writer's is then among the others.
+        # foreign writer's (refused), the planned writer's is then among the others, also
+        # under a 1 kHz flood between two polls (``RECENT_SAMPLES``).
+        from rclpy.qos import QoSProfile
+        recent = QoSProfile(history=qos.POLLED.history, depth=RECENT_SAMPLES,
+                            reliability=qos.POLLED.reliability,
+                            durability=qos.POLLED.durability)
         self._own_subscriptions = ("/" + topics.STATE, "/" + topics.POSITION_REFERENCE)
         self._state_sub = self.node.create_subscription(SystemState, topics.STATE,
-                                                        self._on_state, qos.POLLED)
+                                                        self._on_state, recent)
         self._posref_sub = self.node.create_subscription(
-            PositionReference, topics.POSITION_REFERENCE, self._on_posref, qos.POLLED)
+            PositionReference, topics.POSITION_REFERENCE, self._on_posref, recent)
         # every status of the sim, taken when polled: failsafe engagements named as they come
         from diagnostic_msgs.msg import DiagnosticArray
         self._diag_sub = self.node.create_subscription(
