@@ -71,9 +71,13 @@ def run(steps: int, real: bool, ctx) -> dict[str, float]:
     sim, gui, ctl, alc, out = build(ctx, real)
     tmp = tempfile.NamedTemporaryFile(suffix=".mcap", delete=False)
     rec = Recorder(Path(tmp.name), ".*", context=ctx)
-    rec_cbs = {}
+    rec_cbs, infos = {}, {}
     for s in rec._subs:
         rec_cbs[s.topic_name] = s.callback
+        # the message info of the topic's writer (the node of this process), as DDS gives it
+        writers = rec.get_publishers_info_by_topic(s.topic_name)
+        if writers:
+            infos[s.topic_name] = {"publisher_gid": {"data": bytes(writers[0].endpoint_gid)}}
     pc = time.perf_counter_ns
     t = {"sim": 0, "guidance": 0, "controller": 0, "allocator": 0, "recorder": 0}
     sim.gate.window_steps = 0      # no back-pressure: nothing spins the recorder's progress
@@ -88,7 +92,7 @@ def run(steps: int, real: bool, ctx) -> dict[str, float]:
         t3 = pc()
         alc._on_command(out["cmd"][-1])
         t4 = pc()
-        n = sim.n_agents
+        n = sim.core.n_agents
         for j, m in enumerate(out["agent"][-n:]):
             sim._on_command(j, m)
         t5 = pc()
@@ -103,11 +107,11 @@ def run(steps: int, real: bool, ctx) -> dict[str, float]:
                 (topics.TRACKING_ERROR, "err")) if out[key]}
             sent = [*last.items(), *((topics.agent_command(j + 1), m)
                                      for j, m in enumerate(out["agent"][-n:]))]
-            datas = [(rec_cbs["/" + t], serialize_message(m)) for t, m in sent
-                     if "/" + t in rec_cbs]
+            datas = [(rec_cbs["/" + t], serialize_message(m), infos.get("/" + t))
+                     for t, m in sent if "/" + t in rec_cbs]
             t6 = pc()
-            for cb, d in datas:
-                cb(d)
+            for cb, d, info in datas:
+                cb(d, info)
             t["recorder"] += pc() - t6
         for v in out.values():
             if len(v) > 64:

@@ -21,6 +21,10 @@ def test_progress_is_the_slowest_topic_reported_once_per_block(ros_context, tmp_
         rec._discover()
         callbacks = {s.topic_name: s.callback for s in rec._subs}
         assert {"/" + name for name, _ in writers} <= set(callbacks)
+        # the message info of the helper's writers (the one writer of each: a replaced role's)
+        infos = {name: {"publisher_gid": {"data": bytes(i.endpoint_gid)}}
+                 for name, _ in writers for i in rec.get_publishers_info_by_topic("/" + name)
+                 if i.node_name == "writers"}
         sent = []
         rec._progress_pub.publish = lambda m: sent.append((m.step, m.messages))   # reused msg
 
@@ -31,7 +35,7 @@ def test_progress_is_the_slowest_topic_reported_once_per_block(ros_context, tmp_
                     msg = t()
                     msg.step = k
                     msg.header.stamp.nanosec = k * 4_000_000
-                    callbacks["/" + name](serialize_message(msg))
+                    callbacks["/" + name](serialize_message(msg), infos[name])
                 batch.reached[name] = last
             rec.update_progress()
         batch.reached = {}
