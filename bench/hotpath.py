@@ -54,6 +54,13 @@ def _publishers(node, topic: str) -> list:
     return [p for p in node.publishers if p.topic_name == _absolute(topic)]
 
 
+def _info(node, topic: str) -> dict | None:
+    """The message info of ``topic``'s (first) writer, as the executor passes it to a
+    callback of two arguments."""
+    writers = node.get_publishers_info_by_topic(topic)
+    return {"publisher_gid": {"data": bytes(writers[0].endpoint_gid)}} if writers else None
+
+
 def _callback(node, topic: str):
     """The callback of ``node``'s subscription to ``topic``: what the executor calls."""
     subs = [s.callback for s in node.subscriptions if s.topic_name == _absolute(topic)]
@@ -92,25 +99,31 @@ def run(steps: int, real: bool, ctx) -> dict[str, float]:
     tmp = tempfile.NamedTemporaryFile(suffix=".mcap", delete=False)
     rec = Recorder(Path(tmp.name), ".*", context=ctx)
     rec_cbs = {s.topic_name: s.callback for s in rec.subscriptions}
+    # each topic's message info as DDS gives it: its writer in this process (the gates
+    # look the writer up once, then admit it at the cost of a dict lookup)
+    infos = {t: _info(rec, t) for t in rec_cbs}
     gui_state, ctl_state = _callback(gui, topics.STATE), _callback(ctl, topics.STATE)
     ctl_ref, alc_cmd = _callback(ctl, topics.REFERENCE), _callback(alc, topics.SYSTEM_COMMAND)
     n = sim.core.n_agents
     sim_cmds = [_callback(sim, topics.agent_command(j + 1)) for j in range(n)]
+    i_state, i_ref = infos[_absolute(topics.STATE)], infos[_absolute(topics.REFERENCE)]
+    i_cmd = infos[_absolute(topics.SYSTEM_COMMAND)]
+    i_agents = [infos[_absolute(topics.agent_command(j + 1))] for j in range(n)]
     pc = time.perf_counter_ns
     t = {"sim": 0, "guidance": 0, "controller": 0, "allocator": 0, "recorder": 0}
     sim.driver.start()              # publishes state 0 (not waiting for the graph's matches)
     for _ in range(steps):
         state = out["state"][-1]
         t0 = pc()
-        gui_state(state)
+        gui_state(state, i_state)
         t1 = pc()
-        ctl_state(state)
-        ctl_ref(out["ref"][-1])                     # reference k, used by state k+1
+        ctl_state(state, i_state)
+        ctl_ref(out["ref"][-1], i_ref)                     # reference k, used by state k+1
         t3 = pc()
-        alc_cmd(out["cmd"][-1])
+        alc_cmd(out["cmd"][-1], i_cmd)
         t4 = pc()
-        for cb, m in zip(sim_cmds, out["agent"][-n:]):
-            cb(m)
+        for cb, m, info in zip(sim_cmds, out["agent"][-n:], i_agents):
+            cb(m, info)
         t5 = pc()
         t["guidance"] += t1 - t0
         t["controller"] += t3 - t1
@@ -123,11 +136,11 @@ def run(steps: int, real: bool, ctx) -> dict[str, float]:
                 (topics.TRACKING_ERROR, "err")) if out[key]}
             sent = [*last.items(), *((topics.agent_command(j + 1), m)
                                      for j, m in enumerate(out["agent"][-n:]))]
-            datas = [(rec_cbs["/" + t], serialize_message(m)) for t, m in sent
-                     if "/" + t in rec_cbs]
+            datas = [(rec_cbs["/" + t], serialize_message(m), infos.get("/" + t))
+                     for t, m in sent if "/" + t in rec_cbs]
             t6 = pc()
-            for cb, d in datas:
-                cb(d)
+            for cb, d, info in datas:
+                cb(d, info)
             t["recorder"] += pc() - t6
         for v in out.values():
             if len(v) > 64:

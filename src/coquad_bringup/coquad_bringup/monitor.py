@@ -11,6 +11,11 @@ from coquad_bringup.readiness import expected_endpoints
 if TYPE_CHECKING:
     from coquad_bringup.planning import LaunchRequest
 
+#: the state and position reference samples the monitor keeps between two polls: 1 s of a
+#: 1 kHz flood of a foreign writer, which must not push the planned writer's last states out
+#: (the flight ends on the state of the final step)
+RECENT_SAMPLES = 1000
+
 
 class Monitor:
     """The launcher's own rclpy node: graph checks, start, progress, end of mission."""
@@ -23,6 +28,7 @@ class Monitor:
         from coquad_interfaces.msg import PositionReference, SystemState
         from coquad_ros import qos, topics
         from coquad_ros.graph import SERVICES, resolve
+        from coquad_ros.writer_gate import WriterGate
 
         self.created = time.monotonic()   # discovery runs from here, spun or not
         self.rclpy = rclpy
@@ -33,6 +39,8 @@ class Monitor:
                                       if args.namespace else None)
         self.executor = SingleThreadedExecutor(context=self.ctx)
         self.executor.add_node(self.node)
+        # the progress and the end of the flight from the planned writer's states only
+        self.writers = WriterGate(self.node)
         self.ns = args.namespace
         self._args = args
         self.args = args
@@ -44,19 +52,26 @@ class Monitor:
         self.first_state_wall = None
         self.last_state_wall = 0.0
         self.setpoint = None
-        # The monitor only needs the newest state: keep-last-1 readers it takes from when it
-        # polls (poll()), so it does not wake at every step of the graph: an observer must not
-        # cost the graph CPU per step.
+        # The monitor only needs the newest state: readers it takes from when it polls
+        # (poll()), so it does not wake at every step of the graph: an observer must not cost
+        # the graph CPU per step. The recent samples, not the newest only: the newest may be a
+        # foreign writer's (refused), the planned writer's is then among the others, also
+        # under a 1 kHz flood between two polls (``RECENT_SAMPLES``).
+        from rclpy.qos import QoSProfile
+        recent = QoSProfile(history=qos.POLLED.history, depth=RECENT_SAMPLES,
+                            reliability=qos.POLLED.reliability,
+                            durability=qos.POLLED.durability)
         self._own_subscriptions = ("/" + topics.STATE, "/" + topics.POSITION_REFERENCE)
         self._state_sub = self.node.create_subscription(SystemState, topics.STATE,
-                                                        self._on_state, qos.LATEST)
+                                                        self._on_state, recent)
         self._posref_sub = self.node.create_subscription(
-            PositionReference, topics.POSITION_REFERENCE, self._on_posref, qos.LATEST)
+            PositionReference, topics.POSITION_REFERENCE, self._on_posref, recent)
         # every status of the sim, taken when polled: failsafe engagements named as they come
         from diagnostic_msgs.msg import DiagnosticArray
         self._diag_sub = self.node.create_subscription(
             DiagnosticArray, topics.DIAGNOSTICS, lambda _m: None, qos.POLLED)
         self._failsafe: dict[str, str] = {}
+        self._foreign_said: set[tuple[str, str]] = set()
         from coquad_interfaces.msg import RecordProgress
         from coquad_interfaces.srv import NodeEvent
         self.recorded_step = -1
@@ -122,13 +137,17 @@ class Monitor:
         self.executor.spin_once(timeout_sec=timeout_s)
 
     def poll(self) -> None:
-        """Take the newest state and position reference without spinning the executor."""
+        """Take the newest state and position reference of their planned writers, and the
+        record's progress, without spinning the executor."""
         for sub, on_msg in ((self._state_sub, self._on_state),
                             (self._posref_sub, self._on_posref),
                             (self._progress_sub, self._on_progress)):
-            taken = sub.handle.take_message(sub.msg_type, sub.raw)
-            if taken is not None:
-                on_msg(taken[0])
+            newest = None
+            while (taken := sub.handle.take_message(sub.msg_type, sub.raw)) is not None:
+                if self.writers.admit(sub.topic_name, taken[1]):
+                    newest = taken[0]
+            if newest is not None:
+                on_msg(newest)
 
     def discover(self, seconds: float) -> list[tuple[str, str]]:
         """Spin ``seconds`` (discovery of what is already there), then list the nodes."""
@@ -146,16 +165,23 @@ class Monitor:
         return found
 
     def failsafe_changes(self) -> list[str]:
-        """Failsafe engagements and releases the sim reported since the last call."""
+        """Failsafe engagements and releases the sim reported since the last call, and the
+        foreign writers any node refused (first report of each topic and writer)."""
+        from coquad_ros.writers import foreign_findings
         out = []
         sub = self._diag_sub
         while (taken := sub.handle.take_message(sub.msg_type, sub.raw)) is not None:
             arr = taken[0]
             for status in arr.status:
-                if not status.name.startswith("sim"):
-                    continue
                 values = {kv.key: kv.value for kv in status.values}
                 t = arr.header.stamp.sec + 1e-9 * arr.header.stamp.nanosec
+                for topic, writer, _n in foreign_findings(values):
+                    if (topic, writer) not in self._foreign_said:
+                        self._foreign_said.add((topic, writer))
+                        out.append(f"t = {t:.2f} s: foreign writer {writer} on {topic}: its "
+                                   f"messages refused ({status.name})")
+                if not status.name.startswith("sim"):
+                    continue
                 for key, value in values.items():
                     if not key.endswith(".watchdog") or self._failsafe.get(key, "ok") == value:
                         continue

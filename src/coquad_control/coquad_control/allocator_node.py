@@ -26,6 +26,7 @@ from coquad_ros.diagnostics import DiagnosticsPublisher
 from coquad_ros.node_main import node_main
 from coquad_ros.parameters import declare_specs, dynamic_changes
 from coquad_ros.step_clock import StepClock
+from coquad_ros.writer_gate import WriterGate, msg_step
 
 
 class AllocatorNode(Node):
@@ -48,8 +49,10 @@ class AllocatorNode(Node):
                                                     qos.CONTROL))
         self._u = np.zeros(4)
         self._diagnostics = DiagnosticsPublisher(self)
-        self.create_subscription(SystemCommand, topics.SYSTEM_COMMAND, self._on_command,
-                                 qos.CONTROL)
+        self.writers = WriterGate(self)     # only the contract's writers are heard
+        self.create_subscription(
+            SystemCommand, topics.SYSTEM_COMMAND,
+            self.writers.wrap(topics.SYSTEM_COMMAND, self._on_command, msg_step), qos.CONTROL)
         self._step_clock = StepClock(self)
         self.commands = 0
         self.invalid_commands = 0
@@ -116,7 +119,8 @@ class AllocatorNode(Node):
               f"{self.allocator.ratio:.6g}", "commands": self.commands,
               "saturated_commands": self.saturated_commands, "yaw_reduced": self.yaw_reduced,
               "roll_pitch_reduced": self.roll_pitch_reduced,
-              "thrust_clipped": self.thrust_clipped, "invalid_commands": self.invalid_commands}
+              "thrust_clipped": self.thrust_clipped, "invalid_commands": self.invalid_commands,
+              **dict(self.writers.values())}
         self._diagnostics.publish(Status("allocator", level, message, tuple(kv.items())))
 
 

@@ -26,6 +26,7 @@ from coquad_ros.diagnostics import DiagnosticsPublisher
 from coquad_ros.node_main import node_main
 from coquad_ros.parameters import declare_specs, dynamic_changes
 from coquad_ros.step_clock import StepClock
+from coquad_ros.writer_gate import WriterGate, msg_step, with_values
 
 _THROTTLE_S = 2.0
 
@@ -49,8 +50,11 @@ class ControllerNode(Node):
         self._err_pub = self.create_publisher(TrackingError, topics.TRACKING_ERROR,
                                               qos.TELEMETRY)
         self._diagnostics = DiagnosticsPublisher(self)
-        self.create_subscription(SystemState, topics.STATE, self._on_state, qos.CONTROL)
-        self.create_subscription(AttitudeReference, topics.REFERENCE, self._on_reference,
+        self.writers = gate = WriterGate(self)     # only the contract's writers are heard
+        self.create_subscription(SystemState, topics.STATE,
+                                 gate.wrap(topics.STATE, self._on_state, msg_step), qos.CONTROL)
+        self.create_subscription(AttitudeReference, topics.REFERENCE,
+                                 gate.wrap(topics.REFERENCE, self._on_reference, msg_step),
                                  qos.CONTROL)
         self._step_clock = StepClock(self)
 
@@ -148,7 +152,8 @@ class ControllerNode(Node):
 
     def _publish_diagnostics(self) -> None:
         self._reported_mode = self.core.mode
-        self._diagnostics.publish(self.core.status(self.steps, self.matcher))
+        self._diagnostics.publish(with_values(self.core.status(self.steps, self.matcher),
+                                              self.writers))
 
 
 main = node_main(ControllerNode)

@@ -50,6 +50,7 @@ from coquad_ros.node_main import configure_or_destroy, log_events, node_main
 from coquad_ros.parameters import declare_specs
 from coquad_ros.sensor_messages import sensor_topics, stamp_ns
 from coquad_ros.step_clock import StepClock
+from coquad_ros.writer_gate import WriterGate, msg_step, with_values
 
 
 class EstimatorNode(Node):
@@ -74,11 +75,14 @@ class EstimatorNode(Node):
         #: which readings make a step (coquad_estimation.assembly)
         self.assembler = StepAssembler(self.core, self.sensor_topics.values(),
                                        lambda: self.get_clock().now().nanoseconds)
+        self.writers = gate = WriterGate(self)     # only the contract's writers are heard
         for name, t in self.sensor_topics.items():
-            self.create_subscription(t.channel.msg_type, name, partial(self._on_sensor, name),
+            self.create_subscription(t.channel.msg_type, name,
+                                     gate.wrap(name, partial(self._on_sensor, name)),
                                      qos.CONTROL)
         if c.step_source == "manifest":
-            self.create_subscription(SensorStep, topics.SENSOR_STEP, self._on_manifest,
+            self.create_subscription(SensorStep, topics.SENSOR_STEP,
+                                     gate.wrap(topics.SENSOR_STEP, self._on_manifest, msg_step),
                                      qos.CONTROL)
         if c.step_source == "timer":
             if self.get_parameter("use_sim_time").value:
@@ -88,8 +92,9 @@ class EstimatorNode(Node):
             self.create_timer(1.0 / values["control_rate_hz"], self._on_timer)
         if c.profile == "odometry":
             for j in range(n):
-                self.create_subscription(AgentCommand, topics.agent_command(j + 1),
-                                         partial(self._on_command, j), qos.CONTROL)
+                self.create_subscription(AgentCommand, topics.agent_command(j + 1), gate.wrap(
+                    topics.agent_command(j + 1), partial(self._on_command, j), msg_step),
+                    qos.CONTROL)
         self._step_clock = StepClock(self)
         self.get_logger().info(
             f"estimator ready: {n} agents, profile {c.profile}, step source {c.step_source}, "
@@ -107,7 +112,8 @@ class EstimatorNode(Node):
                 msg.step = f.step
                 self._state_pub.publish(fill_state(msg, f.out.state))
             if f.out.status is not None:
-                self._diagnostics.publish(f.out.status, f.stamp_ns)
+                self._diagnostics.publish(with_values(f.out.status, self.writers),
+                                         f.stamp_ns)
 
     def _on_command(self, j: int, msg: AgentCommand) -> None:
         self._publish(self.assembler.command(j, stamp_ns(msg.header.stamp), [

@@ -31,6 +31,7 @@ from coquad_ros.diagnostics import DiagnosticsPublisher
 from coquad_ros.node_main import node_main
 from coquad_ros.parameters import declare_specs, dynamic_changes
 from coquad_ros.step_clock import StepClock
+from coquad_ros.writer_gate import WriterGate, msg_step, with_values
 
 #: [s] at most one goal log line per this (the counters in /diagnostics count all)
 _LOG_THROTTLE_S = 1.0
@@ -55,13 +56,16 @@ class GuidanceNode(Node):
         self._pos_pub = self.create_publisher(PositionReference, topics.POSITION_REFERENCE,
                                               qos.TELEMETRY)
         self._diagnostics = DiagnosticsPublisher(self)
-        self.create_subscription(SystemState, topics.STATE, self._on_state, qos.CONTROL)
+        self.writers = WriterGate(self)     # only the contract's writers are heard
+        self.create_subscription(SystemState, topics.STATE,
+                                 self.writers.wrap(topics.STATE, self._on_state, msg_step),
+                                 qos.CONTROL)
         self._step_clock = StepClock(self)
         self.create_subscription(PointStamped, topics.GOAL, self._on_goal_topic, qos.GOAL)
         self.create_service(SetGoal, topics.SET_GOAL, self._on_set_goal,
                             qos_profile=qos.SERVICE)
         self.add_on_set_parameters_callback(self._on_set_parameters)
-        self._diagnostics.publish(self.desk.status())
+        self._diagnostics.publish(with_values(self.desk.status(), self.writers))
         self.get_logger().info(
             f"guidance: mission {values['mission']}, dt {self.guidance.dt_s * 1e3:.2f} ms, "
             f"h_ref {values['h_ref.form']}, waiting for {topics.STATE}")
@@ -82,7 +86,7 @@ class GuidanceNode(Node):
         p.step = msg.step
         self._pos_pub.publish(fill_position_reference(p, pos))
         if self.desk.state(msg.step, t_s, time.perf_counter_ns() - t0):
-            self._diagnostics.publish(self.desk.status())
+            self._diagnostics.publish(with_values(self.desk.status(), self.writers))
 
     # -- goals ----------------------------------------------------------------------------
     def _goal(self, x: float, y: float, z: float, yaw: float, source: str) -> tuple[bool, str]:

@@ -50,10 +50,12 @@ class SimDriver:
 
     def __init__(self, core: SimCore, graph: GraphView, output: SimOutput,
                  waiting_for: str = "the start",
-                 wall: Callable[[], float] = time.monotonic) -> None:
+                 wall: Callable[[], float] = time.monotonic,
+                 writer_values: Callable[[], tuple] = tuple) -> None:
         c, n = core.config, core.n_agents
         self.core, self.graph, self.output, self.wall = core, graph, output, wall
         self.waiting_for = waiting_for
+        self.writer_values = writer_values   # the refused writers' counters (status values)
         self.lockstep = c.mode == "lockstep"
         self.barrier, self.arrivals = StepBarrier(n), RealtimeArrivals(n)
         self.gate, self.pacer = RecordGate(c.record_window_steps), LostPacer(core.rate_hz)
@@ -255,5 +257,5 @@ class SimDriver:
             "finished" if self._finished else "running" if self._running else "idle", rate,
             self._ignored_idle, self._ignored_dead, self.gate.waits, self.gate.recorded,
             tuple(self._dead), tuple(self._conflicts), self.barrier, self.arrivals,
-            self.waiting_for)
+            self.waiting_for, self.writer_values())
         self.output.diagnostics(self.core.status(facts), self.core.stamp_ns(step))

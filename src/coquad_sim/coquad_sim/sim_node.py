@@ -23,6 +23,7 @@ from coquad_ros.diagnostics import DiagnosticsPublisher
 from coquad_ros.graph import FAILSAFE, on_death
 from coquad_ros.node_main import configure_or_destroy, log_events, node_main
 from coquad_ros.parameters import declare_specs
+from coquad_ros.writer_gate import WriterGate, msg_step
 from coquad_sim.config import SIM_DYNAMIC_PARAMETERS, SIM_NODE_PARAMETERS
 from coquad_sim.core import SimCore, SimStep
 from coquad_sim.driver import SimDriver
@@ -54,14 +55,18 @@ class SimNode(Node):
         c, n = core.config, core.n_agents
         self.messages = SimPublishers(self, core)
         self._diagnostics = DiagnosticsPublisher(self)
-        cmd_subs = [self.create_subscription(AgentCommand, topics.agent_command(j + 1),
-                                             partial(self._on_command, j), qos.CONTROL)
-                    for j in range(n)]
+        self.writers = gate = WriterGate(self)      # only the contract's writers are heard
+        cmd_subs = [self.create_subscription(
+            AgentCommand, topics.agent_command(j + 1),
+            gate.wrap(topics.agent_command(j + 1), partial(self._on_command, j), msg_step),
+            qos.CONTROL) for j in range(n)]
         progress = self.create_subscription(
             RecordProgress, topics.RECORD_PROGRESS,
-            lambda msg: self.driver.progress(msg.step), qos.CONTROL)
+            gate.wrap(topics.RECORD_PROGRESS, lambda msg: self.driver.progress(msg.step)),
+            qos.CONTROL)
         self.checks = GraphChecks(self, self.messages.state_pub, cmd_subs, progress)
-        self.driver = SimDriver(core, self.checks, self, topics.START)
+        self.driver = SimDriver(core, self.checks, self, topics.START,
+                                writer_values=lambda: tuple(gate.values()))
         self._step_timer = None
         self.create_service(NodeEvent, topics.NODE_EVENT, self._on_node_event,
                             qos_profile=qos.SERVICE)
