@@ -36,6 +36,7 @@ from coquad_ros import qos, topics
 from coquad_ros.diagnostics import DiagnosticsPublisher
 from coquad_ros.node_main import node_main
 from coquad_ros.parameters import declare_specs, declare_vehicle
+from coquad_ros.writer_gate import WriterGate, msg_step, with_values
 from px4_msgs.msg import (
     OffboardControlMode,
     VehicleCommand,
@@ -69,8 +70,12 @@ class Px4BridgeNode(Node):
         self._pub_odom = self.create_publisher(
             Odometry, cfg.graph_topic(topics.agent_odometry(j)), qos.CONTROL)
         self._diagnostics = DiagnosticsPublisher(self, cfg.graph_topic(topics.DIAGNOSTICS))
-        self.create_subscription(AgentCommand, cfg.graph_topic(topics.agent_command(j)),
-                                 self._on_command, qos.CONTROL)
+        # the vehicle flies the allocator's commands only (or those of the one node replacing it)
+        self.writers = WriterGate(self, cfg.graph_namespace)
+        cmd_topic = cfg.graph_topic(topics.agent_command(j))
+        self.create_subscription(AgentCommand, cmd_topic,
+                                 self.writers.wrap(cmd_topic, self._on_command, msg_step),
+                                 qos.CONTROL)
         self.create_subscription(VehicleStatus, cfg.status_topic, self._on_status,
                                  px4_qos.FROM_PX4)
         self.create_subscription(VehicleCommandAck, px4_topics.VEHICLE_COMMAND_ACK,
@@ -168,7 +173,8 @@ class Px4BridgeNode(Node):
         self._pub_odom.publish(out)
 
     def _publish_diagnostics(self) -> None:
-        self._diagnostics.publish(bridge_status(self.seq, self.config, self.counters))
+        self._diagnostics.publish(with_values(bridge_status(self.seq, self.config, self.counters),
+                                              self.writers))
 
 
 main = node_main(Px4BridgeNode)

@@ -69,9 +69,11 @@ class Gated:
 class WriterGate:
     """The writer checks of one node's contract subscriptions."""
 
-    def __init__(self, node) -> None:
+    def __init__(self, node, namespace: str | None = None) -> None:
         self.node = node
-        self.namespace = node.get_namespace()
+        #: the graph's namespace: the node's own, unless it lives elsewhere (a PX4 bridge in
+        #: its vehicle's px4_n reads the graph's agent_j/cmd)
+        self.namespace = node.get_namespace() if namespace is None else namespace
         self.topics: dict[str, TopicWriters] = {}
         self._retry: dict[bytes, float] = {}
         #: messages the wrapped callbacks refused, every topic (a reader that drains its
