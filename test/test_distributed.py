@@ -18,7 +18,7 @@ import pytest
 
 from coquad_testing import netns
 from coquad_testing.graph_run import assert_flown, launcher_cmd
-from coquad_testing.launch_watch import WatchedLauncher, report_metrics
+from coquad_testing.launch_watch import WatchedLauncher
 
 WHY_NOT = netns.available()
 pytestmark = [pytest.mark.graph, pytest.mark.netns,
@@ -73,7 +73,7 @@ def test_graph_split_across_two_hosts(ros_domain, tmp_path):
     assert codes[1] == 0, f"--- {launchers[1].label}: {codes[1]}\n{launchers[1].output}"
     assert_flown(codes[0], out_a, launchers[0].output)
 
-    m = report_metrics(out_a)
+    m = json.loads((out_a / "metrics.json").read_text())     # host A's launcher's report
     assert m["run"]["recorded_sim_time_s"] == pytest.approx(DURATION_S, abs=0.01)
     sr = m["step_response"]
     assert sr["setpoint_ned_m"] == pytest.approx([*GOAL_XY_NED_M, -ALTITUDE_M])

@@ -8,13 +8,14 @@ source do), and a plain PD instead of ``controller``. The launcher runs the rest
 
 from __future__ import annotations
 
+import json
 import math
 
 import numpy as np
 import pytest
 
 from coquad_testing.graph_run import assert_flown, start_launcher
-from coquad_testing.launch_watch import WatchedLauncher, report_metrics
+from coquad_testing.launch_watch import WatchedLauncher
 from coquad_testing.standins import StandInController, StandInPlant, default_model, spin_in_thread
 
 pytestmark = pytest.mark.graph
@@ -51,8 +52,9 @@ def test_standin_plant_replaces_the_sim(ros_context, ros_domain, tmp_path):
         _assert_at_goal(plant.last_state[0:3], "stand-in plant")
         # every step was answered by both agents through the real allocator
         assert plant.commands_received == 2 * plant.final_step
-        # the recorder saw the stand-in's states: the run is inspectable like a sim run
-        m = report_metrics(tmp_path / "run")
+        # the recorder saw the stand-in's states: the run is inspectable like a sim run (the
+        # launcher's report of it)
+        m = json.loads((tmp_path / "run" / "metrics.json").read_text())
         assert m["run"]["recorded_sim_time_s"] == pytest.approx(duration_s, abs=0.01)
     finally:
         launcher.stop()
@@ -75,7 +77,7 @@ def test_standin_controller_replaces_the_controller(ros_context, ros_domain, tmp
         steps = round(duration_s * 250.0)
         assert ctrl.answered >= steps, f"stand-in answered {ctrl.answered} of {steps} states"
         assert ctrl.with_reference >= steps - 1
-        m = report_metrics(out)
+        m = json.loads((out / "metrics.json").read_text())     # the launcher's report
         sr = m["step_response"]
         final = [sr["x"]["setpoint_m"] + sr["x"]["final_error_m"],
                  sr["y"]["setpoint_m"] + sr["y"]["final_error_m"],

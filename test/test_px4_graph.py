@@ -14,6 +14,7 @@ stream is cut: its watchdog must stop the heartbeat and command a landing.
 from __future__ import annotations
 
 from functools import partial
+import json
 import math
 import os
 from pathlib import Path
@@ -29,7 +30,7 @@ from coquad_interfaces.msg import SystemState
 from coquad_ros import qos, topics
 from coquad_ros.conversions import state_to_list
 from coquad_testing.graph_run import start_launcher
-from coquad_testing.launch_watch import WatchedLauncher, report_metrics
+from coquad_testing.launch_watch import WatchedLauncher
 from coquad_testing.px4_standin import Px4StandInPlant
 from coquad_testing.standins import default_model, spin_in_thread
 
@@ -120,7 +121,7 @@ def test_two_agents_fly_the_setpoint_mission_through_px4_bridges(ros_context, ro
         worst = max(float(np.abs(est[k] - true[k]).max()) for k in est)
         print(f"estimate vs the stand-in's truth: worst {worst:.2e} over {len(est)} steps")
         assert worst < 1e-5
-        m = report_metrics(tmp_path / "run")
+        m = json.loads((tmp_path / "run" / "metrics.json").read_text())   # the launcher's
         assert m["run"]["recorded_sim_time_s"] == pytest.approx(DURATION_S, abs=0.01)
 
         # cut the commands: the launcher (its allocator) stops; the plant stands still, so
