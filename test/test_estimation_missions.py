@@ -6,6 +6,8 @@ Short missions (a 2 m set-point, 20 to 32 s of the circle); the numbers are prin
 report computes the mission metrics on the ground truth (coquad/ground_truth), the estimation
 metrics on the estimate (coquad/state) against it. The estimate degraded to the controller's
 failsafe (the controller node's diagnostics) is flown in the graph: test_estimation_graph.py.
+Each flight is read from memory, without its run.mcap (what ``read_run`` would read of it,
+src/coquad_campaign/test/test_record_rows.py).
 """
 
 import json
@@ -19,7 +21,6 @@ from coquad_tools.evaluation import (
     read_statuses,
     truth_final_error,
 )
-from coquad_tools.recording import read_run
 
 GOAL = [2.0, 1.0, -3.0]
 SHORT = ("--scenario", "setpoint", "--set", f"guidance:setpoint_xy_ned_m={json.dumps(GOAL[:2])}",
@@ -30,8 +31,8 @@ def on_the_estimate(r) -> tuple[dict, float, float, str]:
     """A set-point flown on the estimate: estimate vs truth, the true final error (horizontal,
     altitude) and a line that says both."""
     assert r.code in (0, 6), r.output
-    ev = estimate_vs_truth(r.out, skip_s=0.5)
-    h, a = truth_final_error(r.out, GOAL)
+    ev = estimate_vs_truth(r.flight, skip_s=0.5)
+    h, a = truth_final_error(r.flight, GOAL)
     pos = ev["position_m"]
     return ev, h, a, (f"estimate vs truth position RMS {1e3 * pos['rms_norm']:.3f} mm (max "
                       f"{1e3 * pos['max_norm']:.3f}), attitude RMS "
@@ -43,7 +44,7 @@ def on_the_estimate(r) -> tuple[dict, float, float, str]:
 def test_setpoint_on_mocap(tmp_path):
     """Targets: estimate vs truth RMS position <= 3 mm, attitude <= 0.3 deg; true final error
     <= 0.02 m horizontal and altitude."""
-    r = fly(tmp_path / "mocap", *SHORT, "--sensing", "mocap")
+    r = fly(tmp_path / "mocap", *SHORT, "--sensing", "mocap", record=False)
     ev, h, a, said = on_the_estimate(r)
     print(f"mocap set-point: {said}")
     assert ev["degraded_steps"] == 0
@@ -55,10 +56,10 @@ def test_setpoint_on_mocap(tmp_path):
 
 def test_setpoint_outdoor(tmp_path):
     """Targets: true final error <= 0.5 m horizontal, 0.2 m altitude (GNSS, baro, mag, IMU)."""
-    r = fly(tmp_path / "outdoor", *SHORT, "--sensing", "outdoor")
+    r = fly(tmp_path / "outdoor", *SHORT, "--sensing", "outdoor", record=False)
     assert r.code in (0, 6), r.output
-    ev = estimate_vs_truth(r.out, skip_s=0.5)
-    h, a = truth_final_error(r.out, GOAL)
+    ev = estimate_vs_truth(r.flight, skip_s=0.5)
+    h, a = truth_final_error(r.flight, GOAL)
     print(f"outdoor set-point: estimate vs truth position RMS {ev['position_m']['rms_norm']:.3f}"
           f" m, attitude RMS {ev['attitude_deg']['rms_norm']:.3f} deg; true final error "
           f"{h:.3f} m horizontal, {a:.3f} m altitude")
@@ -69,7 +70,7 @@ def test_setpoint_outdoor(tmp_path):
 def test_circle_outdoor(tmp_path):
     """Target: circle RMS radial <= 1 m on the truth (GNSS, baro, mag, IMU); 20 s of it."""
     r = fly(tmp_path / "outdoor_circle", "--scenario", "circle", "--duration", "20",
-            "--no-report", "--sensing", "outdoor")
+            "--no-report", "--sensing", "outdoor", record=False)
     assert_flown(r.code, r.out, r.output)
     c, e = r.metrics["circle"], r.metrics["estimation"]
     print(f"outdoor circle: RMS radial {c['rms_radial_error_m']:.3f} m, altitude "
@@ -93,11 +94,11 @@ def test_circle_on_mocap_through_a_lost_body_and_an_outlier(tmp_path):
             "--set", f"{sim}outage_agent=1", "--set", f"{sim}outage_start_s={OUTAGE_S[0]}",
             "--set", f"{sim}outage_duration_s={OUTAGE_S[1]}",
             "--set", f"{sim}outlier_agent=2", "--set", f"{sim}outlier_time_s={OUTLIER_S}",
-            "--set", f"{sim}outlier_offset_ned_m=[1.0,0.0,0.0]")
+            "--set", f"{sim}outlier_offset_ned_m=[1.0,0.0,0.0]", record=False)
     verdict = assert_flown(r.code, r.out, r.output)
     m = r.metrics
     c, e = m["circle"], m["estimation"]
-    f = read_run(r.out)
+    f = r.flight
     est, tru = f.estimate, f.state
     ia = np.searchsorted(tru.step, est.step)
     err = np.linalg.norm(est["position_ned_m"] - tru["position_ned_m"][ia], axis=1)
@@ -107,7 +108,7 @@ def test_circle_on_mocap_through_a_lost_body_and_an_outlier(tmp_path):
         return float(err[(t >= t0) & (t < t1)].max())
     before, around = worst(OUTLIER_S - 1.0, OUTLIER_S), worst(OUTLIER_S, OUTLIER_S + 1.0)
     during_outage = worst(OUTAGE_S[0], sum(OUTAGE_S))
-    statuses = read_statuses(r.out / "run.mcap", "estimator")
+    statuses = read_statuses(f, "estimator")
     lost = [s for s in statuses if s[3].get("lost_agents") == 1]
     rejected = [int(dict(kv.split("=") for kv in s[3]["rejected_by_sensor"].split(";")
                          if kv).get("mocap/agent_2", 0)) for s in statuses]
@@ -146,10 +147,10 @@ def test_setpoint_on_the_agents_odometry_through_a_lost_agent(tmp_path):
     r = fly(tmp_path / "odometry", *SHORT, "--sensing", "odometry",
             "--set", f"{sim}outage_agent=2",
             "--set", f"{sim}outage_start_s={ODOMETRY_LOST_S[0]}",
-            "--set", f"{sim}outage_duration_s={ODOMETRY_LOST_S[1]}")
+            "--set", f"{sim}outage_duration_s={ODOMETRY_LOST_S[1]}", record=False)
     ev, h, a, said = on_the_estimate(r)
     saturated = r.metrics["saturation"]["any_pct"]
-    statuses = read_statuses(r.out / "run.mcap", "estimator")
+    statuses = read_statuses(r.flight, "estimator")
     lost = [s[0] for s in statuses if s[3].get("lost_agents") == 2]
     print(f"odometry set-point: {said}; saturated {saturated:.2f} % of the time; agent 2 "
           f"reported lost {lost[0] if lost else float('nan'):.2f} to "

@@ -29,6 +29,13 @@ def plan_of(argv: list[str]):
 
 def fly(argv: list[str], out: Path, figures: bool = False, record: bool = True) -> dict:
     """Fly one case in-process into ``out``; return its result (see ``result_of``)."""
+    return fly_with_rows(argv, out, figures, record)[0]
+
+
+def fly_with_rows(argv: list[str], out: Path, figures: bool = False, record: bool = True):
+    """``fly``, and the flight as ``coquad_tools.recording.read_run`` reads it from run.mcap
+    (a ``recording.Flight`` made from memory: the rows the report is made of, whether or not
+    run.mcap is written): (result, flight)."""
     from coquad_bringup import rundir
     from coquad_campaign.record import Record
     from coquad_campaign.runner import Flight
@@ -52,9 +59,10 @@ def fly(argv: list[str], out: Path, figures: bool = False, record: bool = True) 
     rundir.write_run_json(out, info, wall, plan.duration_s / wall, 0, "mission flown")
     run = json.loads((out / "run.json").read_text())
     # the report reads the record's rows from memory: the same rows read_run makes of it
-    m, _ = report_run(out, make_figures=figures, flight=sink.flight(out, run))
+    rows = sink.flight(out, run)
+    m, _ = report_run(out, make_figures=figures, flight=rows)
     return result_of(out, m, flight_wall_s=flight.wall_s, case_wall_s=time.perf_counter() - wall0,
-                     steps=flight.steps)
+                     steps=flight.steps), rows
 
 
 def result_of(out: Path, m: dict, **extra) -> dict:

@@ -11,19 +11,29 @@ what only a graph shows (topics, processes, the step protocol across DDS) stays 
 
 from __future__ import annotations
 
+from dataclasses import dataclass
 from pathlib import Path
 
 from coquad_testing.graph_run import LaunchResult
 
 
-def fly(out: Path, *args: str, record: bool = True) -> LaunchResult:
+@dataclass
+class FlownResult(LaunchResult):
+    """A launcher's result, and ``flight``: the flight as ``coquad_tools.recording.read_run``
+    reads it from run.mcap (a ``recording.Flight``), from memory."""
+
+    flight: object = None
+
+
+def fly(out: Path, *args: str, record: bool = True) -> FlownResult:
     """Fly the launcher arguments ``args`` in-process into ``out``; the result reads like the
     launcher's (``code`` is the verdict's exit code, ``output`` its summary). ``record``:
-    write run.mcap (the metrics are made from the flight in memory either way)."""
-    from coquad_campaign.case import fly as fly_case
+    write run.mcap (the metrics and ``flight`` are made from the flight in memory either
+    way: a test that reads the flight's rows needs no run.mcap)."""
+    from coquad_campaign.case import fly_with_rows
 
-    result = fly_case(list(args), Path(out), record=record)
-    return LaunchResult(result["exit_code"], result["summary"], Path(out))
+    result, flight = fly_with_rows(list(args), Path(out), record=record)
+    return FlownResult(result["exit_code"], result["summary"], Path(out), flight)
 
 
 def node_parameters(*args: str) -> dict:
