@@ -1,7 +1,8 @@
 """Campaigns end to end, in-process: a local campaign with its summary and report, a bad value
 refused before any case flies, cases that fail reported without stopping the others, resume
-after an interruption, and a 4-case campaign on a local Ray instance. Short flights (the
-mechanics, not the missions)."""
+after an interruption, a 4-case campaign on a local Ray instance, and one case from the
+command line (``python -m coquad_campaign.fly``). Short flights (the mechanics, not the
+missions)."""
 
 from __future__ import annotations
 
@@ -11,6 +12,7 @@ import json
 import pytest
 
 from coquad_campaign import cli, execute, spec
+from coquad_campaign import fly as fly_cli
 
 BASE = {"scenario": "setpoint", "duration_s": 1.0}
 
@@ -106,3 +108,18 @@ def test_four_case_campaign_on_a_local_ray_instance(tmp_path):
     assert len(results) == 4
     keys = ("status", "final_horizontal_error_m", "position_rms_m", "altitude_rms_m")
     assert [[r[k] for k in keys] for r in results] == [[r[k] for k in keys] for r in local]
+
+
+def test_one_case_from_the_command_line(tmp_path, capsys):
+    """The launcher's arguments (``--out`` is the command's), the run directory the launcher
+    writes (run.mcap included), the verdict's exit code."""
+    out = tmp_path / "case"
+    code = fly_cli.main(["--controller", "pd", "--duration", "1", "--no-report", "--out",
+                         str(out)])
+    verdict = json.loads((out / "metrics.json").read_text())["verdict"]
+    assert code == verdict["exit_code"] == 6, verdict      # 1 s: far from the goal
+    run = json.loads((out / "run.json").read_text())
+    assert (run["controller"], run["duration_s"], run["runner"]) == ("pd", 1.0, "in-process")
+    assert (out / "run.mcap").is_file() and (out / "launch_params.yaml").is_file()
+    said = capsys.readouterr().out
+    assert said.startswith("[coquad_campaign.fly] ") and f"-> {out} " in said, said

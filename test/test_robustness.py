@@ -8,10 +8,7 @@ target says. The Dryden seed is the default one (sim:seed 0); docs/robustness.md
 too.
 """
 
-import json
 import math
-import subprocess
-import sys
 
 import numpy as np
 import pytest
@@ -50,6 +47,14 @@ class Sink:
     def wind(self, *a): ...
 
 
+def last_5_s_errors(p: np.ndarray, rate_hz: float) -> tuple[float, float]:
+    """Mean horizontal and altitude distance to the goal over the last 5 s of positions."""
+    last = p[-round(5.0 * rate_hz):]
+    horizontal = float(np.hypot(last[:, 0] - GOAL[0], last[:, 1] - GOAL[1]).mean())
+    altitude = float(np.abs(last[:, 2] - GOAL[2]).mean())
+    return horizontal, altitude
+
+
 def fly(*argv, duration=45):
     plan = plan_of(["--scenario", "setpoint", "--duration", str(duration), *argv,
                     "--out", "unused"])
@@ -58,11 +63,7 @@ def fly(*argv, duration=45):
     # what the launcher's verdict would add in-process (no node can die, no message be lost):
     # every command valid, the sim's failsafe never engaged
     assert f.invalid_commands == 0 and sink.sim.get("failsafe_engaged") == "False", sink.sim
-    p = np.array(sink.p)
-    last = p[-round(5.0 * f.rate_hz):]
-    horizontal = float(np.hypot(last[:, 0] - GOAL[0], last[:, 1] - GOAL[1]).mean())
-    altitude = float(np.abs(last[:, 2] - GOAL[2]).mean())
-    return horizontal, altitude, np.array(sink.m), f.rate_hz
+    return *last_5_s_errors(np.array(sink.p), f.rate_hz), np.array(sink.m), f.rate_hz
 
 
 def wind_from(deg: float, speed: float = 5.0) -> str:
@@ -92,15 +93,13 @@ def max_alternations(m: np.ndarray) -> int:
 
 
 def test_circle_in_5_m_s_wind_and_moderate_turbulence(tmp_path, from_deg=45):
-    """The full 110 s circle (its record and the report's circle metrics, as the launcher
-    judges it), the wind from the north-east. docs/robustness.md has 8 directions, 2 seeds."""
-    out = tmp_path / "circle"
-    r = subprocess.run([sys.executable, "-m", "coquad_campaign.fly", "--scenario", "circle",
-                        "--set", wind_from(from_deg), "--set", "sim:wind.turbulence=moderate",
-                        *INTEGRAL, "--no-report", "--out", str(out)],
-                       capture_output=True, text=True, timeout=300)
-    assert (out / "metrics.json").exists(), r.stdout + r.stderr
-    c = json.loads((out / "metrics.json").read_text())["circle"]
+    """The full 110 s circle (the report's circle metrics, as the launcher judges it), the
+    wind from the north-east. docs/robustness.md has 8 directions, 2 seeds."""
+    r = in_process.fly(tmp_path / "circle", "--scenario", "circle", "--set", wind_from(from_deg),
+                       "--set", "sim:wind.turbulence=moderate", *INTEGRAL, "--no-report",
+                       record=False)
+    assert r.code in (0, 6), r.output
+    c = r.metrics["circle"]
     print(f"circle, wind from {from_deg} deg: RMS radial {c['rms_radial_error_m']:.3f} m, "
           f"altitude {c['rms_altitude_error_m']:.4f} m")
     assert c["joined"] and c["rms_radial_error_m"] <= 0.20 and c["rms_altitude_error_m"] <= 0.05
@@ -127,17 +126,22 @@ MISMATCH = ("--set", "sim:truth.payload_mass_scale=1.2",
 
 def test_mismatch_within_tolerance_and_no_chatter(tmp_path):
     """Plant: payload 20 % heavier, CG 0.2 m along the beam, motors lag 20 ms; the nodes
-    believe the default vehicle: in tolerance (the launcher's verdict, exit 0), run.json
-    reports the plant's vehicle, no chatter."""
-    h, z, m, rate = fly(*MISMATCH)
+    believe the default vehicle: in tolerance (the launcher's verdict, exit 0: every command
+    valid, no failsafe), run.json reports the plant's vehicle, no chatter."""
+    r = in_process.fly(tmp_path / "m", "--scenario", "setpoint", "--duration", "45",
+                       *MISMATCH, record=False)
+    assert r.code == 0, r.output
+    assert r.flight.diagnostics["sim: plant"]["values"]["failsafe_engaged"] is False
+    assert r.run_info["truth_vehicle"]["vehicle.payload.mass_kg"] == [1.0, 1.2]
+    state = r.flight.state
+    rate = round(1.0 / (state.t_s[1] - state.t_s[0]))
+    h, z = last_5_s_errors(state["position_ned_m"], rate)
+    m = np.stack([np.column_stack([a[f"moment_{i}_nm"] for i in "xyz"])
+                  for _, a in sorted(r.flight.agents.items())], axis=1)
     run = max_alternations(m[-round(20 * rate):])
     print(f"mismatch: horizontal {h:.4f} m, altitude {z:.4f} m, longest sign-flip run {run}")
     assert h < 0.10 and z < 0.05
     assert run < 3
-    r = in_process.fly(tmp_path / "m", "--scenario", "setpoint", "--duration", "45",
-                       *MISMATCH, record=False)
-    assert r.code == 0, r.output
-    assert r.run_info["truth_vehicle"]["vehicle.payload.mass_kg"] == [1.0, 1.2]
 
 
 def test_gust_rejected():
