@@ -1,8 +1,8 @@
 """The in-process runner flies bit-identically to the lockstep graph: every recorded state and
 agent command of a short flight, both controllers, with the estimator on every sensing profile,
-compared exactly (read from each run.mcap). Two graph cases of a campaign flown side by side on
-their own domains give the metrics of the same cases flown alone (in-process, hence as the
-graph flies them alone).
+compared exactly (read from each run.mcap). Two graph cases of a campaign (TLQR and PD, ideal
+sensing) flown side by side on their own domains record what the same cases flown alone
+in-process record, and give their metrics: the ideal profile's identity, both controllers.
 
 The graph's own start is racy today (the controller can pair state 0 with the reference of
 step 0, or find no reference for the first steps), so a graph
@@ -18,6 +18,7 @@ import yaml
 
 from coquad_campaign import execute, spec
 from coquad_campaign.case import fly
+from coquad_campaign.profiles import set_args
 from coquad_testing.graph_run import launch
 from coquad_tools.recording import read_run
 
@@ -25,9 +26,10 @@ pytestmark = pytest.mark.graph
 DURATION_S = "3"
 # a wind and gusts and state noise: the seeded generators must agree too; motors that lag
 # (the plant's rotor states, the allocator's yaw reaction compensation)
-EXTRA = ("--set", "sim:disturbance.force_ned_n=[0.4, -0.2, 0.0]",
-         "--set", "sim:disturbance.gust_std_n=0.3", "--set", "sim:noise.position_std_m=0.002",
-         "--set", "sim:seed=11", "--set", "**:vehicle.quad.motor_time_constant_s=0.009")
+EXTRA_SET = {"sim:disturbance.force_ned_n": [0.4, -0.2, 0.0], "sim:disturbance.gust_std_n": 0.3,
+             "sim:noise.position_std_m": 0.002, "sim:seed": 11,
+             "**:vehicle.quad.motor_time_constant_s": 0.009}
+EXTRA = set_args(EXTRA_SET)
 
 
 def protocol_kept(flight) -> bool:
@@ -48,8 +50,9 @@ def same(a, b, what: str) -> None:
                                 f"graph {a[name][diff[0]]} runner {values[diff[0]]}")
 
 
-@pytest.mark.parametrize("controller, sensing", [("tlqr", "ideal"), ("pd", "mocap"),
-                                                 ("tlqr", "outdoor"), ("tlqr", "odometry")])
+# ideal sensing, both controllers: flown side by side below
+@pytest.mark.parametrize("controller, sensing", [("pd", "mocap"), ("tlqr", "outdoor"),
+                                                 ("tlqr", "odometry")])
 def test_runner_is_bit_identical_to_the_graph(controller, sensing, ros_domain, tmp_path):
     args = ["--controller", controller, "--duration", DURATION_S, "--sensing", sensing, *EXTRA]
     runner = read_run(fly(args, tmp_path / "runner")["directory"])
@@ -72,13 +75,13 @@ def test_runner_is_bit_identical_to_the_graph(controller, sensing, ros_domain, t
         same(graph.agents[j], runner.agents[j], f"agent_{j}/cmd")
 
 
-def test_two_concurrent_graph_cases_give_the_metrics_of_each_flown_alone(ros_domain_pair,
-                                                                         tmp_path):
+def test_two_concurrent_graph_cases_record_and_measure_what_each_flown_alone_does(
+        ros_domain_pair, tmp_path):
     path = tmp_path / "c.yaml"
     path.write_text(yaml.safe_dump({
         "name": "side_by_side", "record": True,
         "base": {"scenario": "setpoint", "duration_s": float(DURATION_S),
-                 "set": {"sim:disturbance.gust_std_n": 0.3}},
+                 "set": EXTRA_SET},
         "factors": {"controller": ["tlqr", "pd"]}}))
     cases = spec.load(path).cases
     keys = ("status", "final_horizontal_error_m", "final_altitude_error_m", "position_rms_m",
@@ -86,8 +89,12 @@ def test_two_concurrent_graph_cases_give_the_metrics_of_each_flown_alone(ros_dom
     alone = {r["id"]: r for r in execute.run(cases, tmp_path / "alone", workers=1)}
     side = execute.run_graph(cases, tmp_path / "graph", 2, False,
                              execute.Progress(len(cases), 0), domains=ros_domain_pair)
-    for r in side:
-        assert protocol_kept(read_run(r["directory"])), f"{r['id']}: the step protocol broke"
     assert {r.get("domain_id") for r in side} == set(ros_domain_pair)
     for r in side:
+        graph, runner = read_run(r["directory"]), read_run(alone[r["id"]]["directory"])
+        assert protocol_kept(graph), f"{r['id']}: the step protocol broke"
+        same(graph.state, runner.state, f"{r['id']}: state")
+        assert set(graph.agents) == set(runner.agents) == {1, 2}
+        for j in graph.agents:
+            same(graph.agents[j], runner.agents[j], f"{r['id']}: agent_{j}/cmd")
         assert [r[k] for k in keys] == [alone[r["id"]][k] for k in keys], r
