@@ -16,12 +16,12 @@ SHORT = ("--scenario", "setpoint", "--set", "guidance:setpoint_xy_ned_m=[2.0, 1.
 
 
 def test_every_position_source_lost_degrades_within_half_a_second(ros_domain, tmp_path):
-    """Every mocap body lost at 6 s for good: the estimate is degraded (NaN position) within
-    0.5 s, the controller holds its last command and then engages its failsafe
-    (``hold_timeout_s``), and the verdict names it (exit 7)."""
+    """Every mocap body lost at 3 s (at altitude) for good: the estimate is degraded (NaN
+    position) within 0.5 s, the controller holds its last command and then engages its
+    failsafe (``hold_timeout_s``), and the verdict names it (exit 7)."""
     sim = "sim:sensing.mocap."
-    lost_at = 6.0
-    r = launch(tmp_path / "lost", ros_domain, *SHORT, "--duration", "8", "--no-report",
+    lost_at = 3.0
+    r = launch(tmp_path / "lost", ros_domain, *SHORT, "--duration", "5", "--no-report",
                "--sensing", "mocap", "--set", f"{sim}outage_agent=-1",
                "--set", f"{sim}outage_start_s={lost_at}", "--set", f"{sim}outage_duration_s=100")
     f = read_run(r.out)
