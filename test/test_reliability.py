@@ -25,8 +25,9 @@ GRAPH_A_NODES = {"/sim", "/controller", "/allocator", "/guidance", "/recorder", 
 
 def test_a_second_graph_on_the_domain_is_refused_and_ctrl_c_still_reports(ros_domain,
                                                                           tmp_path):
+    # --no-report: the verdict and report.md without figures
     a = WatchedLauncher(start_launcher(tmp_path / "a", ros_domain, "--duration", "600",
-                                       *SHORT), "graph A")
+                                       *SHORT, "--no-report"), "graph A")
     try:
         a.wait_for_line(FLYING, 120.0, "graph A connected")
         b = launch(tmp_path / "b", ros_domain, "--duration", "5", timeout_s=120.0)
@@ -94,11 +95,13 @@ def test_a_full_disk_is_a_clear_message_and_a_clean_exit(ros_domain, small_disk:
 
 def test_a_respawned_controller_resumes_the_mission(ros_domain, tmp_path):
     out = tmp_path / "run"
-    w = WatchedLauncher(start_launcher(out, ros_domain, "--duration", "30", *SHORT,
+    # killed from 3 s (at 3 m, on its way to the goal): killed at 3.08 s, the failsafe held
+    # 0.6 s and the mission was 2 cm from the goal at 10.4 s; 20 s leave twice that
+    w = WatchedLauncher(start_launcher(out, ros_domain, "--duration", "20", *SHORT,
                                        "--respawn", "controller", "--no-report", quiet=False))
     try:
         pids = w.child_pids()
-        w.wait_for_line(r"t = +([5-9]|\d\d+)\.\d s", 120.0, "a progress line after 5 s")
+        w.wait_for_line(r"t = +([3-9]|\d\d+)\.\d s", 120.0, "a progress line after 3 s")
         os.kill(pids["controller"], signal.SIGKILL)
         w.wait_for_line(r"controller died .*respawning it", 60.0, "the respawn")
         code = w.wait(180.0, "the end of the mission")
