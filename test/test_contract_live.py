@@ -3,8 +3,11 @@
 Nodes, topic names, types, publishers and subscribers per topic, QoS reliability and
 durability of every endpoint, services and their servers. Observers that are not part of the
 contract (the launcher's monitor node, this test's node) are left out of the comparison.
+The same flight then refuses a second graph on its domain, undisturbed, and after Ctrl-C
+still gives its verdict and report (what a running graph owes its domain and its user).
 """
 
+import json
 from pathlib import Path
 import signal
 import time
@@ -16,7 +19,8 @@ from rclpy.qos import DurabilityPolicy, ReliabilityPolicy
 
 from coquad_ros.graph import nodes_for
 from coquad_testing.contract import ContractDoc
-from coquad_testing.graph_run import start_launcher
+from coquad_testing.graph_run import launch, start_launcher
+from coquad_testing.launch_watch import WatchedLauncher
 
 pytestmark = pytest.mark.graph
 
@@ -31,6 +35,7 @@ N_AGENTS = 2
 DOC = ContractDoc(Path(__file__).resolve().parents[1] / "docs" / "interfaces.md")
 # the launcher's default graph (no sensing): the Nodes table without the estimator
 IDEAL_NODES = set(DOC.nodes()) & set(nodes_for("ideal"))
+GRAPH_NODES = {"/" + n for n in IDEAL_NODES} | {"/launcher"}
 
 
 def graph_snapshot(node):
@@ -64,9 +69,11 @@ def wait_for_graph(node, executor, expected_topics, timeout_s=60.0):
         executor.spin_once(timeout_sec=0.1)
 
 
-def test_running_graph_matches_docs(ros_context, ros_domain, tmp_path):
-    launcher = start_launcher(tmp_path / "run", ros_domain, "--duration", "600",
-                              "--no-report")
+def test_running_graph_matches_docs_refuses_a_second_and_reports_after_ctrl_c(
+        ros_context, ros_domain, tmp_path):
+    # --no-report: the verdict and report.md without figures
+    launcher = WatchedLauncher(start_launcher(tmp_path / "run", ros_domain, "--duration", "600",
+                                              "--no-report"), "graph A")
     node = rclpy.create_node("contract_probe", context=ros_context)
     executor = SingleThreadedExecutor(context=ros_context)
     executor.add_node(node)
@@ -97,8 +104,22 @@ def test_running_graph_matches_docs(ros_context, ros_domain, tmp_path):
         # every node's own parameter services live under /<node>/: not part of the contract
         own = {n for n in services if n.split("/")[1] not in nodes | OBSERVERS}
         assert own == set(DOC.services()), "services in the graph vs the table"
+
+        b = launch(tmp_path / "b", ros_domain, "--duration", "5", timeout_s=120.0)
+        assert b.code == 1, b.output
+        line = b.output.strip().splitlines()[-1]
+        assert "already holds coquad nodes" in line and "--domain-id" in line, b.output
+        # Discovery is incremental: the refusal names the nodes of A seen when it was made.
+        seen = set(line.split("did not start: ")[1].split(" (another graph?)")[0].split(", "))
+        assert seen and seen <= GRAPH_NODES, b.output
+        assert not (tmp_path / "b" / "logs" / "sim.log").exists()   # nothing was started
+        assert launcher.proc.poll() is None, "graph A was disturbed"
     finally:
         node.destroy_node()
-        launcher.send_signal(signal.SIGINT)
-        out, _ = launcher.communicate(timeout=60)
-    assert launcher.returncode == 4, out   # interrupted, every child stopped
+        launcher.proc.send_signal(signal.SIGINT)
+        code = launcher.wait(120.0, "graph A interrupted")
+        launcher.stop()
+    assert code == 4, launcher.output   # interrupted, every child stopped
+    verdict = json.loads((tmp_path / "run" / "metrics.json").read_text())["verdict"]
+    assert verdict["status"] == "interrupted", verdict
+    assert (tmp_path / "run" / "report.md").exists()

@@ -1,5 +1,6 @@
-"""Nothing lost, nothing silent: a second graph refused, a killed recorder's record
-repaired, a full disk one line, a respawned controller, a verdict after Ctrl-C."""
+"""Nothing lost, nothing silent: a killed recorder's record repaired, a full disk one line, a
+respawned controller. A second graph refused and the verdict after Ctrl-C are flown with the
+contract's graph (test_contract_live.py)."""
 
 from __future__ import annotations
 
@@ -19,33 +20,6 @@ from coquad_testing.launch_watch import WatchedLauncher
 pytestmark = pytest.mark.graph
 
 SHORT = ("--set", "guidance:setpoint_xy_ned_m=[2.0,1.0]")
-FLYING = r"\[coquad_launch\] graph connected"
-GRAPH_A_NODES = {"/sim", "/controller", "/allocator", "/guidance", "/recorder", "/launcher"}
-
-
-def test_a_second_graph_on_the_domain_is_refused_and_ctrl_c_still_reports(ros_domain,
-                                                                          tmp_path):
-    # --no-report: the verdict and report.md without figures
-    a = WatchedLauncher(start_launcher(tmp_path / "a", ros_domain, "--duration", "600",
-                                       *SHORT, "--no-report"), "graph A")
-    try:
-        a.wait_for_line(FLYING, 120.0, "graph A connected")
-        b = launch(tmp_path / "b", ros_domain, "--duration", "5", timeout_s=120.0)
-        assert b.code == 1, b.output
-        line = b.output.strip().splitlines()[-1]
-        assert "already holds coquad nodes" in line and "--domain-id" in line, b.output
-        # Discovery is incremental: the refusal names the nodes of A seen when it was made.
-        seen = set(line.split("did not start: ")[1].split(" (another graph?)")[0].split(", "))
-        assert seen and seen <= GRAPH_A_NODES, b.output
-        assert not (tmp_path / "b" / "logs" / "sim.log").exists()   # nothing was started
-        assert a.proc.poll() is None, "graph A was disturbed"
-        a.proc.send_signal(signal.SIGINT)
-        assert a.wait(120.0, "graph A interrupted") == 4, a.output
-    finally:
-        a.stop()
-    verdict = json.loads((tmp_path / "a" / "metrics.json").read_text())["verdict"]
-    assert verdict["status"] == "interrupted", verdict
-    assert (tmp_path / "a" / "report.md").exists()
 
 
 def test_a_killed_recorders_record_is_repaired(ros_domain, tmp_path):
