@@ -1,5 +1,6 @@
-"""Nothing lost, nothing silent: a second graph refused, a killed recorder's record
-repaired, a full disk one line, a respawned controller, a verdict after Ctrl-C."""
+"""Nothing lost, nothing silent: a killed recorder's record repaired, a full disk one line, a
+respawned controller. A second graph refused and the verdict after Ctrl-C are flown with the
+contract's graph (test_contract_live.py)."""
 
 from __future__ import annotations
 
@@ -19,32 +20,6 @@ from coquad_testing.launch_watch import WatchedLauncher
 pytestmark = pytest.mark.graph
 
 SHORT = ("--set", "guidance:setpoint_xy_ned_m=[2.0,1.0]")
-FLYING = r"\[coquad_launch\] graph connected"
-GRAPH_A_NODES = {"/sim", "/controller", "/allocator", "/guidance", "/recorder", "/launcher"}
-
-
-def test_a_second_graph_on_the_domain_is_refused_and_ctrl_c_still_reports(ros_domain,
-                                                                          tmp_path):
-    a = WatchedLauncher(start_launcher(tmp_path / "a", ros_domain, "--duration", "600",
-                                       *SHORT), "graph A")
-    try:
-        a.wait_for_line(FLYING, 120.0, "graph A connected")
-        b = launch(tmp_path / "b", ros_domain, "--duration", "5", timeout_s=120.0)
-        assert b.code == 1, b.output
-        line = b.output.strip().splitlines()[-1]
-        assert "already holds coquad nodes" in line and "--domain-id" in line, b.output
-        # Discovery is incremental: the refusal names the nodes of A seen when it was made.
-        seen = set(line.split("did not start: ")[1].split(" (another graph?)")[0].split(", "))
-        assert seen and seen <= GRAPH_A_NODES, b.output
-        assert not (tmp_path / "b" / "logs" / "sim.log").exists()   # nothing was started
-        assert a.proc.poll() is None, "graph A was disturbed"
-        a.proc.send_signal(signal.SIGINT)
-        assert a.wait(120.0, "graph A interrupted") == 4, a.output
-    finally:
-        a.stop()
-    verdict = json.loads((tmp_path / "a" / "metrics.json").read_text())["verdict"]
-    assert verdict["status"] == "interrupted", verdict
-    assert (tmp_path / "a" / "report.md").exists()
 
 
 def test_a_killed_recorders_record_is_repaired(ros_domain, tmp_path):
@@ -94,11 +69,13 @@ def test_a_full_disk_is_a_clear_message_and_a_clean_exit(ros_domain, small_disk:
 
 def test_a_respawned_controller_resumes_the_mission(ros_domain, tmp_path):
     out = tmp_path / "run"
-    w = WatchedLauncher(start_launcher(out, ros_domain, "--duration", "30", *SHORT,
+    # killed from 3 s (at 3 m, on its way to the goal): killed at 3.08 s, the failsafe held
+    # 0.6 s and the mission was 2 cm from the goal at 10.4 s; 20 s leave twice that
+    w = WatchedLauncher(start_launcher(out, ros_domain, "--duration", "20", *SHORT,
                                        "--respawn", "controller", "--no-report", quiet=False))
     try:
         pids = w.child_pids()
-        w.wait_for_line(r"t = +([5-9]|\d\d+)\.\d s", 120.0, "a progress line after 5 s")
+        w.wait_for_line(r"t = +([3-9]|\d\d+)\.\d s", 120.0, "a progress line after 3 s")
         os.kill(pids["controller"], signal.SIGKILL)
         w.wait_for_line(r"controller died .*respawning it", 60.0, "the respawn")
         code = w.wait(180.0, "the end of the mission")
