@@ -19,21 +19,18 @@ def step_messages(r, types: dict) -> Iterator[tuple[str, int, bytes]]:
     import numpy as np
     from rclpy.serialization import serialize_message as ser
 
+    from coquad_ros import conversions as cv
     from coquad_ros import telemetry
-    from coquad_ros.conversions import fill_position_reference, fill_reference, fill_state
     m = {t: cls() for t, cls in types.items()}
-    m[rec.STATE].header.frame_id = m[rec.REFERENCE].header.frame_id = topics.WORLD_FRAME_NED
+    m.update({rec.STATE: cv.new_state(), rec.REFERENCE: cv.new_reference(),
+              rec.POSREF: cv.new_position_reference(), rec.COMMAND: cv.new_system_command(),
+              rec.ERROR: cv.new_tracking_error(), rec.ODOM: telemetry.new_odometry(),
+              rec.WIND: telemetry.new_wind(), rec.MARKERS: telemetry.new_markers(r.model)})
     if rec.TRUTH in m:
-        m[rec.TRUTH].header.frame_id = topics.WORLD_FRAME_NED
-    m[rec.POSREF].header.frame_id = topics.WORLD_FRAME_NED
-    m[rec.ODOM].header.frame_id = topics.WORLD_FRAME_ENU
-    m[rec.ODOM].child_frame_id = topics.BODY_FRAME_FLU
-    m[rec.COMMAND].header.frame_id = topics.BODY_FRAME_FRD
-    m[rec.WIND].header.frame_id = topics.WORLD_FRAME_ENU
+        m[rec.TRUTH] = cv.new_state()
     agent_topics = ["/" + topics.agent_command(j + 1) for j in range(r.n_agents)]
     for j, t in enumerate(agent_topics):
-        m[t].header.frame_id = topics.agent_frame(j + 1)
-    m[rec.MARKERS] = telemetry.new_markers(r.model)
+        m[t] = cv.new_agent_command(j + 1)
     diags = sorted(r.diagnostic_msgs, key=lambda d: (d.header.stamp.sec, d.header.stamp.nanosec))
     di = 0
     answers = {row[0]: i for i, row in enumerate(r.references)}
@@ -50,13 +47,13 @@ def step_messages(r, types: dict) -> Iterator[tuple[str, int, bytes]]:
             yield rec.SENSOR_STEP, ns, ser(manifest)
             s = m[rec.TRUTH]
             s.header.stamp.sec, s.header.stamp.nanosec, s.step = sec, nsec, k
-            yield rec.TRUTH, ns, ser(fill_state(s, x))
+            yield rec.TRUTH, ns, ser(cv.fill_state(s, x))
             est = np.array([v for part in r.estimates[i][2:] for v in part])
         else:
             est = x
         s = m[rec.STATE]
         s.header.stamp.sec, s.header.stamp.nanosec, s.step = sec, nsec, k
-        yield rec.STATE, ns, ser(fill_state(s, est))
+        yield rec.STATE, ns, ser(cv.fill_state(s, est))
         if odometry:
             yield rec.ODOM, ns, ser(telemetry.fill_odometry(m[rec.ODOM], x, q, sec, nsec))
         if markers:
@@ -75,30 +72,26 @@ def step_messages(r, types: dict) -> Iterator[tuple[str, int, bytes]]:
         cmd, err = r.commands[a], r.errors[a]
         msg = m[rec.REFERENCE]
         msg.header.stamp.sec, msg.header.stamp.nanosec, msg.step = sec, nsec, k
-        yield rec.REFERENCE, ns, ser(fill_reference(msg, np.array(
+        yield rec.REFERENCE, ns, ser(cv.fill_reference(msg, np.array(
             [*ref[2], *ref[3], *ref[4], ref[5], ref[6], ref[7]])))
         msg = m[rec.POSREF]
         msg.header.stamp.sec, msg.header.stamp.nanosec, msg.step = sec, nsec, k
-        yield rec.POSREF, ns, ser(fill_position_reference(msg, np.array(
+        yield rec.POSREF, ns, ser(cv.fill_position_reference(msg, np.array(
             [*pos[2], *pos[3], *pos[4], *pos[5], pos[6]])))
         msg = m[rec.COMMAND]
         msg.header.stamp.sec, msg.header.stamp.nanosec, msg.step = sec, nsec, k
-        msg.thrust_n, msg.moment_frd_nm = cmd[2], cmd[3]
-        yield rec.COMMAND, ns, ser(msg)
+        yield rec.COMMAND, ns, ser(cv.fill_system_command(msg, [cmd[2], *cmd[3]]))
         msg = m[rec.ERROR]
         msg.header.stamp.sec, msg.header.stamp.nanosec, msg.step = sec, nsec, k
-        msg.euler_error_rad, msg.euler_rate_error_rad_s = err[2], err[3]
-        msg.z_error_m, msg.z_rate_error_m_s, msg.degraded = err[4], err[5], bool(err[6])
-        yield rec.ERROR, ns, ser(msg)
+        yield rec.ERROR, ns, ser(cv.fill_tracking_error(msg, [*err[2], *err[3], err[4], err[5]],
+                                                        err[6]))
         for t, rows in zip(agent_topics, agents):
             row = rows.get(k)
             if row is None:
                 continue
             msg = m[t]
             msg.header.stamp.sec, msg.header.stamp.nanosec, msg.step = sec, nsec, k
-            msg.thrust_n, msg.moment_x_nm, msg.moment_y_nm, msg.moment_z_nm = row[2:6]
-            msg.saturated = bool(row[6])
-            yield t, ns, ser(msg)
+            yield t, ns, ser(cv.fill_agent_command(msg, row[2:6], row[6]))
     for d in diags[di:]:
         st = d.header.stamp
         yield rec.DIAGNOSTICS, st.sec * 1_000_000_000 + st.nanosec, ser(d)

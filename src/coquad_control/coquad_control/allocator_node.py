@@ -22,6 +22,7 @@ from coquad_model.model import VehicleModel
 from coquad_model.params import vehicle_from_parameters
 from coquad_model.status import ERROR, OK, WARN, Status
 from coquad_ros import qos, topics
+from coquad_ros.conversions import fill_agent_command, new_agent_command
 from coquad_ros.diagnostics import DiagnosticsPublisher
 from coquad_ros.node_main import node_main
 from coquad_ros.parameters import declare_specs, dynamic_changes
@@ -42,9 +43,7 @@ class AllocatorNode(Node):
         self._msgs = []
         self._pubs = []
         for j in range(1, n + 1):
-            m = AgentCommand()
-            m.header.frame_id = topics.agent_frame(j)
-            self._msgs.append(m)
+            self._msgs.append(new_agent_command(j))
             self._pubs.append(self.create_publisher(AgentCommand, topics.agent_command(j),
                                                     qos.CONTROL))
         self._u = np.zeros(4)
@@ -104,9 +103,7 @@ class AllocatorNode(Node):
         sat = res.saturated.tolist()
         for m, pub, row, s in zip(self._msgs, self._pubs, rows, sat):
             m.header.stamp, m.step = msg.header.stamp, msg.step
-            m.thrust_n, m.moment_x_nm, m.moment_y_nm, m.moment_z_nm = row
-            m.saturated = s
-            pub.publish(m)
+            pub.publish(fill_agent_command(m, row, s))
 
     def _publish_diagnostics(self) -> None:
         if self.invalid_commands:

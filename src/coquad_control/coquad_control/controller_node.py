@@ -21,7 +21,14 @@ from coquad_interfaces.msg import AttitudeReference, SystemCommand, SystemState,
 from coquad_model.model import VehicleModel
 from coquad_model.params import vehicle_from_parameters
 from coquad_ros import qos, topics
-from coquad_ros.conversions import reference_to_list, state_to_list
+from coquad_ros.conversions import (
+    fill_system_command,
+    fill_tracking_error,
+    new_system_command,
+    new_tracking_error,
+    reference_to_list,
+    state_to_list,
+)
 from coquad_ros.diagnostics import DiagnosticsPublisher
 from coquad_ros.node_main import node_main
 from coquad_ros.parameters import declare_specs, dynamic_changes
@@ -43,9 +50,7 @@ class ControllerNode(Node):
         self.core = ControllerCore(self.model, controller_config(values))
         self.add_on_set_parameters_callback(self._on_set_parameters)
 
-        self._cmd = SystemCommand()
-        self._cmd.header.frame_id = topics.BODY_FRAME_FRD
-        self._err = TrackingError()
+        self._cmd, self._err = new_system_command(), new_tracking_error()
         self._cmd_pub = self.create_publisher(SystemCommand, topics.SYSTEM_COMMAND, qos.CONTROL)
         self._err_pub = self.create_publisher(TrackingError, topics.TRACKING_ERROR,
                                               qos.TELEMETRY)
@@ -131,16 +136,10 @@ class ControllerNode(Node):
         u = core.command
         cmd = self._cmd
         cmd.header.stamp, cmd.step = stamp, msg.step
-        cmd.thrust_n = u[0]
-        cmd.moment_frd_nm = u[1:]
-        self._cmd_pub.publish(cmd)
-        e = core.error
+        self._cmd_pub.publish(fill_system_command(cmd, u))
         err = self._err
         err.header.stamp, err.step = stamp, msg.step
-        err.euler_error_rad, err.euler_rate_error_rad_s = e[0:3], e[3:6]
-        err.z_error_m, err.z_rate_error_m_s = e[6], e[7]
-        err.degraded = core.degraded
-        self._err_pub.publish(err)
+        self._err_pub.publish(fill_tracking_error(err, core.error, core.degraded))
         self.steps += 1
         if mode != self._reported_mode:
             self._publish_diagnostics()     # the record has the step of the change, not ~1 s later

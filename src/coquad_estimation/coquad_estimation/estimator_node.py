@@ -44,7 +44,7 @@ from coquad_interfaces.msg import AgentCommand, SensorStep, SystemState
 from coquad_model.model import VehicleModel
 from coquad_model.params import vehicle_from_parameters
 from coquad_ros import qos, topics
-from coquad_ros.conversions import fill_state
+from coquad_ros.conversions import fill_state, new_state
 from coquad_ros.diagnostics import DiagnosticsPublisher
 from coquad_ros.node_main import configure_or_destroy, log_events, node_main
 from coquad_ros.parameters import declare_specs
@@ -66,8 +66,7 @@ class EstimatorNode(Node):
         self.core = EstimatorCore(VehicleModel.from_description(vehicle_from_parameters(values)),
                                   c)
         n = self.n = self.core.n
-        self._state = SystemState()
-        self._state.header.frame_id = topics.WORLD_FRAME_NED
+        self._state = new_state()
         self._state_pub = self.create_publisher(SystemState, topics.STATE, qos.CONTROL)
         self._diagnostics = DiagnosticsPublisher(self)
         #: the sensor topics read, by name

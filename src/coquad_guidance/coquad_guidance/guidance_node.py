@@ -26,7 +26,13 @@ from coquad_interfaces.msg import AttitudeReference, PositionReference, SystemSt
 from coquad_interfaces.srv import SetGoal
 from coquad_model.rotations import enu_to_ned
 from coquad_ros import qos, topics
-from coquad_ros.conversions import fill_position_reference, fill_reference, state_to_list
+from coquad_ros.conversions import (
+    fill_position_reference,
+    fill_reference,
+    new_position_reference,
+    new_reference,
+    state_to_list,
+)
 from coquad_ros.diagnostics import DiagnosticsPublisher
 from coquad_ros.node_main import node_main
 from coquad_ros.parameters import declare_specs, dynamic_changes
@@ -48,10 +54,7 @@ class GuidanceNode(Node):
         #: goals, counters and the status (coquad_guidance.desk)
         self.desk = GuidanceDesk(self.guidance, values["mission"], max(1, round(
             values["diagnostics_period_s"] * values["control_rate_hz"])))
-        self._ref = AttitudeReference()
-        self._pos = PositionReference()
-        self._pos.header.frame_id = topics.WORLD_FRAME_NED
-        self._ref.header.frame_id = topics.WORLD_FRAME_NED
+        self._ref, self._pos = new_reference(), new_position_reference()
         self._ref_pub = self.create_publisher(AttitudeReference, topics.REFERENCE, qos.CONTROL)
         self._pos_pub = self.create_publisher(PositionReference, topics.POSITION_REFERENCE,
                                               qos.TELEMETRY)

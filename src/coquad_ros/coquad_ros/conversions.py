@@ -1,10 +1,83 @@
-"""Message <-> flat float list, in the layouts of ``coquad_model.layout``. Hot path: plain
-lists out (``tolist`` on the message arrays), any sequence of floats in."""
+"""The graph's per-step messages, written once for the nodes and the in-process runner alike:
+each one's header frame (``new_*``: one reused message per topic) and its layout (message <->
+flat float list, in the layouts of ``coquad_model.layout``). Hot path: plain lists out
+(``tolist`` on the message arrays), any sequence of floats in; header stamp and step are the
+caller's."""
 
 from __future__ import annotations
 
-from coquad_interfaces.msg import AttitudeReference, PositionReference, SystemState
+from coquad_interfaces.msg import (
+    AgentCommand,
+    AttitudeReference,
+    PositionReference,
+    SystemCommand,
+    SystemState,
+    TrackingError,
+)
 from coquad_model import layout as ly
+from coquad_ros import topics
+
+
+def new_state() -> SystemState:
+    """``coquad/state`` (and ``coquad/ground_truth``): world NED."""
+    msg = SystemState()
+    msg.header.frame_id = topics.WORLD_FRAME_NED
+    return msg
+
+
+def new_reference() -> AttitudeReference:
+    """``coquad/reference``: world NED (the attitude reference's altitude)."""
+    msg = AttitudeReference()
+    msg.header.frame_id = topics.WORLD_FRAME_NED
+    return msg
+
+
+def new_position_reference() -> PositionReference:
+    """``coquad/position_reference``: world NED."""
+    msg = PositionReference()
+    msg.header.frame_id = topics.WORLD_FRAME_NED
+    return msg
+
+
+def new_system_command() -> SystemCommand:
+    """``coquad/system_command``: the payload's FRD body frame."""
+    msg = SystemCommand()
+    msg.header.frame_id = topics.BODY_FRAME_FRD
+    return msg
+
+
+def new_tracking_error() -> TrackingError:
+    """``coquad/tracking_error`` (errors of Euler angles and altitude: no spatial frame)."""
+    return TrackingError()
+
+
+def new_agent_command(j: int) -> AgentCommand:
+    """``agent_j/cmd`` (``j`` 1-based): agent j's FRD body frame."""
+    msg = AgentCommand()
+    msg.header.frame_id = topics.agent_frame(j)
+    return msg
+
+
+def fill_system_command(msg: SystemCommand, u) -> SystemCommand:
+    """Write the (4,) system command [T N, Mx My Mz N m] (eq. 16) into ``msg``."""
+    msg.thrust_n = u[0]
+    msg.moment_frd_nm = u[1:4]
+    return msg
+
+
+def fill_tracking_error(msg: TrackingError, e, degraded: bool) -> TrackingError:
+    """Write the (8,) tracking error (Euler, Euler rate, z, z rate) into ``msg``."""
+    msg.euler_error_rad, msg.euler_rate_error_rad_s = e[0:3], e[3:6]
+    msg.z_error_m, msg.z_rate_error_m_s = e[6], e[7]
+    msg.degraded = bool(degraded)
+    return msg
+
+
+def fill_agent_command(msg: AgentCommand, u, saturated: bool) -> AgentCommand:
+    """Write one agent's (4,) command [T N, Mx My Mz N m] (eq. 21) into ``msg``."""
+    msg.thrust_n, msg.moment_x_nm, msg.moment_y_nm, msg.moment_z_nm = u
+    msg.saturated = bool(saturated)
+    return msg
 
 
 def state_to_list(msg: SystemState) -> list[float]:

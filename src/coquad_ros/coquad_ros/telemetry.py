@@ -4,12 +4,29 @@ tools), filled in place so that a node reuses one message per topic; the frame c
 
 from __future__ import annotations
 
+from geometry_msgs.msg import Vector3Stamped
+from nav_msgs.msg import Odometry
+
 from coquad_model import layout as ly
 from coquad_model.model import VehicleModel
 from coquad_model.rotations import quat_from_euler
 from coquad_model.sensor_kinds.odometry import fill_motion
 from coquad_ros import topics
 from coquad_ros.frames import marker_poses
+
+
+def new_odometry() -> Odometry:
+    """``coquad/odom``: pose in the world ENU frame, twist in the payload's FLU body frame."""
+    o = Odometry()
+    o.header.frame_id, o.child_frame_id = topics.WORLD_FRAME_ENU, topics.BODY_FRAME_FLU
+    return o
+
+
+def new_wind() -> Vector3Stamped:
+    """``coquad/wind``: world ENU."""
+    w = Vector3Stamped()
+    w.header.frame_id = topics.WORLD_FRAME_ENU
+    return w
 
 
 def fill_odometry(o, x, q, sec: int, nsec: int):
@@ -22,7 +39,7 @@ def fill_odometry(o, x, q, sec: int, nsec: int):
 
 def fill_wind(w, wind_ned_m_s, sec: int, nsec: int):
     """Write the wind (velocity of the air mass, world NED [m/s]) into the
-    ``geometry_msgs/Vector3Stamped`` ``w`` in ENU (``header.frame_id`` set by the caller)."""
+    ``geometry_msgs/Vector3Stamped`` ``w`` (``new_wind``) in ENU."""
     w.header.stamp.sec, w.header.stamp.nanosec = sec, nsec
     n, e, d = wind_ned_m_s
     w.vector.x, w.vector.y, w.vector.z = float(e), float(n), float(-d)

@@ -11,7 +11,7 @@ from visualization_msgs.msg import MarkerArray
 
 from coquad_interfaces.msg import SensorStep, SystemState
 from coquad_ros import qos, telemetry, topics
-from coquad_ros.conversions import fill_state
+from coquad_ros.conversions import fill_state, new_state
 from coquad_ros.sensor_messages import (
     SensorMessageConfig,
     fill_manifest,
@@ -43,14 +43,10 @@ class SimPublishers:
         self.odom_pub = pub(Odometry, topics.ODOMETRY, qos.TELEMETRY)
         self.marker_pub = pub(MarkerArray, topics.MARKERS, qos.TELEMETRY)
         self.wind_pub = pub(Vector3Stamped, topics.WIND, qos.TELEMETRY)
-        self.clock_msg, self.state_msg = Clock(), SystemState()
-        self.state_msg.header.frame_id = topics.WORLD_FRAME_NED
-        self.odom_msg = Odometry()
-        self.odom_msg.header.frame_id = topics.WORLD_FRAME_ENU
-        self.odom_msg.child_frame_id = topics.BODY_FRAME_FLU
+        self.clock_msg, self.state_msg = Clock(), new_state()
+        self.odom_msg = telemetry.new_odometry()
         self.markers = telemetry.new_markers(core.model)
-        self.wind_msg = Vector3Stamped()
-        self.wind_msg.header.frame_id = topics.WORLD_FRAME_ENU
+        self.wind_msg = telemetry.new_wind()
 
     def publish(self, out: SimStep) -> None:
         """Publish the messages of step ``out.step`` (/clock first, the state after the
