@@ -41,3 +41,23 @@ def test_make_helpers_fill_every_slot():
     assert x.tolist() == [float(i) for i in range(1, 16)]
     r = ly.make_reference((1, 2, 3), (4, 5, 6), (7, 8, 9), 10, 11, 12)
     assert r.tolist() == [float(i) for i in range(1, 13)]
+
+
+def test_each_per_step_message_has_the_frame_the_contract_gives_it():
+    assert cv.new_state().header.frame_id == "ned"
+    assert cv.new_reference().header.frame_id == cv.new_position_reference().header.frame_id \
+        == "ned"
+    assert cv.new_system_command().header.frame_id == "base_frd"
+    assert cv.new_agent_command(2).header.frame_id == "agent_2"
+
+
+def test_commands_and_errors_are_written_field_by_field():
+    cmd = cv.fill_system_command(cv.new_system_command(), [6.5, 0.1, -0.2, 0.3])
+    assert cmd.thrust_n == 6.5 and cmd.moment_frd_nm.tolist() == [0.1, -0.2, 0.3]
+    a = cv.fill_agent_command(cv.new_agent_command(1), [3.2, 0.01, 0.02, -0.03], 1)
+    assert (a.thrust_n, a.moment_x_nm, a.moment_y_nm, a.moment_z_nm, a.saturated) == (
+        3.2, 0.01, 0.02, -0.03, True)
+    e = cv.fill_tracking_error(cv.new_tracking_error(), [float(i) for i in range(8)], 0)
+    assert e.euler_error_rad.tolist() == [0.0, 1.0, 2.0]
+    assert e.euler_rate_error_rad_s.tolist() == [3.0, 4.0, 5.0]
+    assert (e.z_error_m, e.z_rate_error_m_s, e.degraded) == (6.0, 7.0, False)
