@@ -4,10 +4,8 @@ compared exactly (read from each run.mcap). Two graph cases of a campaign (TLQR 
 sensing) flown side by side on their own domains record what the same cases flown alone
 in-process record, and give their metrics: the ideal profile's identity, both controllers.
 
-The graph's own start is racy today (the controller can pair state 0 with the reference of
-step 0, or find no reference for the first steps), so a graph
-flight that broke the step protocol at its start is flown again, up to ``ATTEMPTS`` times; the
-test says so if none kept the protocol.
+Each graph is flown once: a start that broke the step protocol (state 0 answered with a
+reference of its own step, or no reference for the first steps) fails the test.
 """
 
 from __future__ import annotations
