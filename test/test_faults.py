@@ -264,4 +264,5 @@ def test_a_dead_command_path_node_is_flown_in_failsafe_for_the_death_grace(
     (f,) = [f for f in verdict["findings"] if f["kind"] == "failsafe" and f["source"] == "sim"]
     print(f"\n{node}: {f['text']}")
     # the grace's 3 s of wall flown at real time (a loaded machine steps a little slower)
-    assert f["duration_s"] > 1.5, f
+    assert f["duration_s"] > 1.5, (f, w.output[-4000:],
+                                   (out / "logs" / "sim.log").read_text()[-3000:])

@@ -140,6 +140,9 @@ def fly(request: LaunchRequest) -> int:
                 for answer in monitor.event_answers():
                     say(f"sim: {answer}")
                 monitor.spin_once(0.1)
+            if (left := grace_end - time.monotonic()) > 0.0:
+                why = "interrupted" if interrupted["flag"] else "every other node is gone"
+                say(f"the grace ended {left:.1f} s early: {why}")
     except KeyboardInterrupt:
         code, reason = EXIT_INTERRUPTED, "interrupted"
         say("interrupted: stopping the graph")
