@@ -86,30 +86,6 @@ def probe(ros_context):
 
 
 # --------------------------------------------------------------------------- node death
-def test_controller_killed_in_flight(probe, ros_domain, tmp_path):
-    """kill -9 the controller: sim failsafe engages, launcher names it, exits 3, no orphans."""
-    out = tmp_path / "run"
-    # short watchdog so that the failsafe engages within the launcher's grace after a death:
-    # in lockstep with no commands, a step passes every lockstep_timeout_s of wall time
-    launcher = WatchedLauncher(start_launcher(
-        out, ros_domain, "--duration", "60", "--no-report", *SHORT_MISSION,
-        "--set", "sim:lockstep_timeout_s=0.1", "--set", "sim:watchdog_timeout_s=0.04"))
-    try:
-        pids = launcher.child_pids()
-        assert set(pids) == {"sim", "guidance", "controller", "allocator", "recorder"}, pids
-        probe.spin_until(lambda: probe.altitude_m > 1.0, 90.0, "take-off above 1 m", launcher)
-        os.kill(pids["controller"], signal.SIGKILL)
-        code = launcher.wait(60.0, "exit after the controller was killed")
-        assert code == EXIT_NODE_DIED, f"exit {code}:\n{launcher.output}"
-        assert "node controller died" in launcher.output, launcher.output
-        sim_log = (out / "logs" / "sim.log").read_text()
-        assert "failsafe 'level' engaged" in sim_log, (
-            f"the sim's watchdog never engaged the failsafe; sim log:\n{sim_log[-3000:]}")
-        wait_all_gone(pids.values(), 20.0, "launched nodes after the launcher exited")
-    finally:
-        launcher.stop()
-
-
 def test_launcher_killed_takes_its_children(probe, ros_domain, tmp_path):
     """kill -9 the launcher in flight: every node it started dies too (PR_SET_PDEATHSIG).
     On the way, every node runs with the scheduling the launcher gave it (--priority, --cpus
@@ -240,9 +216,10 @@ def test_bad_parameter_refused_at_start(ros_domain, tmp_path, node, name, value)
                                            ("allocator", "ideal"), ("estimator", "mocap")])
 def test_a_dead_command_path_node_is_flown_in_failsafe_for_the_death_grace(
         ros_domain, tmp_path, node, sensing):
-    """kill -9 of a node whose death is the failsafe (coquad_ros.graph NODES on_death): the sim
-    flies every agent's failsafe at real time for the launcher's whole death grace (3 s), no
-    freeze, no commands of the broken path applied; exit 3 with the failsafe in the verdict."""
+    """kill -9 of a node whose death is the failsafe (coquad_ros.graph NODES on_death): the
+    launcher names it, the sim flies every agent's failsafe at real time for the launcher's
+    whole death grace (3 s), no freeze, no commands of the broken path applied; exit 3 with the
+    failsafe in the verdict, and no node left behind."""
     from coquad_ros.graph import FAILSAFE, on_death
     assert on_death(node) == FAILSAFE
     out = tmp_path / "run"
@@ -257,7 +234,8 @@ def test_a_dead_command_path_node_is_flown_in_failsafe_for_the_death_grace(
     finally:
         w.stop()
     assert code == EXIT_NODE_DIED, w.output
-    assert f"{node} dead: failsafe" in w.output, w.output
+    assert f"node {node} died" in w.output and f"{node} dead: failsafe" in w.output, w.output
+    wait_all_gone(pids.values(), 20.0, "launched nodes after the launcher exited")
     import json
     verdict = json.loads((out / "metrics.json").read_text())["verdict"]
     assert verdict["status"] == "node_died", verdict
