@@ -18,32 +18,29 @@ from coquad_model import layout as ly
 from coquad_ros import topics
 
 
+def _framed(msg, frame_id: str):
+    msg.header.frame_id = frame_id
+    return msg
+
+
 def new_state() -> SystemState:
     """``coquad/state`` (and ``coquad/ground_truth``): world NED."""
-    msg = SystemState()
-    msg.header.frame_id = topics.WORLD_FRAME_NED
-    return msg
+    return _framed(SystemState(), topics.WORLD_FRAME_NED)
 
 
 def new_reference() -> AttitudeReference:
     """``coquad/reference``: world NED (the attitude reference's altitude)."""
-    msg = AttitudeReference()
-    msg.header.frame_id = topics.WORLD_FRAME_NED
-    return msg
+    return _framed(AttitudeReference(), topics.WORLD_FRAME_NED)
 
 
 def new_position_reference() -> PositionReference:
     """``coquad/position_reference``: world NED."""
-    msg = PositionReference()
-    msg.header.frame_id = topics.WORLD_FRAME_NED
-    return msg
+    return _framed(PositionReference(), topics.WORLD_FRAME_NED)
 
 
 def new_system_command() -> SystemCommand:
     """``coquad/system_command``: the payload's FRD body frame."""
-    msg = SystemCommand()
-    msg.header.frame_id = topics.BODY_FRAME_FRD
-    return msg
+    return _framed(SystemCommand(), topics.BODY_FRAME_FRD)
 
 
 def new_tracking_error() -> TrackingError:
@@ -53,9 +50,7 @@ def new_tracking_error() -> TrackingError:
 
 def new_agent_command(j: int) -> AgentCommand:
     """``agent_j/cmd`` (``j`` 1-based): agent j's FRD body frame."""
-    msg = AgentCommand()
-    msg.header.frame_id = topics.agent_frame(j)
-    return msg
+    return _framed(AgentCommand(), topics.agent_frame(j))
 
 
 def fill_system_command(msg: SystemCommand, u) -> SystemCommand:
