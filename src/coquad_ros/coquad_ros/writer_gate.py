@@ -2,9 +2,10 @@
 planned writer (``coquad_ros.writers``); a foreign writer's are refused, counted, logged
 once by name, and reported in the node's status (``values``).
 
-    gate = WriterGate(node)
-    node.create_subscription(SystemState, topics.STATE,
-                             gate.wrap(topics.STATE, node._on_state, step_of=STEP), qos)
+    # in a node's __init__:
+    self.writers = gate = WriterGate(self)
+    self.create_subscription(SystemState, topics.STATE,
+                             gate.wrap(topics.STATE, self.on_state, msg_step), qos)
 
 The wrapped callback asks rclpy for the message info (the publisher's gid). rclpy's
 EventsExecutor (Kilted) calls a callback that takes the message info with one argument, the
