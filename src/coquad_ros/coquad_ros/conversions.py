@@ -54,7 +54,7 @@ def new_agent_command(j: int) -> AgentCommand:
 
 
 def fill_system_command(msg: SystemCommand, u) -> SystemCommand:
-    """Write the (4,) system command [T N, Mx My Mz N m] (eq. 16) into ``msg``."""
+    """Write the (4,) system command U [U_F N, U_Mx U_My U_Mz N m] (eq. 18) into ``msg``."""
     msg.thrust_n = u[0]
     msg.moment_frd_nm = u[1:4]
     return msg
