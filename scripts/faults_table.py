@@ -11,15 +11,11 @@ import argparse
 import json
 from pathlib import Path
 
+from coquad_tools.analysis import metric_text
 
-def _f(v, digits: int = 3) -> str:
-    if v is None:
-        return "-"
-    if isinstance(v, bool):
-        return "yes" if v else "no"
-    if isinstance(v, float):
-        return f"{v:.{digits}g}"
-    return str(v)
+
+def _f(v) -> str:
+    return metric_text(v, missing="-")
 
 
 def _cell(m: dict) -> list[str]:

@@ -283,9 +283,11 @@ def settling_bands(m: dict) -> dict:
             for k in ("x", "y", "altitude")}
 
 
-def _fmt(v, unit: str = "", digits: int = 3) -> str:
+def metric_text(v, unit: str = "", digits: int = 3, missing: str = "n/a") -> str:
+    """A metric for a table: ``missing`` for None, yes/no, ints as they are, floats to
+    ``digits`` significant digits (whole numbers from 1e4 on), with ``unit`` appended."""
     if v is None:
-        return "n/a"
+        return missing
     if isinstance(v, bool):
         return "yes" if v else "no"
     if isinstance(v, int):
@@ -301,30 +303,32 @@ def headline(m: dict) -> list[tuple[str, str]]:
     sr = m.get("step_response") or {}
     for axis, name in (("x", "X"), ("y", "Y"), ("altitude", "altitude")):
         a = sr.get(axis) or {}
-        rows.append((f"{name} settling time", _fmt(a.get("settling_time_s"), " s")))
+        rows.append((f"{name} settling time", metric_text(a.get("settling_time_s"), " s")))
         ov, ovp = a.get("overshoot_m"), a.get("overshoot_pct")
         rows.append((f"{name} overshoot", "n/a" if ov is None
-                     else f"{_fmt(ovp, ' %')} ({_fmt(ov, ' m')})"))
-        rows.append((f"{name} final error", _fmt(a.get("final_error_m"), " m")))
+                     else f"{metric_text(ovp, ' %')} ({metric_text(ov, ' m')})"))
+        rows.append((f"{name} final error", metric_text(a.get("final_error_m"), " m")))
     tr = m.get("tracking") or {}
-    rows.append(("position RMS error (norm)", _fmt(tr.get("position_error_norm_rms_m"), " m")))
+    rows.append(("position RMS error (norm)",
+                 metric_text(tr.get("position_error_norm_rms_m"), " m")))
     att = tr.get("attitude_rms_deg") or {}
     rows.append(("attitude RMS error roll/pitch/yaw",
-                 "n/a" if not att else " / ".join(_fmt(att[k]) for k in ("roll", "pitch", "yaw"))
+                 "n/a" if not att
+                 else " / ".join(metric_text(att[k]) for k in ("roll", "pitch", "yaw"))
                  + " deg"))
-    rows.append(("altitude RMS error (z - z_d)", _fmt(tr.get("z_error_rms_m"), " m")))
+    rows.append(("altitude RMS error (z - z_d)", metric_text(tr.get("z_error_rms_m"), " m")))
     for s in specs():
         if s.headline is not None:
-            rows += [(name, _fmt(v, unit)) for name, v, unit in s.headline(m)]
+            rows += [(name, metric_text(v, unit)) for name, v, unit in s.headline(m)]
     for j, a in (m.get("agents") or {}).items():
         rows.append((f"agent_{j} thrust peak / mean",
-                     f"{_fmt(a['thrust_peak_n'])} / {_fmt(a['thrust_mean_n'])} N"))
+                     f"{metric_text(a['thrust_peak_n'])} / {metric_text(a['thrust_mean_n'])} N"))
     sat = m.get("saturation") or {}
     rows.append(("saturation time (any agent)",
                  "n/a" if sat.get("any_s") is None
-                 else f"{_fmt(sat['any_s'], ' s')} ({_fmt(sat['any_pct'], ' %')})"))
-    rows.append(("real-time factor", _fmt((m.get("run") or {}).get("real_time_factor"))))
-    rows.append(("rejected commands", _fmt(m.get("rejected_commands"))))
+                 else f"{metric_text(sat['any_s'], ' s')} ({metric_text(sat['any_pct'], ' %')})"))
+    rows.append(("real-time factor", metric_text((m.get("run") or {}).get("real_time_factor"))))
+    rows.append(("rejected commands", metric_text(m.get("rejected_commands"))))
     rows.append(("state steps missing",
-                 _fmt((m.get("recording") or {}).get("state_steps_missing"))))
+                 metric_text((m.get("recording") or {}).get("state_steps_missing"))))
     return rows
