@@ -11,9 +11,9 @@ base:
   scenario: setpoint
   vehicle: square4
   duration_s: 45
+  profile: detector       # the residual detector (off by default): --profile detector
   set:
     sim:seed: 1
-    allocator:faults.detect: true      # the residual detector (off by default)
 factors:
   controller: [tlqr, pd]
   case:

@@ -3,7 +3,8 @@
 # turbulence, a 5 m/s 1-cosine crosswind gust while holding, and a plant that is not the
 # vehicle the nodes believe (payload 20 % heavier, its CG 0.2 m along the beam, motors 20 ms).
 # The Dryden seed is fixed (sim:seed), so every controller meets the same air.
-# The integral forms also fly the stiffer position loop they are tuned with (docs/robustness.md).
+# The integral forms also fly the stiffer position loop they are tuned with: the profile `wind`
+# (--profile wind, docs/robustness.md).
 #   python scripts/coquad_campaign.py campaigns/wind.yaml --out runs/campaigns/wind
 name: wind
 base:
@@ -16,15 +17,11 @@ factors:
   form:
     - {name: paper, set: {}}
     - name: integral
+      # the launcher's profile (src/coquad_bringup/config/profiles/wind.yaml), and PD's
+      # integral gains for PD + I
+      profile: wind
       set:
-        # coquad_campaign.profiles.WIND_INTEGRAL (test/test_robustness.py keeps them equal)
-        controller:tlqr.integral: true
         controller:pd.ki: [3.0, 10.0, 0.7, 5.0]
-        guidance:pd.kp_rad_m: 0.65
-        guidance:pd.kd_rad_s_m: 0.4
-        guidance:pd.ki_1_s: 0.6
-        guidance:pd.max_integral_rad: 0.25
-        guidance:pd.max_bank_rad: 0.6981
   condition:
     - {name: calm, set: {}}
     - {name: steady wind, set: {"sim:wind.velocity_ned_m_s": [-5.0, 0.0, 0.0]}}

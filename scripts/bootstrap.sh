@@ -73,7 +73,7 @@ done
 cd "$ROOT"
 build_inputs=$( (find src -type f \( -name package.xml -o -name CMakeLists.txt -o -name setup.py \
   -o -name setup.cfg -o -name '*.msg' -o -name '*.srv' -o -path '*/resource/*' \
-  -o -path '*/config/vehicles/*' \); \
+  -o -path '*/config/vehicles/*' -o -path '*/config/profiles/*' \); \
   echo scripts/venv_local_setup.sh) | sort)
 py_files=$(find src -name '*.py' -not -path '*/test/*' | sort)
 build_hash="$( (echo "$py_files"; echo "$build_inputs" | xargs cat) | sha256sum | cut -d' ' -f1)"

@@ -13,6 +13,7 @@ setup(
         ("share/" + PACKAGE, ["package.xml"]),
         ("share/" + PACKAGE + "/config", ["config/coquad.yaml", "config/fastdds.xml"]),
         ("share/" + PACKAGE + "/config/vehicles", sorted(glob("config/vehicles/*.yaml"))),
+        ("share/" + PACKAGE + "/config/profiles", sorted(glob("config/profiles/*.yaml"))),
     ],
     install_requires=["setuptools"],
     zip_safe=True,

@@ -9,7 +9,7 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-from coquad_bringup import sensing
+from coquad_bringup import profiles, sensing
 from coquad_bringup.exits import EXIT_USAGE
 from coquad_bringup.placement import DEFAULT_CPUS, DEFAULT_PRIORITY, defaults_text
 from coquad_bringup.planning import (
@@ -41,8 +41,9 @@ class _Parser(argparse.ArgumentParser):
 def parse_args(argv: list[str]) -> LaunchRequest:
     """The request of the command line's arguments; a usage error exits (code 1)."""
     p = _parser()
-    request = _request(p.parse_args(argv))
+    a = p.parse_args(argv)
     try:
+        request = _request(a)
         check_request(request)
     except UsageError as exc:
         p.error(str(exc))
@@ -58,16 +59,26 @@ def request_from_argv(argv: list[str]) -> LaunchRequest:
 
 
 def _request(a: argparse.Namespace) -> LaunchRequest:
+    """The request of the parsed options; the profiles' options where none was given."""
+    # None or empty: not on the command line (a profile's option may take its place)
+    given = profiles.apply_options(
+        {"mode": a.mode, "sensing": a.sensing, "fifo": a.fifo, "cpu_latency_us": a.cpu_latency,
+         "pin_chain": a.pin_chain, "without": tuple(a.without)}, a.profile)
     return LaunchRequest(
-        scenario=a.scenario, controller=a.controller, mode=a.mode, duration_s=a.duration,
+        scenario=a.scenario, controller=a.controller, duration_s=a.duration,
         agents=a.agents, vehicle=a.vehicle, params=a.params, sets=tuple(a.set),
-        sensing=a.sensing, out=a.out,
-        domain_id=a.domain_id, namespace=a.namespace, without=tuple(a.without),
+        profiles=tuple(a.profile), out=a.out,
+        domain_id=a.domain_id, namespace=a.namespace,
         only=tuple(a.only), respawn=tuple(a.respawn), max_respawns=a.max_respawns,
         **{name: getattr(a, name) for name in WALL_SECONDS}, figures=not a.no_report,
         compare=a.compare, quiet=a.quiet, priority=tuple(getattr(a, "priority", ())),
-        cpus=tuple(getattr(a, "cpus", ())), pin_chain=a.pin_chain, fifo=a.fifo,
-        cpu_latency_us=a.cpu_latency)
+        cpus=tuple(getattr(a, "cpus", ())),
+        **{**given, "sensing": given["sensing"] or DEFAULTS["sensing"],
+           "pin_chain": bool(given["pin_chain"])})
+
+
+def _profile_names() -> tuple[str, ...]:
+    return profiles.names()
 
 
 def _vehicle_names() -> tuple[str, ...]:
@@ -111,6 +122,11 @@ def _parser(raising: bool = False) -> _Parser:
                    help="start only these nodes (distributed runs); repeatable")
     p.add_argument("--set", action="append", default=[], metavar="NODE:NAME=VALUE",
                    help="override one parameter of one node (or '**'), e.g. sim:failsafe=hold")
+    p.add_argument("--profile", action="append", default=[], metavar="NAME|PATH",
+                   help="fly a documented form: a shipped profile (" + ", ".join(
+                       _profile_names()) + ") or the path of one (parameters and launcher "
+                       "options); repeatable, a later one wins; over --params and --vehicle, "
+                       "under --set and the options given here")
     for name, text in WALL_SECONDS.items():
         option = wall_option(name)
         p.add_argument(option, type=float, default=d[name], help=text, dest=name,
@@ -137,7 +153,7 @@ def _parser(raising: bool = False) -> _Parser:
                         "'last' or 'all'); repeatable. Default: " + defaults_text(DEFAULT_CPUS)
                         + ", the others all the launcher's: the recorder yields to and stays "
                         "out of the way of the graph on a machine with few cores")
-    p.add_argument("--pin-chain", action="store_true",
+    p.add_argument("--pin-chain", action="store_true", default=None,
                    help="lockstep: sim, estimator, controller and allocator on the first CPU "
                         "(a step's wake-ups stay on one CPU: faster for one graph on a few "
                         "cores, slower when several graphs share the host); --cpus still "

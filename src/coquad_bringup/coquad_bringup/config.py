@@ -1,6 +1,6 @@
 """The launcher's installed configuration: the default parameters file, the shipped vehicle
-files and the Fast DDS participant profile of the graph's processes, all in this package's
-share directory."""
+and profile files and the Fast DDS participant profile of the graph's processes, all in this
+package's share directory."""
 
 from __future__ import annotations
 
@@ -24,6 +24,11 @@ def default_params_file() -> Path:
 def vehicles_dir() -> Path:
     """config/vehicles/: the shipped vehicle files (``vehicles``), ``NAME.yaml`` each."""
     return _share() / "vehicles"
+
+
+def profiles_dir() -> Path:
+    """config/profiles/: the shipped profiles (``profiles``), ``NAME.yaml`` each."""
+    return _share() / "profiles"
 
 
 def fastdds_profile_file() -> Path:

@@ -1,7 +1,8 @@
 """What the launcher's options make of the parameters: checked, then a second parameters file.
 
 ``build_overrides`` reads ``--params``, applies ``--vehicle`` (``vehicles``), ``--agents``,
-``--scenario``, ``--controller``, ``--mode``, ``--duration`` and every ``--set``, and checks
+``--scenario``, ``--controller``, ``--mode``, ``--duration``, every ``--profile``
+(``profiles``, in order) and every ``--set``, and checks
 the result against each node's schema and its own validation (``schema``) before anything
 starts: an unknown node or parameter, a value of the wrong type or out of range is one line
 (``UsageError``) naming it, with the closest valid name. A ``--set`` may not contradict an
@@ -48,6 +49,7 @@ class Plan:
     placement: dict[str, Any] = field(default_factory=dict)   # node -> scheduling.Placement
     environment: dict[str, str] = field(default_factory=dict)  # the children's
     vehicle: Any = None                           # --vehicle's vehicles.VehicleFile, or None
+    profiles: tuple = ()                          # --profile's profiles.Profile, in order
 
     @property
     def overrides_yaml(self) -> str:
@@ -70,6 +72,8 @@ class Plan:
                 # --vehicle as given and its file; None: the vehicle of --params
                 "vehicle": self.vehicle.name if self.vehicle else None,
                 "vehicle_file": str(self.vehicle.path) if self.vehicle else None,
+                # each --profile as given and as flown (its parameters and options)
+                "profiles": [p.record() for p in self.profiles],
                 "truth_vehicle": self.truth_vehicle(),
                 # the verdict's count of the odometry (a driver's may come at any rate)
                 "odometry_decimation": self.node_parameters["sim"].get(
@@ -120,13 +124,30 @@ def _parse_set(item: str) -> tuple[str, str, Any]:
     name, sep2, value = rest.partition("=")
     if not (sep and sep2 and node and name):
         raise UsageError(f"--set {item!r}: expected NODE:NAME=VALUE")
-    if node != "**" and node not in NODE_NAMES:
-        raise UsageError(f"--set {item!r}: unknown node {node!r}{_closest(node, NODE_NAMES)}; "
-                         f"nodes are {', '.join(NODE_NAMES)} or '**'")
+    check_node(node, f"--set {item!r}")
     try:
         return node, name, parse_value(value)
     except yaml.YAMLError:
         raise UsageError(f"--set {item!r}: the value is not valid YAML") from None
+
+
+def check_node(node: str, where: str) -> None:
+    if node != "**" and node not in NODE_NAMES:
+        raise UsageError(f"{where}: unknown node {node!r}{_closest(node, NODE_NAMES)}; "
+                         f"nodes are {', '.join(NODE_NAMES)} or '**'")
+
+
+def check_item(node: str, name: str, where: str) -> None:
+    """A parameter given by name (``--set``, a profile): of a known node (or '**'), not one a
+    launcher option owns, declared by the node; raises ``UsageError`` starting with ``where``."""
+    from coquad_bringup.sensing import OWNED
+    check_node(node, where)
+    if (node, name) in OWNED_BY_OPTION:
+        raise UsageError(f"{where}: {node}:{name}: use {OWNED_BY_OPTION[node, name]} "
+                         "(the launcher sets this parameter from it)")
+    if (node, name) in OWNED or (node == "**" and name in {n for _, n in OWNED}):
+        raise UsageError(f"{where}: {node}:{name}: use --sensing (the launcher sets it)")
+    schema.check_name(node, name, where)
 
 
 def _load_file(path) -> dict[str, dict[str, Any]]:
@@ -178,18 +199,18 @@ def _choice(option: str, given, file_value, default, choices) -> str:
 def build_overrides(args: LaunchRequest) -> Plan:
     """Check the parameters of a ``LaunchRequest`` (the file, the options, ``--set``, each
     node's schema) and make the plan's parameters; raises ``UsageError``."""
+    from coquad_bringup import profiles
     from coquad_control import CONTROLLERS
     from coquad_guidance.missions import DEFAULT_DURATION_S, DEFAULT_MISSION, MISSIONS
     from coquad_model.params import line_layout_parameters
     from coquad_sim.config import MODES
-
     values = _load_file(args.params)
+    flown = profiles.load_all(args.profiles)
     sets = [_parse_set(item) for item in args.node_sets()]
-    for node, name, _ in sets:
-        if (node, name) in OWNED_BY_OPTION:
-            raise UsageError(f"--set {node}:{name}=...: use {OWNED_BY_OPTION[node, name]} "
-                             "(the launcher sets this parameter from it)")
-        schema.check_name(node, name, "--set")
+    for (node, name, _), item in zip(sets, args.sets):      # --sensing's own are not checked
+        check_item(node, name, f"--set {item!r}")
+    # the profiles in order, then --set: a later layer wins
+    layers = [p.items() for p in flown] + [sets]
     scenario = _choice("--scenario", args.scenario, values["guidance"].get("mission"),
                        DEFAULT_MISSION, MISSIONS)
     controller = _choice("--controller", args.controller,
@@ -213,10 +234,7 @@ def build_overrides(args: LaunchRequest) -> Plan:
         "guidance": {"mission": scenario},
         "estimator": {"lockstep": mode == "lockstep"},
     }
-    for node, name, value in sets:
-        template = schema.default_of(node, name)
-        sections.setdefault("/**" if node == "**" else node, {})[name] = \
-            typed_like(value, template)
+    _apply_layers(sections, layers)
     effective = {}
     for node in NODE_NAMES:
         merged = {**values[node], **sections["/**"], **sections.get(node, {})}
@@ -225,7 +243,23 @@ def build_overrides(args: LaunchRequest) -> Plan:
     _check_estimator_steps(args, effective["estimator"])
     n_agents = schema.n_agents(effective["sim"])
     return Plan(scenario, controller, mode, float(duration), n_agents, sections, effective,
-                request=args, vehicle=vehicle)
+                request=args, vehicle=vehicle, profiles=flown)
+
+
+def _apply_layers(sections: dict[str, dict[str, Any]], layers) -> None:
+    """Each layer's ``(node, name, value)`` into the overrides' sections, in order. Within a
+    layer a node's own value wins over '**' (as in a parameters file); a later layer's '**'
+    value also replaces what an earlier layer set for one node, so that it wins."""
+    earlier: set[tuple[str, str]] = set()
+    for layer in layers:
+        for node, name, value in layer:
+            if node == "**":
+                for n, section in sections.items():
+                    if (n, name) in earlier:
+                        section.pop(name, None)
+            sections.setdefault("/**" if node == "**" else node, {})[name] = \
+                typed_like(value, schema.default_of(node, name))
+        earlier |= {(node, name) for node, name, _ in layer if node != "**"}
 
 
 def _check_estimator_steps(args: LaunchRequest, estimator: dict[str, Any]) -> None:

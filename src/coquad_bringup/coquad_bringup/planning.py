@@ -8,6 +8,10 @@
 
 The command line (``cli.parse_args``) makes a ``LaunchRequest`` of its options, the campaign
 (``coquad_campaign.case``) one of a case's launcher arguments (``cli.request_from_argv``).
+A request's ``profiles`` give their parameters here (``build_overrides``, under ``sets``);
+their launcher options are merged into the request's fields by the command line
+(``profiles.apply_options``: an option given explicitly wins): a request made in code holds
+the options it flies (``cli.request_from_argv(["--profile", "realtime"])`` merges them).
 Every refusal is a ``UsageError`` with a one-line message: the command line's exit 1.
 """
 
@@ -18,7 +22,7 @@ from dataclasses import dataclass, field, replace
 import math
 from pathlib import Path
 
-from coquad_bringup import config, cpu_latency, placement, sensing
+from coquad_bringup import config, cpu_latency, placement, profiles, sensing
 from coquad_bringup.overrides import Plan, build_overrides
 from coquad_bringup.schema import UsageError
 from coquad_model.schema import number
@@ -43,6 +47,7 @@ class LaunchRequest:
     vehicle: str | None = None              # --vehicle NAME|PATH (vehicles.py)
     params: Path = field(default_factory=config.default_params_file)   # --params
     sets: tuple[str, ...] = ()              # --set NODE:NAME=VALUE
+    profiles: tuple[str, ...] = ()          # --profile NAME|PATH, in order (profiles.py)
     sensing: str = "ideal"                  # --sensing
     out: Path = Path("runs") / "latest"     # --out
     domain_id: int | None = None            # --domain-id
@@ -118,6 +123,7 @@ def check_request(r: LaunchRequest) -> None:
     why = sensing.owned_set(r.sets)
     if why:
         raise UsageError(why)
+    profiles.load_all(r.profiles)
     for name in (*r.without, *r.only, *r.respawn):
         if name not in NODE_NAMES:
             raise UsageError(f"unknown node {name!r}; nodes are {', '.join(NODE_NAMES)}")

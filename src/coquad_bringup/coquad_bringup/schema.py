@@ -65,12 +65,19 @@ def check_name(node: str, name: str, where: str) -> None:
     raise UsageError(f"{where}: {whose} parameter {name!r}{hint}")
 
 
-def default_of(node: str, name: str) -> Any:
-    """The schema default (its type is the parameter's type); None if unknown."""
+def spec_of(node: str, name: str):
+    """The parameter's spec (``coquad_model.schema.ParameterSpec``: the first node's that
+    declares it, for '**'); None for rcl's parameters and unknown names."""
     for n, specs in schemas().items():
         if node in ("**", n) and name in specs:
-            return specs[name].default
-    return ROS_PARAMETERS.get(name)
+            return specs[name]
+    return None
+
+
+def default_of(node: str, name: str) -> Any:
+    """The schema default (its type is the parameter's type); None if unknown."""
+    spec = spec_of(node, name)
+    return spec.default if spec is not None else ROS_PARAMETERS.get(name)
 
 
 def check_values(node: str, values: dict[str, Any]) -> None:

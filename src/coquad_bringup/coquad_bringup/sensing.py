@@ -19,8 +19,10 @@ OWNED = (("sim", "sensing.profile"), ("estimator", "profile"))
 
 
 def add_option(p: argparse.ArgumentParser) -> None:
-    p.add_argument("--sensing", choices=SENSING_PROFILES, default="ideal",
-                   help="ideal: fly on the sim's true state; mocap: motion capture + IMU per "
+    # None: not given (a --profile's, else ideal)
+    p.add_argument("--sensing", choices=SENSING_PROFILES, default=None,
+                   help="ideal (the default): fly on the sim's true state; mocap: motion "
+                        "capture + IMU per "
                         "agent, fused by the estimator; outdoor: GNSS + barometer + "
                         "magnetometer + IMU per agent, fused by the estimator; odometry: "
                         "each agent's autopilot estimate (agent_j/odometry, as from the PX4 "

@@ -1,32 +1,35 @@
-"""Named parameter profiles: the settings a documented result was flown with, in one place.
+"""The launcher's named profiles (``--profile``) and ``--set`` items as a case's arguments.
 
-``WIND_INTEGRAL`` is the integral form of docs/robustness.md: the LQI Tracking LQR,
-Paparazzi's horizontal integral in the guidance (bounded at 0.25 rad, added after the bank
-limit), a stiffer position loop (``kp`` 0.65 rad/m, ``kd`` 0.4 rad s/m: about 2.5 rad/s,
-damping 0.8; 0.8 and 0.5 reject the turbulence better but oscillate with 20 ms motor lag) and
-the 40 deg bank limit (the guidance's hard cap). In a 5 m/s wind with
-moderate Dryden turbulence the gusts reach 11 to 12 m/s: at the default 20 deg (28.6 deg with
-the integral) the bank saturates for tens of seconds and the circle leaves its track by up to
-27 m. ``campaigns/wind.yaml`` repeats it (a test keeps the two equal).
+The profiles are the launcher's shipped files (coquad_bringup's ``config/profiles/NAME.yaml``,
+read by ``coquad_bringup.profiles``): a campaign names them (``base.profile``, a ``profile``
+factor or bundle key) and a case flies ``--profile NAME``, so its run.json records the
+profile. ``WIND`` is the integral form of docs/robustness.md (``wind.yaml`` says why each
+value); ``sets_of`` gives a profile's parameters, read from its file.
 """
 
 from __future__ import annotations
 
 import json
 
-WIND_INTEGRAL: dict[str, object] = {
-    "controller:tlqr.integral": True,
-    "guidance:pd.kp_rad_m": 0.65,
-    "guidance:pd.kd_rad_s_m": 0.4,
-    "guidance:pd.ki_1_s": 0.6,
-    "guidance:pd.max_integral_rad": 0.25,
-    "guidance:pd.max_bank_rad": 0.6981,
-}
+#: the wind-rejecting integral form of docs/robustness.md (campaigns/wind.yaml, wind_sweep.yaml)
+WIND = "wind"
 
 
-def set_args(profile: dict[str, object]) -> tuple[str, ...]:
-    """The profile as launcher arguments: ``("--set", "node:name=value", ...)``."""
+def set_args(sets: dict[str, object]) -> tuple[str, ...]:
+    """Parameters as launcher arguments: ``("--set", "node:name=value", ...)``."""
     out: list[str] = []
-    for key, value in profile.items():
+    for key, value in sets.items():
         out += ["--set", f"{key}={json.dumps(value)}"]
     return tuple(out)
+
+
+def profile_args(names) -> tuple[str, ...]:
+    """Profiles as launcher arguments: ``("--profile", NAME, ...)``, in order."""
+    return tuple(a for name in names for a in ("--profile", str(name)))
+
+
+def sets_of(name: str) -> dict[str, object]:
+    """The parameters of the profile ``name`` (a shipped name or a path), from its file;
+    raises ``coquad_bringup.schema.UsageError`` for one that is not valid."""
+    from coquad_bringup.profiles import load
+    return load(name).sets

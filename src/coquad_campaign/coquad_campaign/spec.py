@@ -9,6 +9,8 @@
                                #   (relative to the working directory); or agents: N (--agents,
                                #   N agents along the beam)
       sensing: mocap           # --sensing (optional; ideal: the plant's state, no estimator)
+      profile: wind            # --profile (optional): a launcher profile's name or path, or a
+                               #   list of them (composed in order; `set` wins over them)
       faults: ["at 30 s: agent 2 off"]   # plant faults (optional): sim:faults, the text form
                                #   of coquad_sim.faults
       set:                     # any parameter, as --set NODE:NAME=VALUE
@@ -19,6 +21,9 @@
       "**:vehicle.payload.mass_kg": {range: [0.3, 0.9], num: 3}   # evenly spaced, ends included
       "sim:disturbance.force_ned_n[0]": {uniform: [-2.0, 2.0]}    # a random draw per case
       "sim:disturbance.gust_std_n": {normal: [0.5, 0.2], min: 0.0}
+      profile: [[], wind, [wind, detector]]          # profiles (a name, a list or []), after
+                                                      #   base.profile (in the summary: joined
+                                                      #   with "+", "none" for [])
       faults:                                         # a list of fault lists, one per case
         - []                                          #   (in the summary: joined with "; ",
         - ["at 30 s: agent 2 off"]                    #   "none" for no fault)
@@ -27,7 +32,7 @@
         - {name: calm, set: {}}                       #   named (the name is the factor's value
         - {name: wind, set: {"sim:wind.velocity_ned_m_s": [-5.0, 0.0, 0.0]}}   # in the summary)
         - {name: lost, scenario: circle, faults: ["at 55 s: agent 3 off"], set: {}}
-                                                      #   and base options or faults
+        - {name: integral, profile: wind, set: {}}    #   and base options, faults or profiles
     design: grid               # grid: every combination of the list/range factors;
     samples: 20                #   sample: `samples` cases, every factor drawn (lists, ranges:
                                #   uniformly among their values)
@@ -60,7 +65,7 @@ from typing import Any
 import numpy as np
 import yaml
 
-from coquad_campaign.profiles import set_args
+from coquad_campaign.profiles import profile_args, set_args
 from coquad_guidance.missions.registry import DEFAULT_MISSION
 
 #: base keys -> launcher option
@@ -69,6 +74,8 @@ OPTIONS = {"scenario": "--scenario", "controller": "--controller", "duration_s":
            "sensing": "--sensing"}
 #: the plant faults of a case (base key and factor): the sim's ``faults`` parameter
 FAULTS, FAULTS_PARAMETER = "faults", "sim:faults"
+#: the launcher profiles of a case (base key, factor and bundle key): ``--profile``, in order
+PROFILE = "profile"
 DESIGNS = ("grid", "sample")
 _INDEXED = re.compile(r"^(?P<name>[^\[\]]+)\[(?P<i>\d+)\]$")
 _KEYS = {"name", "base", "factors", "design", "samples", "repeat", "seed", "figures", "record",
@@ -216,9 +223,9 @@ def from_dict(doc: dict, default_name: str = "campaign", max_cases: int = MAX_CA
         raise CampaignError(f"unknown key {sorted(unknown)[0]!r}; keys are {sorted(_KEYS)}")
     base = dict(doc.get("base") or {})
     for key in base:
-        if key not in OPTIONS and key not in ("set", FAULTS):
+        if key not in OPTIONS and key not in ("set", FAULTS, PROFILE):
             raise CampaignError(f"base.{key}: unknown; use one of {sorted(OPTIONS)}, "
-                                f"{FAULTS} or set")
+                                f"{FAULTS}, {PROFILE} or set")
     factors = [_factor(str(k), v) for k, v in (doc.get("factors") or {}).items()]
     c = Campaign(name=str(doc.get("name", default_name)), base=base, factors=factors,
                  design=str(doc.get("design", "grid")), samples=int(doc.get("samples", 0)),
@@ -318,11 +325,22 @@ def _faults(value, where: str) -> list[str]:
     return list(value)
 
 
+def _profiles(value, where: str) -> list[str]:
+    """A case's launcher profiles: a name (or path), a list of them, or none ([] or null);
+    whether each exists is checked when the case is planned."""
+    names = [] if value is None else [value] if isinstance(value, str) else value
+    if not (isinstance(names, (list, tuple)) and all(isinstance(n, str) and n for n in names)):
+        raise CampaignError(f"{where}: a profile's name or path, or a list of them, got "
+                            f"{value!r}")
+    return list(names)
+
+
 def make_case(case_id: str, seed: int, base: dict, values: dict, rep: int = 0) -> Case:
-    """A case from the base and its factor values (names of ``OPTIONS``, ``faults`` or
-    NODE:NAME[i])."""
+    """A case from the base and its factor values (names of ``OPTIONS``, ``faults``,
+    ``profile`` or NODE:NAME[i])."""
     options = {k: v for k, v in base.items() if k in OPTIONS}
     sets = dict(base.get("set") or {})
+    profiles = _profiles(base.get(PROFILE), f"base.{PROFILE}")
     if FAULTS in base:
         sets[FAULTS_PARAMETER] = _faults(base[FAULTS], f"base.{FAULTS}")
     shown = dict(values)
@@ -332,17 +350,23 @@ def make_case(case_id: str, seed: int, base: dict, values: dict, rep: int = 0) -
         elif name == FAULTS:
             sets[FAULTS_PARAMETER] = _faults(v, f"factors.{FAULTS}")
             shown[name] = "; ".join(v) or "none"
+        elif name == PROFILE:
+            chosen = _profiles(v, f"factors.{PROFILE}")
+            profiles += chosen
+            shown[name] = "+".join(chosen) or "none"
         elif isinstance(v, dict) and "set" in v:      # a bundle of parameters (and options)
-            extra = set(v) - {"name", "set", FAULTS, *OPTIONS}
+            extra = set(v) - {"name", "set", FAULTS, PROFILE, *OPTIONS}
             if not isinstance(v["set"], dict) or ":" in name or extra:
                 raise CampaignError(f"factors.{name}: a bundle is {{name: ..., set: "
-                                    "{NODE:NAME: value, ...}, and base options or faults}"
+                                    "{NODE:NAME: value, ...}, and base options, faults or "
+                                    "profile}"
                                     + (f"; unknown {sorted(extra)}" if extra else ""))
             for k, bv in v["set"].items():
                 _set_value(sets, str(k), bv)
             options.update({k: bv for k, bv in v.items() if k in OPTIONS})
             if FAULTS in v:
                 sets[FAULTS_PARAMETER] = _faults(v[FAULTS], f"factors.{name}.{FAULTS}")
+            profiles += _profiles(v.get(PROFILE), f"factors.{name}.{PROFILE}")
             shown[name] = str(v.get("name", _canonical(v["set"])))
         elif ":" in name:
             _set_value(sets, name, v)
@@ -356,6 +380,7 @@ def make_case(case_id: str, seed: int, base: dict, values: dict, rep: int = 0) -
     for k, opt in OPTIONS.items():
         if k in options:
             argv += [opt, str(options[k])]
+    argv += profile_args(profiles)
     argv += set_args({k: sets[k] for k in sorted(sets)})
     return Case(case_id, seed, shown, argv, str(options.get("controller", "tlqr")),
                 str(options.get("scenario", DEFAULT_MISSION)), rep)
