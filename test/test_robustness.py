@@ -5,7 +5,8 @@ the circle, the model mismatch without chatter, a crosswind gust, PD + integral 
 rejected by the integral forms (TLQR LQI + Paparazzi's horizontal integral in the guidance).
 Numbers are printed (``pytest -s``). Set-point errors are the mean over the last 5 s, as the
 target says. The Dryden seed is the default one (sim:seed 0); docs/robustness.md has seed 1
-too.
+too. The integral forms are flown by name (``--profile wind``); one test flies the profile
+against the documented form's six parameters.
 """
 
 import math
@@ -14,13 +15,13 @@ import numpy as np
 import pytest
 
 from coquad_campaign.case import plan_of
-from coquad_campaign.profiles import WIND_INTEGRAL, set_args
+from coquad_campaign.profiles import WIND, profile_args, set_args, sets_of
 from coquad_campaign.runner import Flight
 from coquad_testing import in_process
 
 #: the integral forms (campaigns/wind.yaml, docs/robustness.md): LQI in the controller,
 #: Paparazzi's horizontal integral and a stiffer position loop in the guidance
-INTEGRAL = set_args(WIND_INTEGRAL)
+INTEGRAL = profile_args([WIND])
 GOAL = (50.0, 50.0, -3.0)     # the set-point mission's default goal (NED)
 
 
@@ -107,18 +108,60 @@ def test_circle_in_5_m_s_wind_and_moderate_turbulence(tmp_path, from_deg=45):
     assert c["joined"] and c["rms_radial_error_m"] <= 0.20 and c["rms_altitude_error_m"] <= 0.05
 
 
-def test_the_wind_campaigns_fly_the_documented_profile():
-    """campaigns/wind.yaml and wind_sweep.yaml repeat coquad_campaign.profiles.WIND_INTEGRAL:
-    kept equal."""
+def test_the_wind_campaigns_fly_the_profile_by_name():
+    """campaigns/wind.yaml's integral forms and every case of wind_sweep.yaml fly
+    ``--profile wind`` and set none of its parameters themselves (no second copy)."""
     from pathlib import Path
 
-    import yaml
+    from coquad_campaign import spec
     campaigns = Path(__file__).parents[1] / "campaigns"
-    wind = yaml.safe_load((campaigns / "wind.yaml").read_text())
-    (form,) = [f for f in wind["factors"]["form"] if f["name"] == "integral"]
-    assert {k: v for k, v in form["set"].items() if k != "controller:pd.ki"} == WIND_INTEGRAL
-    sweep = yaml.safe_load((campaigns / "wind_sweep.yaml").read_text())["base"]["set"]
-    assert {k: v for k, v in sweep.items() if k in WIND_INTEGRAL} == WIND_INTEGRAL
+    own = set(sets_of(WIND))
+
+    def flies_it(case) -> bool:
+        profiles = [case.argv[i + 1] for i, a in enumerate(case.argv) if a == "--profile"]
+        sets = {case.argv[i + 1].partition("=")[0] for i, a in enumerate(case.argv)
+                if a == "--set"}
+        assert not sets & own, case.argv
+        return profiles == [WIND]
+
+    wind = spec.load(campaigns / "wind.yaml").cases
+    assert {c.factors["form"]: flies_it(c) for c in wind} == {"integral": True, "paper": False}
+    sweep = spec.load(campaigns / "wind_sweep.yaml").cases
+    assert len(sweep) == 32 and all(flies_it(c) for c in sweep)
+
+
+#: the robustness table's integral form as docs/robustness.md states it, parameter by
+#: parameter: what ``--profile wind`` must fly
+DOCUMENTED_INTEGRAL = {"controller:tlqr.integral": True, "guidance:pd.ki_1_s": 0.6,
+                       "guidance:pd.max_integral_rad": 0.25, "guidance:pd.kp_rad_m": 0.65,
+                       "guidance:pd.kd_rad_s_m": 0.4, "guidance:pd.max_bank_rad": 0.6981}
+
+
+def test_profile_wind_flies_the_documented_integral_form_bit_for_bit(tmp_path):
+    """The table's "TLQR + I, wind + turbulence" case (seed 1) flown with ``--profile wind``
+    and with the six ``--set``s: every state, system command and agent command equal."""
+    from coquad_campaign.case import fly_with_rows
+    air = ("--scenario", "setpoint", "--duration", "45", "--set", "sim:seed=1",
+           "--set", wind_from(0.0), "--set", "sim:wind.turbulence=moderate")
+    flights = {}
+    for name, form in (("profile", INTEGRAL), ("sets", set_args(DOCUMENTED_INTEGRAL)),
+                       ("paper", ())):
+        result, flights[name] = fly_with_rows([*air, *form], tmp_path / name, record=False)
+        print(f"{name}: final horizontal {result['final_horizontal_error_m']!r} m")
+    by_profile, by_sets, paper = flights["profile"], flights["sets"], flights["paper"]
+
+    def series(f):
+        return [f.state, f.system_command, *(a for _, a in sorted(f.agents.items()))]
+
+    assert len(by_profile.agents) == len(by_sets.agents) == 2
+    for a, b in zip(series(by_profile), series(by_sets), strict=True):
+        assert np.array_equal(a.step, b.step) and np.array_equal(a.t_s, b.t_s)
+        assert a.fields.keys() == b.fields.keys()
+        for k in a.fields:
+            assert np.array_equal(a.fields[k], b.fields[k]), k
+    # the form is not the paper's: the comparison above compares different flights
+    assert not np.array_equal(by_profile.state["position_ned_m"], paper.state["position_ned_m"])
+    assert by_profile.run["profiles"][0]["set"] == DOCUMENTED_INTEGRAL
 
 
 MISMATCH = ("--set", "sim:truth.payload_mass_scale=1.2",

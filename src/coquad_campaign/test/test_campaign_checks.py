@@ -60,6 +60,8 @@ def test_a_range_on_an_integer_parameter_gives_integers():
     ({"vehicle": ["square4", "sqare4"]}, "factors.vehicle = 'sqare4': --vehicle sqare4: no "
                                          "shipped vehicle"),
     ({"vehicle": ["square4"], "agents": [3]}, "--agents 3 --vehicle square4"),
+    ({"profile": ["wind", "wnd"]}, "factors.profile = 'wnd': --profile wnd: no shipped profile "
+                                   "of that name and no such file (did you mean 'wind'?)"),
 ])
 def test_unknown_parameters_and_bad_values_are_refused_naming_them(factors, says):
     assert says in _refusal(_campaign(factors))

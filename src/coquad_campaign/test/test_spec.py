@@ -145,3 +145,40 @@ def test_a_bundle_may_set_base_options_and_faults():
     with pytest.raises(spec.CampaignError, match="unknown \\['color'\\]"):
         spec.from_dict({"base": BASE, "factors": {"case": [{"name": "x", "color": 1,
                                                              "set": {}}]}})
+
+
+def _profiles(case) -> list[str]:
+    return [case.argv[i + 1] for i, a in enumerate(case.argv) if a == "--profile"]
+
+
+def test_launcher_profiles_in_the_base_as_a_factor_and_in_a_bundle():
+    c = spec.from_dict({"base": {**BASE, "profile": "detector"},
+                        "factors": {"profile": [[], "wind", ["wind", "realtime"]]}})
+    assert [_profiles(k) for k in c.cases] == [["detector"], ["detector", "wind"],
+                                               ["detector", "wind", "realtime"]]
+    assert [k.factors["profile"] for k in c.cases] == ["none", "wind", "wind+realtime"]
+    assert len({k.id for k in c.cases}) == 3
+    listed = spec.from_dict({"base": {**BASE, "profile": ["wind", "./mine.yaml"]}})
+    assert _profiles(listed.cases[0]) == ["wind", "./mine.yaml"]
+    bundled = spec.from_dict({"base": BASE, "factors": {"form": [
+        {"name": "paper", "set": {}},
+        {"name": "integral", "profile": "wind", "set": {"controller:pd.ki": [3.0, 10.0, 0.7,
+                                                                           5.0]}}]}})
+    paper, integral = bundled.cases
+    assert _profiles(paper) == [] and _profiles(integral) == ["wind"]
+    assert integral.factors["form"] == "integral"
+    # the profiles come before --set, which wins over them
+    assert integral.argv.index("--profile") < integral.argv.index("--set")
+    assert "controller:pd.ki=[3.0, 10.0, 0.7, 5.0]" in integral.argv
+    assert _profiles(spec.from_dict({"base": BASE}).cases[0]) == []
+
+
+@pytest.mark.parametrize("doc, named", [
+    ({"base": {**BASE, "profile": 3}}, "base.profile: a profile's name or path"),
+    ({"base": BASE, "factors": {"profile": [["wind", 2]]}}, "factors.profile: a profile's"),
+    ({"base": BASE, "factors": {"f": [{"name": "x", "profile": {"a": 1}, "set": {}}]}},
+     "factors.f.profile: a profile's"),
+])
+def test_a_bad_profile_value_is_refused_by_name(doc, named):
+    with pytest.raises(spec.CampaignError, match=named):
+        spec.from_dict(doc)

@@ -75,7 +75,7 @@ def _run_info(f: Flight) -> dict:
             "exit": run.get("exit"), "params_file": run.get("params_file"),
             "truncated_record": f.truncated, "truth_vehicle": run.get("truth_vehicle") or {},
             "odometry_decimation": run.get("odometry_decimation"),
-            "sensing": run.get("sensing")}
+            "sensing": run.get("sensing"), "profiles": run.get("profiles") or []}
 
 
 def _step_metrics(f: Flight, segments: list[dict], opts: Options, warnings: list) -> dict | None:

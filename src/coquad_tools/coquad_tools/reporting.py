@@ -88,6 +88,19 @@ def setpoints_markdown(setpoints: list[dict]) -> list[str]:
     return out + [_md_table(["from t [s]", "set-point NED [m]"], rows), ""]
 
 
+def profiles_markdown(profiles: list[dict]) -> list[str]:
+    """The launcher profiles flown (run.json's ``profiles``), in order: what each set."""
+    if not profiles:
+        return []
+    rows = [(p["name"], p["description"], "; ".join(
+        [f"{k}: {json.dumps(v)}" for k, v in p.get("options", {}).items()]
+        + [f"{k} = {json.dumps(v)}" for k, v in p.get("set", {}).items()]))
+        for p in profiles]
+    return ["## Profiles", "", "Composed in order (a later one wins; `--set` and the options "
+            "given on the command line win over them); files and values in run.json.", "",
+            _md_table(["profile", "what it is", "options; parameters"], rows), ""]
+
+
 def render_markdown(m: dict, figure_paths: Sequence[Path]) -> str:
     run = m["run"]
     out = [f"# coquad flight report: {run['directory']}", ""]
@@ -103,6 +116,7 @@ def render_markdown(m: dict, figure_paths: Sequence[Path]) -> str:
             ("exit", json.dumps(run.get("exit")) if run.get("exit") is not None else None),
             ("record truncated", run.get("truncated_record"))]
     out += ["## Run", "", _md_table(["", ""], [(k, _f(v)) for k, v in info]), ""]
+    out += profiles_markdown(run.get("profiles") or [])
     if run.get("truth_vehicle"):           # the plant flies another vehicle
         out += ["## Model mismatch (the plant's vehicle vs the one the nodes believe)", "",
                 _md_table(["parameter", "believed", "flown"],
