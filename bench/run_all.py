@@ -19,14 +19,16 @@ from pathlib import Path
 import subprocess
 import sys
 
-from coquad_bringup import cpu_latency
+from coquad_bringup import cpu_latency, profiles
 from coquad_bringup.scheduling import Placement, check_allowed
 
 HERE = Path(__file__).resolve().parent
 ROOT = HERE.parent
-# the real-time set-up (docs/performance.md): the critical path on SCHED_FIFO, idle CPUs
-# polling; no node reads /clock, so no use_sim_time override is needed
-REALTIME_SETUP = ("--fifo", "50", "--cpu-latency", "0")
+# the real-time set-up (docs/performance.md; the launcher's profile `realtime`, whose rate the
+# bench's --rates replace): the critical path on SCHED_FIFO, idle CPUs polling; no node reads
+# /clock, so no use_sim_time override is needed
+_REALTIME = profiles.load("realtime").options
+REALTIME_SETUP = ("--fifo", str(_REALTIME["fifo"]), "--cpu-latency", str(_REALTIME["cpu_latency"]))
 
 
 def ensure_rotorpy() -> None:
@@ -58,7 +60,7 @@ def main() -> int:
         run("realtime.py", "--rates", "250", "500", "--duration", "15" if q else "60",
             "--domain-id", str(d + 7)),
     ]
-    refused = check_allowed(Placement(fifo=50)) or cpu_latency.check_allowed()
+    refused = check_allowed(Placement(fifo=_REALTIME["fifo"])) or cpu_latency.check_allowed()
     if refused:
         print(f"\n## realtime.py with the real-time set-up: skipped ({refused})\n", flush=True)
     else:

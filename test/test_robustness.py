@@ -9,6 +9,7 @@ too. The integral forms are flown by name (``--profile wind``); one test flies t
 against the documented form's six parameters.
 """
 
+import json
 import math
 
 import numpy as np
@@ -128,6 +129,10 @@ def test_the_wind_campaigns_fly_the_profile_by_name():
     assert {c.factors["form"]: flies_it(c) for c in wind} == {"integral": True, "paper": False}
     sweep = spec.load(campaigns / "wind_sweep.yaml").cases
     assert len(sweep) == 32 and all(flies_it(c) for c in sweep)
+    # docs/robustness.md explains each of the profile's values: the profile's
+    doc = (campaigns.parent / "docs" / "robustness.md").read_text()
+    for key, value in sets_of(WIND).items():
+        assert f"`{key}: {json.dumps(value)}`" in doc, key
 
 
 #: the robustness table's integral form as docs/robustness.md states it, parameter by
@@ -161,7 +166,11 @@ def test_profile_wind_flies_the_documented_integral_form_bit_for_bit(tmp_path):
             assert np.array_equal(a.fields[k], b.fields[k]), k
     # the form is not the paper's: the comparison above compares different flights
     assert not np.array_equal(by_profile.state["position_ned_m"], paper.state["position_ned_m"])
-    assert by_profile.run["profiles"][0]["set"] == DOCUMENTED_INTEGRAL
+    assert by_profile.run["profiles"][0]["set"] == DOCUMENTED_INTEGRAL     # run.json
+    report = (tmp_path / "profile" / "report.md").read_text()
+    assert "## Profiles" in report and "| wind |" in report and \
+        "guidance:pd.max_bank_rad = 0.6981" in report
+    assert "## Profiles" not in (tmp_path / "sets" / "report.md").read_text()
 
 
 MISMATCH = ("--set", "sim:truth.payload_mass_scale=1.2",
