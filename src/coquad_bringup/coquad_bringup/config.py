@@ -31,6 +31,31 @@ def profiles_dir() -> Path:
     return _share() / "profiles"
 
 
+def shipped(directory: Path) -> tuple[str, ...]:
+    """The shipped files of ``directory`` (vehicles, profiles): their names, sorted."""
+    return tuple(sorted(p.stem for p in directory.glob("*.yaml")))
+
+
+def shipped_or_path(option: str, spec: str, directory: Path) -> Path:
+    """The file ``option spec`` names (``--vehicle``, ``--profile``): the shipped
+    ``directory/spec.yaml``, else the path ``spec``; raises ``UsageError`` listing the shipped
+    ones."""
+    import difflib
+
+    from coquad_bringup.schema import UsageError
+    names = shipped(directory)
+    if spec in names:
+        return directory / f"{spec}.yaml"
+    path = Path(spec)
+    if path.is_file():
+        return path
+    near = difflib.get_close_matches(spec, names, n=1, cutoff=0.6)
+    hint = f" (did you mean {near[0]!r}?)" if near else ""
+    kind = option.removeprefix("--")
+    raise UsageError(f"{option} {spec}: no shipped {kind} of that name and no such file"
+                     f"{hint}; shipped: {', '.join(names)}")
+
+
 def fastdds_profile_file() -> Path:
     """config/fastdds.xml: announce every 1 s (the file says why)."""
     return _share() / "fastdds.xml"

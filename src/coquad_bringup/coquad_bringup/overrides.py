@@ -14,6 +14,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 import difflib
 import math
+from pathlib import Path
 import re
 from typing import TYPE_CHECKING, Any
 
@@ -107,6 +108,17 @@ _Loader.add_implicit_resolver(
 def load_yaml(text: str):
     """YAML text as ROS 2 reads it (``_Loader``); raises ``yaml.YAMLError``."""
     return yaml.load(text, Loader=_Loader)  # noqa: S506 - a SafeLoader
+
+
+def read_named_yaml(option: str, spec: str, path) -> tuple[str, Any]:
+    """A file an option names (``--vehicle``, ``--profile``) read as YAML: ``(where, doc)``,
+    ``where`` the option, the name and the file for messages; raises ``UsageError``."""
+    where = f"{option} {spec}" + ("" if str(path) == spec else f" ({path})")
+    try:
+        return where, load_yaml(Path(path).read_text(encoding="utf-8"))
+    except (OSError, yaml.YAMLError) as exc:
+        first = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
+        raise UsageError(f"{where}: {first}") from None
 
 
 def parse_value(text: str):

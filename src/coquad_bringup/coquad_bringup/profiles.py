@@ -23,8 +23,6 @@ import difflib
 from pathlib import Path
 from typing import Any
 
-import yaml
-
 from coquad_bringup import config
 from coquad_bringup.schema import UsageError
 
@@ -57,34 +55,21 @@ class Profile:
 
 def names() -> tuple[str, ...]:
     """The shipped profiles, sorted."""
-    return tuple(sorted(p.stem for p in config.profiles_dir().glob("*.yaml")))
+    return config.shipped(config.profiles_dir())
 
 
 def resolve(spec: str) -> Path:
     """The file ``--profile spec`` names: a shipped profile's, else the path ``spec``; raises
     ``UsageError`` listing the shipped ones."""
-    if spec in names():
-        return config.profiles_dir() / f"{spec}.yaml"
-    path = Path(spec)
-    if path.is_file():
-        return path
-    near = difflib.get_close_matches(spec, names(), n=1, cutoff=0.6)
-    hint = f" (did you mean {near[0]!r}?)" if near else ""
-    raise UsageError(f"--profile {spec}: no shipped profile of that name and no such file"
-                     f"{hint}; shipped: {', '.join(names())}")
+    return config.shipped_or_path("--profile", spec, config.profiles_dir())
 
 
 def load(spec: str) -> Profile:
     """Read and check the profile ``spec`` names; raises ``UsageError``, one line starting
     with ``--profile SPEC (FILE)``, naming what is wrong."""
-    from coquad_bringup.overrides import load_yaml
+    from coquad_bringup.overrides import read_named_yaml
     path = resolve(spec)
-    where = f"--profile {spec}" + ("" if str(path) == spec else f" ({path})")
-    try:
-        doc = load_yaml(path.read_text(encoding="utf-8"))
-    except (OSError, yaml.YAMLError) as exc:
-        first = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
-        raise UsageError(f"{where}: {first}") from None
+    where, doc = read_named_yaml("--profile", spec, path)
     if not isinstance(doc, dict) or set(doc) - set(_KEYS):
         extra = sorted(set(doc) - set(_KEYS)) if isinstance(doc, dict) else []
         raise UsageError(f"{where}: a profile is a mapping of {', '.join(_KEYS)}"

@@ -22,10 +22,8 @@ import difflib
 from pathlib import Path
 from typing import Any
 
-import yaml
-
 from coquad_bringup import config
-from coquad_bringup.overrides import load_yaml, typed_like
+from coquad_bringup.overrides import read_named_yaml, typed_like
 from coquad_bringup.schema import UsageError
 
 #: the parameters that place the agents: a file that sets one sets them all (one per agent)
@@ -43,21 +41,13 @@ class VehicleFile:
 
 def names() -> tuple[str, ...]:
     """The shipped vehicles, sorted."""
-    return tuple(sorted(p.stem for p in config.vehicles_dir().glob("*.yaml")))
+    return config.shipped(config.vehicles_dir())
 
 
 def resolve(spec: str) -> Path:
     """The file ``--vehicle spec`` names: a shipped vehicle's, else the path ``spec``;
     raises ``UsageError`` listing the shipped ones."""
-    if spec in names():
-        return config.vehicles_dir() / f"{spec}.yaml"
-    path = Path(spec)
-    if path.is_file():
-        return path
-    near = difflib.get_close_matches(spec, names(), n=1, cutoff=0.6)
-    hint = f" (did you mean {near[0]!r}?)" if near else ""
-    raise UsageError(f"--vehicle {spec}: no shipped vehicle of that name and no such file"
-                     f"{hint}; shipped: {', '.join(names())}")
+    return config.shipped_or_path("--vehicle", spec, config.vehicles_dir())
 
 
 def load(spec: str) -> VehicleFile:
@@ -69,12 +59,7 @@ def load(spec: str) -> VehicleFile:
     from coquad_model.params import VEHICLE_PARAMETERS, flatten
     from coquad_model.schema import check_value
     path = resolve(spec)
-    where = f"--vehicle {spec}" + ("" if str(path) == spec else f" ({path})")
-    try:
-        doc = load_yaml(path.read_text(encoding="utf-8"))
-    except (OSError, yaml.YAMLError) as exc:
-        first = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
-        raise UsageError(f"{where}: {first}") from None
+    where, doc = read_named_yaml("--vehicle", spec, path)
     if not (isinstance(doc, dict) and set(doc) == {"/**"} and isinstance(doc["/**"], dict)
             and isinstance(doc["/**"].get("ros__parameters"), dict)):
         raise UsageError(f"{where}: a vehicle file is a ROS 2 parameters file with one "
