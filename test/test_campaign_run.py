@@ -96,8 +96,9 @@ def test_resume_after_an_interruption_flies_only_what_is_left(tmp_path):
 
 
 def test_four_case_campaign_on_a_local_ray_instance(tmp_path):
+    """Ray and the process pool fly the same cases (a launcher profile as a factor too)."""
     ray = pytest.importorskip("ray")
-    path = write_campaign(tmp_path, {"controller": ["tlqr", "pd"], "sim:seed": [1, 2]})
+    path = write_campaign(tmp_path, {"controller": ["tlqr", "pd"], "profile": [[], "wind"]})
     camp = spec.load(path)
     ray.init(num_cpus=2, include_dashboard=False, log_to_driver=False)
     try:
@@ -108,6 +109,11 @@ def test_four_case_campaign_on_a_local_ray_instance(tmp_path):
     assert len(results) == 4
     keys = ("status", "final_horizontal_error_m", "position_rms_m", "altitude_rms_m")
     assert [[r[k] for k in keys] for r in results] == [[r[k] for k in keys] for r in local]
+    for where in ("ray", "local"):
+        flown = {c.factors["profile"]: [p["name"] for p in json.loads(
+            (execute.case_dir(tmp_path / where, c) / "run.json").read_text())["profiles"]]
+            for c in camp.cases}
+        assert flown == {"none": [], "wind": ["wind"]}, where
 
 
 def test_one_case_from_the_command_line(tmp_path, capsys):

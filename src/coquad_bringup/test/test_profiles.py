@@ -10,7 +10,7 @@ import pytest
 
 from coquad_bringup import cli, profiles
 from coquad_bringup.exits import EXIT_USAGE
-from coquad_bringup.planning import UsageError, plan
+from coquad_bringup.planning import LaunchRequest, UsageError, plan
 
 SHIPPED = ("detector", "px4", "realtime", "realtime-odometry", "wind")
 
@@ -155,3 +155,10 @@ def test_run_json_records_each_profile_as_flown():
         wind["description"]
     assert info["mode"] == "lockstep"                   # what flew: the explicit option
     assert plan_of().run_info()["profiles"] == []
+
+
+def test_a_request_made_in_code_flies_its_profiles_parameters():
+    assert plan(LaunchRequest(profiles=("wind",))).node_parameters["guidance"][
+        "pd.kp_rad_m"] == 0.65
+    with pytest.raises(UsageError, match="^--profile wnd: no shipped profile"):
+        plan(LaunchRequest(profiles=("wnd",)))
