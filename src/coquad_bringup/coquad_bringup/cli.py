@@ -77,10 +77,6 @@ def _request(a: argparse.Namespace) -> LaunchRequest:
            "pin_chain": bool(given["pin_chain"])})
 
 
-def _profile_names() -> tuple[str, ...]:
-    return profiles.names()
-
-
 def _vehicle_names() -> tuple[str, ...]:
     from coquad_bringup import vehicles
     return vehicles.names()
@@ -124,7 +120,7 @@ def _parser(raising: bool = False) -> _Parser:
                    help="override one parameter of one node (or '**'), e.g. sim:failsafe=hold")
     p.add_argument("--profile", action="append", default=[], metavar="NAME|PATH",
                    help="fly a documented form: a shipped profile (" + ", ".join(
-                       _profile_names()) + ") or the path of one (parameters and launcher "
+                       profiles.names()) + ") or the path of one (parameters and launcher "
                        "options); repeatable, a later one wins; over --params and --vehicle, "
                        "under --set and the options given here")
     for name, text in WALL_SECONDS.items():
