@@ -9,6 +9,13 @@ config/px4_bridge.yaml, ``arm:=true``) turn ``agent_j/cmd`` into PX4 setpoints; 
 status, odometry) and the rigid system, de-normalising the setpoints through PX4's
 allocation, and publishes its truth on ``coquad/ground_truth``. Then one bridge's command
 stream is cut: its watchdog must stop the heartbeat and command a landing.
+
+Once per PX4 release line (``px4_release``; the stand-in speaks that line's topics and
+definitions, ``coquad_px4.releases``): the whole mission and the cut on the default (newest)
+line, a short flight (armed in offboard, every step answered, the estimate equal to the truth,
+the agents reported ok) on each other line. What differs between lines is the topics' names and
+layouts, which this flight exercises end to end; the mapping itself is tested in-process
+(test_px4_releases).
 """
 
 from __future__ import annotations
@@ -28,6 +35,7 @@ import pytest
 
 from coquad_interfaces.msg import SystemState
 from coquad_model.agent_health import HEALTH_OK
+from coquad_px4.releases import DEFAULT_LINE, LINES
 from coquad_ros import qos, topics
 from coquad_ros.conversions import state_to_list
 from coquad_testing.graph_run import start_launcher
@@ -41,6 +49,7 @@ pytestmark = pytest.mark.graph
 GOAL_XY_NED_M = (2.0, 1.0)
 ALTITUDE_M = 3.0
 DURATION_S = 10.0
+SHORT_S = 2.0               # the other lines' flight: engaged, stepping, estimating
 TIMEOUT_S = 150.0
 
 
@@ -60,10 +69,14 @@ def _bridge(n: int, arm_file: Path) -> subprocess.Popen:
                             env=dict(os.environ))
 
 
-def test_two_agents_fly_the_setpoint_mission_through_px4_bridges(ros_context, ros_domain,
-                                                                 tmp_path):
+@pytest.mark.parametrize("px4_release", LINES)
+def test_two_agents_fly_the_setpoint_mission_through_px4_bridges(px4_release, ros_context,
+                                                                 ros_domain, tmp_path):
+    full = px4_release == DEFAULT_LINE
+    duration_s = DURATION_S if full else SHORT_S
     model = default_model()
-    plant = Px4StandInPlant(model, DURATION_S, estimator=True, context=ros_context)
+    plant = Px4StandInPlant(model, duration_s, estimator=True, px4_release=px4_release,
+                            context=ros_context)
     odom_seen = threading.Event()
     odoms: list[Odometry] = []
     states: dict[str, dict[int, np.ndarray]] = {topics.STATE: {}, topics.GROUND_TRUTH: {}}
@@ -83,13 +96,13 @@ def test_two_agents_fly_the_setpoint_mission_through_px4_bridges(ros_context, ro
     stop_spin = spin_in_thread(plant)
     arm_file = tmp_path / "arm.yaml"
     arm_file.write_text("/**/px4_bridge:\n  ros__parameters:\n    arm: true\n"
-                        "    use_sim_time: true\n")
+                        f"    use_sim_time: true\n    px4_release: \"{px4_release}\"\n")
     bridges = [_bridge(1, arm_file), _bridge(2, arm_file)]
     launcher = WatchedLauncher(start_launcher(
-        tmp_path / "run", ros_domain, "--without", "sim", "--duration", str(DURATION_S),
+        tmp_path / "run", ros_domain, "--without", "sim", "--duration", str(duration_s),
         "--no-report", "--sensing", "odometry", "--set", "estimator:step_source=odometry",
         "--set", f"guidance:setpoint_xy_ned_m=[{GOAL_XY_NED_M[0]},{GOAL_XY_NED_M[1]}]"),
-        "launcher --without sim (PX4 bridges)")
+        f"launcher --without sim (PX4 {px4_release} bridges)")
     try:
         assert plant.all_armed.wait(60.0), (
             f"the bridges never got both stand-in PX4s armed in offboard; "
@@ -101,9 +114,10 @@ def test_two_agents_fly_the_setpoint_mission_through_px4_bridges(ros_context, ro
         x = plant.last_state
         horizontal = math.dist(x[0:2], GOAL_XY_NED_M)
         altitude_err = abs(-x[2] - ALTITUDE_M)
-        print(f"final NED {np.round(x[0:3], 4).tolist()}: {horizontal:.4f} m from the goal, "
-              f"altitude error {altitude_err:.4f} m; steps {plant.final_step}")
-        assert horizontal < 0.3 and altitude_err < 0.1, np.round(x[0:3], 3)
+        print(f"PX4 {px4_release}: final NED {np.round(x[0:3], 4).tolist()}: {horizontal:.4f} m "
+              f"from the goal, altitude error {altitude_err:.4f} m; steps {plant.final_step}")
+        if full:
+            assert horizontal < 0.3 and altitude_err < 0.1, np.round(x[0:3], 3)
         # every step answered by both vehicles' setpoints, no lockstep timeout
         assert plant.lockstep_timeouts == 0
         assert plant.steps_with_setpoints == plant.final_step
@@ -114,7 +128,8 @@ def test_two_agents_fly_the_setpoint_mission_through_px4_bridges(ros_context, ro
         assert odom_seen.wait(10.0), "no agent_1/odometry"
         last = odoms[-1]
         assert last.header.frame_id == "map" and last.child_frame_id == "agent_1/base_link"
-        assert last.pose.pose.position.z == pytest.approx(ALTITUDE_M + 0.06, abs=0.15)
+        if full:
+            assert last.pose.pose.position.z == pytest.approx(ALTITUDE_M + 0.06, abs=0.15)
         # the estimate is the stand-in's truth carried from both vehicles' odometry (exact
         # odometry: only PX4's float32 fields and the arithmetic of lever arms, yaws, frames
         # and the average stand between them)
@@ -124,7 +139,7 @@ def test_two_agents_fly_the_setpoint_mission_through_px4_bridges(ros_context, ro
         print(f"estimate vs the stand-in's truth: worst {worst:.2e} over {len(est)} steps")
         assert worst < 1e-5
         m = json.loads((tmp_path / "run" / "metrics.json").read_text())   # the launcher's
-        assert m["run"]["recorded_sim_time_s"] == pytest.approx(DURATION_S, abs=0.01)
+        assert m["run"]["recorded_sim_time_s"] == pytest.approx(duration_s, abs=0.01)
         # each bridge, its agent's driver in place of the sim, reported it: lost while
         # disarmed, ok once armed in offboard on fresh commands; recorded, none refused
         flight = read_run(tmp_path / "run")
@@ -133,6 +148,8 @@ def test_two_agents_fly_the_setpoint_mission_through_px4_bridges(ros_context, ro
             assert any(r.health == HEALTH_OK and r.armed and r.link_ok for r in reports), (
                 j, reports)
 
+        if not full:
+            return
         # cut the commands: the launcher (its allocator) stops; the plant stands still, so
         # /clock is frozen and only the bridges' wall-clock backstop (cmd_timeout_wall_s,
         # 3 s) can see it. Each bridge must stop its heartbeat and command a landing.

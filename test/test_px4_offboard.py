@@ -9,13 +9,17 @@ from __future__ import annotations
 import pytest
 
 from coquad_px4 import offboard as ob
+from coquad_px4 import topics as px4_topics
 from coquad_px4.offboard import OffboardSequencer, Phase, SequencerConfig
+from coquad_px4.releases import LINES, RELEASES
 from coquad_testing.px4_commander import StandInCommander
 
 
-def test_constants_are_px4_msgs_v1_15():
+@pytest.mark.parametrize("line", LINES)
+def test_constants_are_those_of_every_lines_px4_msgs(line):
     px4 = pytest.importorskip("px4_msgs.msg")
-    c, a, s = px4.VehicleCommand, px4.VehicleCommandAck, px4.VehicleStatus
+    c, a, s = (getattr(px4, RELEASES[line].topic(base).layout) for base in (
+        px4_topics.VEHICLE_COMMAND, px4_topics.VEHICLE_COMMAND_ACK, px4_topics.VEHICLE_STATUS))
     assert (ob.CMD_NAV_LAND, ob.CMD_DO_SET_MODE, ob.CMD_COMPONENT_ARM_DISARM) == (
         c.VEHICLE_CMD_NAV_LAND, c.VEHICLE_CMD_DO_SET_MODE, c.VEHICLE_CMD_COMPONENT_ARM_DISARM)
     assert (ob.RESULT_ACCEPTED, ob.RESULT_TEMPORARILY_REJECTED, ob.RESULT_DENIED,

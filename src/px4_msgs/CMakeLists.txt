@@ -1,7 +1,7 @@
-# px4_msgs (coquad's subset): the seven PX4 v1.15.4 message definitions coquad_px4 uses,
-# copied field for field from github.com/PX4/px4_msgs tag v1.15.4 (commit a1045ec).
-# A user's own px4_msgs, built from PX4's repository, replaces this package: same name,
-# same message names and fields.
+# px4_msgs (coquad's subset): the seven PX4 message definitions coquad_px4 uses, byte for
+# byte from github.com/PX4/px4_msgs tag v1.17.0 (the wire layout of PX4 v1.16 and v1.17),
+# and VehicleStatusV0, tag v1.15.4's VehicleStatus (the layout of PX4 v1.15); README.md
+# lists the tag and hash of each file.
 cmake_minimum_required(VERSION 3.16)
 project(px4_msgs C CXX)
 
@@ -16,6 +16,7 @@ rosidl_generate_interfaces(${PROJECT_NAME}
   "msg/VehicleCommand.msg"
   "msg/VehicleCommandAck.msg"
   "msg/VehicleStatus.msg"
+  "msg/VehicleStatusV0.msg"
   "msg/VehicleOdometry.msg"
   DEPENDENCIES builtin_interfaces
 )

@@ -17,8 +17,9 @@
     stale_action: "land"
     # [Hz] heartbeat and setpoint re-send rate (wall clock), >= 10
     heartbeat_rate_hz: 20.0
-    # PX4 v1.15 topic; v1.16 and later: fmu/out/vehicle_status_v1
-    status_topic: "fmu/out/vehicle_status"
+    # PX4's release line on this vehicle: v1.15, v1.16 or v1.17 (the topic names and message
+    # versions it speaks, src/coquad_px4/README.md "PX4 release lines")
+    px4_release: "v1.17"
     # CA_ROTORn_* as set in PX4 (n = 0..3 = coquad rotors 1..4). [0.0]: derived from
     # vehicle.quad. When set, the bridge refuses to start if they differ from vehicle.quad
     # by more than geometry_tolerance. Default vehicle (OS4, l = 0.23 m,
@@ -39,7 +40,7 @@
     cmd_timeout_s: 0.1
     stale_action: "land"
     heartbeat_rate_hz: 20.0
-    status_topic: "fmu/out/vehicle_status"
+    px4_release: "v1.17"
     ca_rotor_px_m: [-0.23, 0.0, 0.23, 0.0]
     ca_rotor_py_m: [0.0, 0.23, 0.0, -0.23]
     ca_rotor_pz_m: [0.0, 0.0, 0.0, 0.0]

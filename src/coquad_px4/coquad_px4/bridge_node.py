@@ -4,8 +4,10 @@ Thin: ``Px4Allocation`` (``normalisation.py``) turns the eq. 21 command of ``age
 into PX4's normalised thrust and torque setpoints, ``OffboardSequencer`` (``offboard.py``)
 decides when the heartbeat flows and which VehicleCommand to send, ``px4_to_rep103``
 (``odometry.py``) converts PX4's odometry, ``messages_ros.py`` builds the messages and the
-status. This node keeps the clocks and the counters and publishes. Setpoints carry
+status, ``ToPx4`` writes to PX4. This node keeps the clocks and the counters. Setpoints carry
 ``timestamp_sample`` = the command's ``header.stamp`` (the state it answers) in microseconds.
+PX4's topic names and message versions are those of ``px4_release`` (``releases.py``;
+``px4_endpoints.py`` reads and writes them).
 As its agent's driver it publishes ``agent_j/status`` (``health.py``: from VehicleStatus and
 its own command watchdog) on change and every ``status_period_s``.
 """
@@ -21,33 +23,27 @@ from std_srvs.srv import Trigger
 
 from coquad_interfaces.msg import AgentCommand, AgentStatus
 from coquad_model.model import VehicleModel
-from coquad_px4 import px4_qos
+from coquad_px4 import px4_qos, releases
 from coquad_px4 import topics as px4_topics
 from coquad_px4.config import BRIDGE_PARAMETERS, bridge_config
 from coquad_px4.health import ReportClock, px4_report
 from coquad_px4.messages_ros import (
-    Setpoints,
+    ToPx4,
     bridge_status,
-    offboard_mode,
     px4_odometry,
-    vehicle_command,
 )
 from coquad_px4.normalisation import Px4Allocation
 from coquad_px4.odometry import OdometryError
 from coquad_px4.offboard import OffboardSequencer, Phase
+from coquad_px4.px4_endpoints import px4_reader
 from coquad_ros import qos, topics
 from coquad_ros.conversions import fill_agent_status, new_agent_status
 from coquad_ros.diagnostics import DiagnosticsPublisher
 from coquad_ros.node_main import node_main
 from coquad_ros.parameters import declare_specs, declare_vehicle
 from coquad_ros.writer_gate import WriterGate, msg_step, with_values
-from px4_msgs.msg import (
-    OffboardControlMode,
-    VehicleCommand,
-    VehicleCommandAck,
-    VehicleOdometry,
-    VehicleStatus,
-)
+
+STATUS_TOPICS = releases.status_topics()      # every line's: the hint's evidence
 
 
 class Px4BridgeNode(Node):
@@ -64,14 +60,10 @@ class Px4BridgeNode(Node):
         self.alloc = Px4Allocation(cfg.geometry)
         self.seq = OffboardSequencer(cfg.sequencer)
         self._steady = Clock(clock_type=ClockType.STEADY_TIME)
-        j = cfg.agent_index
-        self.counters = dict(commands=0, clamped=0, invalid=0, heartbeats=0,
+        j, px4 = cfg.agent_index, cfg.release
+        self.counters = dict(commands=0, clamped=0, invalid=0, heartbeats=0, status_in=0,
                              odometry_in=0, odometry_invalid=0, vehicle_commands=0)
-        self._pub_mode = self.create_publisher(OffboardControlMode,
-                                               px4_topics.OFFBOARD_CONTROL_MODE, px4_qos.TO_PX4)
-        self._setpoints = Setpoints(self)
-        self._pub_cmd = self.create_publisher(VehicleCommand, px4_topics.VEHICLE_COMMAND,
-                                              px4_qos.TO_PX4)
+        self._to_px4 = ToPx4(self, px4)
         self._pub_odom = self.create_publisher(
             Odometry, cfg.graph_topic(topics.agent_odometry(j)), qos.CONTROL)
         self._diagnostics = DiagnosticsPublisher(self, cfg.graph_topic(topics.DIAGNOSTICS))
@@ -86,12 +78,10 @@ class Px4BridgeNode(Node):
         self.create_subscription(AgentCommand, cmd_topic,
                                  self.writers.wrap(cmd_topic, self._on_command, msg_step),
                                  qos.CONTROL)
-        self.create_subscription(VehicleStatus, cfg.status_topic, self._on_status,
-                                 px4_qos.FROM_PX4)
-        self.create_subscription(VehicleCommandAck, px4_topics.VEHICLE_COMMAND_ACK,
-                                 self._on_ack, px4_qos.FROM_PX4)
-        self.create_subscription(VehicleOdometry, px4_topics.VEHICLE_ODOMETRY, self._on_odom,
-                                 px4_qos.FROM_PX4)
+        for base, handler in ((px4_topics.VEHICLE_STATUS, self._on_status),
+                              (px4_topics.VEHICLE_COMMAND_ACK, self._on_ack),
+                              (px4_topics.VEHICLE_ODOMETRY, self._on_odom)):
+            px4_reader(self, px4.topic(base), handler, px4_qos.FROM_PX4)
         for name, handler in (("~/engage", self.seq.request_engage),
                               ("~/land", self.seq.request_land),
                               ("~/disarm", self.seq.request_disarm)):
@@ -132,19 +122,17 @@ class Px4BridgeNode(Node):
         self._step = msg.step
         self.counters["commands"] += 1
         self.counters["clamped"] += out.clamped
-        self._setpoints.set((msg.header.stamp.sec * 1_000_000_000
+        self._to_px4.set((msg.header.stamp.sec * 1_000_000_000
                              + msg.header.stamp.nanosec) // 1000, out)
         self.seq.on_command(self._now_node_s(), self._now_wall_s())
         if self.seq.phase in (Phase.IDLE, Phase.SETTING_OFFBOARD, Phase.ARMING, Phase.ACTIVE):
-            self._setpoints.publish(self.get_clock().now().nanoseconds // 1000)
+            self._to_px4.publish(self.get_clock().now().nanoseconds // 1000)
 
     def _tick(self) -> None:
         actions = self.seq.tick(self._now_wall_s(), self._now_node_s())
         if actions.heartbeat:
-            self._pub_mode.publish(offboard_mode(self.get_clock().now().nanoseconds // 1000))
+            self._to_px4.heartbeat(self.get_clock().now().nanoseconds // 1000)
             self.counters["heartbeats"] += 1
-            if self._setpoints.have:
-                self._setpoints.publish(self.get_clock().now().nanoseconds // 1000)
         for c in actions.commands:
             self._send(c)
         if self.seq.phase is Phase.FAILED and self.seq.error != getattr(self, "_logged", ""):
@@ -160,23 +148,23 @@ class Px4BridgeNode(Node):
             self._pub_status.publish(fill_agent_status(m, r))
 
     def _send(self, c) -> None:
-        cmd = vehicle_command(c, self.get_clock().now().nanoseconds // 1000, self.config)
-        self._pub_cmd.publish(cmd)
+        cmd = self._to_px4.command(c, self.get_clock().now().nanoseconds // 1000, self.config)
         self.counters["vehicle_commands"] += 1
         self.get_logger().info(f"VehicleCommand {c.command} ({c.param1}, {c.param2}) -> "
                                f"system {cmd.target_system} ({self.seq.phase.value})")
 
-    def _on_status(self, msg: VehicleStatus) -> None:
+    def _on_status(self, msg) -> None:
+        self.counters["status_in"] += 1
         before = self.seq.phase
         self._px4_failsafe = msg.failsafe
         self.seq.on_status(msg.nav_state, msg.arming_state)
         if self.seq.phase is not before:
             self.get_logger().info(f"phase {before.value} -> {self.seq.phase.value}")
 
-    def _on_ack(self, msg: VehicleCommandAck) -> None:
+    def _on_ack(self, msg) -> None:
         self.seq.on_ack(self._now_wall_s(), msg.command, msg.result)
 
-    def _on_odom(self, msg: VehicleOdometry) -> None:
+    def _on_odom(self, msg) -> None:
         self.counters["odometry_in"] += 1
         try:
             out, referenced = px4_odometry(msg, self.config, self.get_clock().now().nanoseconds)
@@ -193,8 +181,12 @@ class Px4BridgeNode(Node):
         self._pub_odom.publish(out)
 
     def _publish_diagnostics(self) -> None:
-        self._diagnostics.publish(with_values(bridge_status(self.seq, self.config, self.counters),
-                                              self.writers))
+        hint = "" if self.counters["status_in"] else releases.line_hint(
+            self.config.px4_release, {t: self.count_publishers(t) for t in STATUS_TOPICS})
+        if hint:
+            self.get_logger().error(hint, throttle_duration_sec=10.0)
+        self._diagnostics.publish(with_values(
+            bridge_status(self.seq, self.config, self.counters, hint), self.writers))
 
 
 main = node_main(Px4BridgeNode)

@@ -13,6 +13,7 @@ from coquad_model.schema import ParameterSpec, check_value
 from coquad_model.vehicle import QuadrotorSpec
 from coquad_px4.normalisation import AXIS_UP_FRD, RotorGeometry, geometry_from_quadrotor
 from coquad_px4.offboard import STALE_ACTIONS, SequencerConfig
+from coquad_px4.releases import DEFAULT_LINE, LINES, Release, release
 
 ODOMETRY_STAMPS = ("px4", "receipt")
 
@@ -48,8 +49,11 @@ BRIDGE_PARAMETERS: tuple[ParameterSpec, ...] = (
                   "accepted command (wall clock)"),
     ParameterSpec("command_retries", 2, "[-] resends after an ack timeout or a temporary "
                   "rejection"),
-    ParameterSpec("status_topic", "fmu/out/vehicle_status", "PX4's VehicleStatus topic "
-                  "(v1.15; v1.16 and later: fmu/out/vehicle_status_v1)"),
+    ParameterSpec("px4_release", DEFAULT_LINE, "PX4's release line on the vehicle: picks each "
+                  "PX4 topic's name and message version (releases.py; v1.16 and later: "
+                  "fmu/out/vehicle_status_v1). The newest by default; a wrong line never arms "
+                  "(no VehicleStatus confirms a command) and the diagnostics name the line PX4 "
+                  "publishes", choices=LINES),
     ParameterSpec("odometry_stamp", "px4", "agent_j/odometry stamp: px4 (timestamp_sample, "
                   "needs UXRCE_DDS_SYNCT = 1 so that PX4's clock is the host's) or receipt "
                   "(node clock on arrival)", choices=ODOMETRY_STAMPS),
@@ -79,7 +83,7 @@ class BridgeConfig:
     source_component: int
     arm: bool
     heartbeat_rate_hz: float
-    status_topic: str
+    px4_release: str
     odometry_stamp: str
     geometry: RotorGeometry
     geometry_from_vehicle: bool
@@ -91,11 +95,16 @@ class BridgeConfig:
         ns = self.graph_namespace.strip("/")
         return f"/{ns}/{name}" if ns else f"/{name}"
 
+    @property
+    def release(self) -> Release:
+        """The PX4 release line's topics and messages (``releases.RELEASES``)."""
+        return release(self.px4_release)
+
     def describe(self, scale, namespace: str) -> str:
         """The bridge's start-up line: its PX4, geometry, setpoint ``scale`` (``Px4Allocation
         .scale``) and whether it arms."""
-        return (f"agent_{self.agent_index} -> PX4 system {self.sequencer.target_system} in "
-                f"{namespace}; CA_ROTORn_* "
+        return (f"agent_{self.agent_index} -> PX4 {self.px4_release} system "
+                f"{self.sequencer.target_system} in {namespace}; CA_ROTORn_* "
                 f"{'from vehicle.quad' if self.geometry_from_vehicle else 'configured, checked'}"
                 f"; scale roll/pitch {scale[0]:.5g} 1/(N m), yaw {scale[2]:.5g} 1/(N m), thrust "
                 f"{scale[5]:.5g} 1/N; "
@@ -155,7 +164,7 @@ def bridge_config(values: dict[str, Any], quad: QuadrotorSpec) -> BridgeConfig:
         agent_index=j, graph_namespace=str(values["graph_namespace"]), sequencer=seq,
         source_system=int(values["source_system"]),
         source_component=int(values["source_component"]), arm=bool(values["arm"]),
-        heartbeat_rate_hz=rate, status_topic=str(values["status_topic"]),
+        heartbeat_rate_hz=rate, px4_release=str(values["px4_release"]),
         odometry_stamp=values["odometry_stamp"], geometry=geom, geometry_from_vehicle=derived,
         diagnostics_period_s=float(values["diagnostics_period_s"]),
         status_period_s=float(values["status_period_s"]))

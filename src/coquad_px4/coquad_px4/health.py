@@ -1,7 +1,9 @@
 """The bridge as its agent's driver: ``agent_j/status`` from PX4's own topics and the bridge's
 offboard watchdog. Pure (the node feeds it; ``coquad_model.agent_health.AgentReport`` out).
 
-What the bridge sees (``px4_report``), PX4 v1.15:
+What the bridge sees (``px4_report``), in every PX4 release line (``releases.FIELDS_USED``:
+``nav_state``, ``arming_state`` and ``failsafe`` have the same name and type in v1.15's
+``VehicleStatus`` version 0 and in v1.16's and v1.17's version 1):
 
 * ``armed``: ``VehicleStatus.arming_state == ARMING_STATE_ARMED``;
 * ``failsafe``: ``VehicleStatus.failsafe`` (PX4's commander flies a failsafe action: RTL,

@@ -1,6 +1,7 @@
-"""The bridge's messages: PX4's offboard heartbeat and VehicleCommand, and the REP-103
-odometry the estimator reads (from PX4's), filled from the pure conversions (``odometry.py``,
-``offboard.py``); and the bridge's status. Node-side."""
+"""The bridge's messages: PX4's offboard heartbeat and VehicleCommand (of the release line's
+definitions, ``px4_endpoints.Px4Writer.message``), and the REP-103 odometry the estimator reads
+(from PX4's), filled from the pure conversions (``odometry.py``, ``offboard.py``); and the
+bridge's status. Node-side."""
 
 from __future__ import annotations
 
@@ -11,25 +12,22 @@ from coquad_px4 import px4_qos
 from coquad_px4 import topics as px4_topics
 from coquad_px4.odometry import px4_stamp_ns, px4_to_rep103
 from coquad_px4.offboard import Phase
+from coquad_px4.px4_endpoints import Px4Writer
 from coquad_ros import topics
-from px4_msgs.msg import (
-    OffboardControlMode,
-    VehicleCommand,
-    VehicleThrustSetpoint,
-    VehicleTorqueSetpoint,
-)
 
 
-class Setpoints:
-    """The newest thrust and torque setpoints (``normalisation.Px4Allocation``'s) and their
-    publishers on ``node``: ``timestamp_sample`` the command's stamp, ``timestamp`` when sent."""
+class ToPx4:
+    """The bridge's writers to PX4 (``fmu/in``) on ``node`` for PX4 ``release``
+    (``releases.Release``): the offboard heartbeat, the newest thrust and torque setpoints
+    (``normalisation.Px4Allocation``'s; ``timestamp_sample`` the command's stamp,
+    ``timestamp`` when sent) and VehicleCommand, each of the line's definition."""
 
-    def __init__(self, node) -> None:
-        self.thrust, self.torque = VehicleThrustSetpoint(), VehicleTorqueSetpoint()
-        self.thrust_pub = node.create_publisher(VehicleThrustSetpoint,
-                                                px4_topics.THRUST_SETPOINT, px4_qos.TO_PX4)
-        self.torque_pub = node.create_publisher(VehicleTorqueSetpoint,
-                                                px4_topics.TORQUE_SETPOINT, px4_qos.TO_PX4)
+    def __init__(self, node, release) -> None:
+        self.mode_pub, self.thrust_pub, self.torque_pub, self.command_pub = (
+            Px4Writer(node, release.topic(base), px4_qos.TO_PX4) for base in (
+                px4_topics.OFFBOARD_CONTROL_MODE, px4_topics.THRUST_SETPOINT,
+                px4_topics.TORQUE_SETPOINT, px4_topics.VEHICLE_COMMAND))
+        self.thrust, self.torque = self.thrust_pub.message(), self.torque_pub.message()
         self.have = False        # a setpoint was set: the heartbeat repeats it
 
     def set(self, sample_us: int, out) -> None:
@@ -40,30 +38,34 @@ class Setpoints:
         self.have = True
 
     def publish(self, now_us: int) -> None:
+        """The newest setpoints, sent at ``now_us``."""
         self.thrust.timestamp = self.torque.timestamp = now_us
         self.thrust_pub.publish(self.thrust)
         self.torque_pub.publish(self.torque)
 
+    def heartbeat(self, now_us: int) -> None:
+        """The offboard heartbeat (thrust and torque setpoints follow), then the newest
+        setpoints if there are any."""
+        mode = self.mode_pub.message()
+        mode.timestamp = now_us
+        mode.thrust_and_torque = True
+        self.mode_pub.publish(mode)
+        if self.have:
+            self.publish(now_us)
 
-def offboard_mode(timestamp_us: int) -> OffboardControlMode:
-    """The offboard heartbeat: thrust and torque setpoints follow."""
-    mode = OffboardControlMode()
-    mode.timestamp = timestamp_us
-    mode.thrust_and_torque = True
-    return mode
-
-
-def vehicle_command(c, timestamp_us: int, config) -> VehicleCommand:
-    """The ``offboard.Command`` ``c`` to the bridge's PX4 (``config``: ``BridgeConfig``)."""
-    cmd = VehicleCommand()
-    cmd.timestamp = timestamp_us
-    cmd.command, cmd.param1, cmd.param2 = c.command, float(c.param1), float(c.param2)
-    cmd.target_system = config.sequencer.target_system
-    cmd.target_component = 1
-    cmd.source_system = config.source_system
-    cmd.source_component = config.source_component
-    cmd.from_external = True
-    return cmd
+    def command(self, c, now_us: int, config):
+        """Send the ``offboard.Command`` ``c`` to the bridge's PX4 (``config``:
+        ``BridgeConfig``); the VehicleCommand sent."""
+        cmd = self.command_pub.message()
+        cmd.timestamp = now_us
+        cmd.command, cmd.param1, cmd.param2 = c.command, float(c.param1), float(c.param2)
+        cmd.target_system = config.sequencer.target_system
+        cmd.target_component = 1
+        cmd.source_system = config.source_system
+        cmd.source_component = config.source_component
+        cmd.from_external = True
+        self.command_pub.publish(cmd)
+        return cmd
 
 
 def px4_odometry(msg, config, now_ns: int) -> tuple[Odometry, bool]:
@@ -96,16 +98,20 @@ def odometry_message(o, agent_index: int, stamp_ns: int) -> Odometry:
     return out
 
 
-def bridge_status(seq, config, counters: dict) -> Status:
+def bridge_status(seq, config, counters: dict, release_hint: str = "") -> Status:
     """The bridge's status (``px4_bridge: agent_j``): the sequencer ``seq``'s phase and
-    counters, the node's ``counters``."""
-    if seq.phase is Phase.FAILED:
+    counters, the node's ``counters``; ``release_hint`` (``releases.line_hint``) when PX4
+    speaks another release line than ``px4_release``."""
+    if release_hint:
+        level, message = ERROR, release_hint
+    elif seq.phase is Phase.FAILED:
         level, message = ERROR, seq.error
     elif seq.watchdog_trips or counters["clamped"] or counters["invalid"]:
         level, message = WARN, f"{seq.phase.value} (see counters)"
     else:
         level, message = OK, seq.phase.value
-    kv = {"phase": seq.phase.value, "target_system": config.sequencer.target_system,
+    kv = {"phase": seq.phase.value, "px4_release": config.px4_release,
+          "target_system": config.sequencer.target_system,
           "nav_state": seq.nav_state, "arming_state": seq.arming_state,
           "watchdog_trips": seq.watchdog_trips, "failsafe_actions": seq.failsafe_actions,
           "ack_timeouts": seq.ack_timeouts, "rejections": seq.rejections, **counters}

@@ -30,8 +30,9 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from enum import Enum
 
-# VehicleCommand / VehicleCommandAck / VehicleStatus constants (px4_msgs v1.15.4), repeated
-# here so that this module needs no ROS; test_px4_offboard checks them against px4_msgs.
+# VehicleCommand / VehicleCommandAck / VehicleStatus constants (the same values in px4_msgs
+# v1.15.0 .. v1.17.0), repeated here so that this module needs no ROS; test_px4_offboard
+# checks them against every release line's px4_msgs definitions.
 CMD_NAV_LAND = 21
 CMD_DO_SET_MODE = 176
 CMD_COMPONENT_ARM_DISARM = 400

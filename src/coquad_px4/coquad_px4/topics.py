@@ -1,8 +1,9 @@
-"""PX4 topic names (relative: they resolve in the vehicle's namespace, ``px4_n``).
+"""PX4 topic names (relative: they resolve in the vehicle's namespace, ``px4_n``), without the
+version suffix that PX4 v1.16 and later append (``releases.py``: the name per release line).
 
-From ``src/modules/uxrce_dds_client/dds_topics.yaml`` of PX4 v1.15 (``/fmu/in/...`` and
-``/fmu/out/...``; a namespace ``-n px4_n`` prefixes them). ``VehicleStatus``'s name is a
-parameter of the bridge (``status_topic``): v1.16 renamed it ``fmu/out/vehicle_status_v1``.
+From ``src/modules/uxrce_dds_client/dds_topics.yaml`` (``/fmu/in/...`` and ``/fmu/out/...``;
+the same entries in v1.15 and in PX4's main branch, the file carries no version suffix; a
+namespace ``-n px4_n`` prefixes them).
 """
 
 OFFBOARD_CONTROL_MODE = "fmu/in/offboard_control_mode"

@@ -3,9 +3,11 @@
 For tests without PX4 (there is none here). It replaces the ``sim`` (``--without sim``):
 
 * per vehicle n (namespace ``px4_n``, MAV_SYS_ID n + 1): a ``StandInCommander`` (written from
-  PX4's documentation) behind PX4's topics and QoS: reads ``fmu/in/offboard_control_mode``,
+  PX4's documentation) behind PX4's topics and QoS as the release line ``px4_release`` names
+  and defines them (``coquad_px4.releases``): reads ``fmu/in/offboard_control_mode``,
   ``vehicle_thrust_setpoint``, ``vehicle_torque_setpoint``, ``vehicle_command``; writes
-  ``fmu/out/vehicle_command_ack``, ``vehicle_status``, ``vehicle_odometry`` (NED / FRD);
+  ``fmu/out/vehicle_command_ack``, ``vehicle_status`` (v1.16 and later:
+  ``vehicle_status_v1``), ``vehicle_odometry`` (NED / FRD);
 * the vehicle side of the coquad contract: ``/clock``, ``coquad/state`` (or, with
   ``estimator`` true, ``coquad/ground_truth``: the estimator then flies on the bridges'
   odometry), ``coquad/start``;
@@ -35,26 +37,22 @@ from coquad_model.rotations import quat_from_matrix, rot_z
 from coquad_px4 import px4_qos
 from coquad_px4 import topics as px4_topics
 from coquad_px4.normalisation import Px4Allocation, geometry_from_quadrotor
+from coquad_px4.px4_endpoints import Px4Writer, px4_reader
+from coquad_px4.releases import DEFAULT_LINE, release
 from coquad_ros import topics
 from coquad_testing.px4_commander import StandInCommander
 from coquad_testing.standins import RigidBody, StartOnce, StepPublisher
-from px4_msgs import msg as px4
 
 
 class _Vehicle:
-    def __init__(self, n: int, node: Node):
+    def __init__(self, n: int, node: Node, px4):
         self.n = n
         self.cmdr = StandInCommander(system_id=n + 1)
-        ns = px4_topics.vehicle_namespace(n)
-        self.ack_pub = node.create_publisher(px4.VehicleCommandAck,
-                                             f"{ns}/{px4_topics.VEHICLE_COMMAND_ACK}",
-                                             px4_qos.PX4_WRITER)
-        self.status_pub = node.create_publisher(px4.VehicleStatus,
-                                                f"{ns}/{px4_topics.VEHICLE_STATUS}",
-                                                px4_qos.PX4_WRITER)
-        self.odom_pub = node.create_publisher(px4.VehicleOdometry,
-                                              f"{ns}/{px4_topics.VEHICLE_ODOMETRY}",
-                                              px4_qos.PX4_WRITER)
+        self.ns = ns = px4_topics.vehicle_namespace(n)
+        self.ack_pub, self.status_pub, self.odom_pub = (
+            Px4Writer(node, px4.topic(base), px4_qos.PX4_WRITER, f"{ns}/{px4.name(base)}")
+            for base in (px4_topics.VEHICLE_COMMAND_ACK, px4_topics.VEHICLE_STATUS,
+                         px4_topics.VEHICLE_ODOMETRY))
         self.thrust_us: int | None = None
         self.torque_us: int | None = None
         self.last_status: tuple | None = None
@@ -66,8 +64,9 @@ class Px4StandInPlant(StartOnce, Node):
 
     def __init__(self, model: VehicleModel, duration_s: float, control_rate_hz: float = 250.0,
                  lockstep_timeout_s: float = 2.0, hold_until_armed: bool = True,
-                 estimator: bool = False, **kwargs):
+                 estimator: bool = False, px4_release: str = DEFAULT_LINE, **kwargs):
         super().__init__("px4_standin_plant", **kwargs)
+        self.release = px4 = release(px4_release)
         self.model = model
         self.body = RigidBody(model)
         self.alloc = Px4Allocation(geometry_from_quadrotor(model.vehicle.quad))
@@ -88,20 +87,14 @@ class Px4StandInPlant(StartOnce, Node):
         self._wait_since = 0.0
         self._lock = threading.RLock()
         self._steady = RosClock(clock_type=ClockType.STEADY_TIME)
-        self.vehicles = [_Vehicle(n, self) for n in range(1, model.n_agents + 1)]
+        self.vehicles = [_Vehicle(n, self, px4) for n in range(1, model.n_agents + 1)]
         for v in self.vehicles:
-            ns = px4_topics.vehicle_namespace(v.n)
-            self.create_subscription(px4.OffboardControlMode,
-                                     f"{ns}/{px4_topics.OFFBOARD_CONTROL_MODE}",
-                                     partial(self._on_mode, v), px4_qos.PX4_READER)
-            self.create_subscription(px4.VehicleThrustSetpoint,
-                                     f"{ns}/{px4_topics.THRUST_SETPOINT}",
-                                     partial(self._on_thrust, v), px4_qos.PX4_READER)
-            self.create_subscription(px4.VehicleTorqueSetpoint,
-                                     f"{ns}/{px4_topics.TORQUE_SETPOINT}",
-                                     partial(self._on_torque, v), px4_qos.PX4_READER)
-            self.create_subscription(px4.VehicleCommand, f"{ns}/{px4_topics.VEHICLE_COMMAND}",
-                                     partial(self._on_command, v), px4_qos.PX4_READER)
+            for base, handler in ((px4_topics.OFFBOARD_CONTROL_MODE, self._on_mode),
+                                  (px4_topics.THRUST_SETPOINT, self._on_thrust),
+                                  (px4_topics.TORQUE_SETPOINT, self._on_torque),
+                                  (px4_topics.VEHICLE_COMMAND, self._on_command)):
+                px4_reader(self, px4.topic(base), partial(handler, v), px4_qos.PX4_READER,
+                           f"{v.ns}/{px4.name(base)}")
         self._out = StepPublisher(self, control_rate_hz,
                                   topics.GROUND_TRUTH if estimator else topics.STATE)
         self._serve_start()
@@ -114,34 +107,34 @@ class Px4StandInPlant(StartOnce, Node):
         return round(k * 1e6 / self.rate_hz)
 
     # ---- PX4 side -------------------------------------------------------------------------
-    def _on_mode(self, v: _Vehicle, msg: px4.OffboardControlMode) -> None:
+    def _on_mode(self, v: _Vehicle, msg) -> None:
         with self._lock:
             v.cmdr.on_heartbeat(self._wall(), msg.thrust_and_torque)
 
-    def _on_thrust(self, v: _Vehicle, msg: px4.VehicleThrustSetpoint) -> None:
+    def _on_thrust(self, v: _Vehicle, msg) -> None:
         with self._lock:
             v.cmdr.on_setpoint(thrust=msg.xyz)
             v.thrust_us = msg.timestamp_sample
             self._maybe_advance()
 
-    def _on_torque(self, v: _Vehicle, msg: px4.VehicleTorqueSetpoint) -> None:
+    def _on_torque(self, v: _Vehicle, msg) -> None:
         with self._lock:
             v.cmdr.on_setpoint(torque=msg.xyz)
             v.torque_us = msg.timestamp_sample
             self._maybe_advance()
 
-    def _on_command(self, v: _Vehicle, msg: px4.VehicleCommand) -> None:
+    def _on_command(self, v: _Vehicle, msg) -> None:
         with self._lock:
             result = v.cmdr.on_command(self._wall(), msg.command, msg.param1, msg.param2,
                                        msg.target_system)
             if result is not None:
-                ack = px4.VehicleCommandAck(command=msg.command, result=result,
-                                            target_system=msg.source_system,
-                                            target_component=msg.source_component,
-                                            from_external=False)
+                ack = v.ack_pub.message(command=msg.command, result=result,
+                                        target_system=msg.source_system,
+                                        target_component=msg.source_component,
+                                        from_external=False)
                 ack.timestamp = self._t_us(max(self.step, 0))
                 v.ack_pub.publish(ack)
-                if msg.command == px4.VehicleCommand.VEHICLE_CMD_NAV_LAND and result == 0:
+                if msg.command == msg.VEHICLE_CMD_NAV_LAND and result == 0:
                     v.land_commanded.set()
             self._publish_status(v, force=True)
 
@@ -150,12 +143,11 @@ class Px4StandInPlant(StartOnce, Node):
         if not force and key == v.last_status:
             return
         v.last_status = key
-        s = px4.VehicleStatus(nav_state=v.cmdr.nav_state,
-                              nav_state_user_intention=v.cmdr.nav_state,
-                              arming_state=v.cmdr.arming_state, system_id=v.cmdr.system_id,
-                              component_id=1,
-                              vehicle_type=px4.VehicleStatus.VEHICLE_TYPE_ROTARY_WING,
-                              pre_flight_checks_pass=True)
+        status = v.status_pub.message      # the line's VehicleStatus (v1.15: VehicleStatusV0)
+        s = status(nav_state=v.cmdr.nav_state, nav_state_user_intention=v.cmdr.nav_state,
+                   arming_state=v.cmdr.arming_state, system_id=v.cmdr.system_id,
+                   component_id=1, vehicle_type=status.VEHICLE_TYPE_ROTARY_WING,
+                   pre_flight_checks_pass=True)
         s.timestamp = self._t_us(max(self.step, 0))
         v.status_pub.publish(s)
 
@@ -224,8 +216,9 @@ class Px4StandInPlant(StartOnce, Node):
         psi = self.model.vehicle.agents[j].yaw_rad
         R = self.body.R
         r_agent = R @ rot_z(psi)
-        o = px4.VehicleOdometry(pose_frame=px4.VehicleOdometry.POSE_FRAME_NED,
-                                velocity_frame=px4.VehicleOdometry.VELOCITY_FRAME_NED)
+        odometry = v.odom_pub.message
+        o = odometry(pose_frame=odometry.POSE_FRAME_NED,
+                     velocity_frame=odometry.VELOCITY_FRAME_NED)
         o.timestamp = o.timestamp_sample = t_us
         o.position = (self.body.p + R @ r).tolist()
         o.q = quat_from_matrix(r_agent).tolist()

@@ -1,0 +1,122 @@
+"""The PX4 release lines (``coquad_px4.releases``) against the definitions they name.
+
+* ``src/px4_msgs``: every file is the one its README names (SHA-256 per file, copied byte for
+  byte from a PX4/px4_msgs tag), and ``CMakeLists.txt`` builds exactly those;
+* the table: per line, each topic's name follows PX4's rule (v1.15: no versioning; v1.16 and
+  later: ``<topic>_v<MESSAGE_VERSION>`` for a version > 0, PX4 user guide v1.16 "PX4 ROS 2
+  Message Translation Node"), its layout exists, and every field the bridge uses has the same
+  name and type in every line's layout (so the bridge, ``health.py`` and the stand-in read and
+  write them alike);
+* the v1.15 VehicleStatus travels as serialized data of its own layout, which is not v1.16's
+  on the wire; the hint names the line PX4 does publish.
+"""
+
+from __future__ import annotations
+
+import hashlib
+from pathlib import Path
+import re
+
+import pytest
+
+from coquad_px4 import releases
+from coquad_px4 import topics as px4_topics
+from coquad_px4.config import bridge_config, default_values
+from coquad_px4.releases import FIELDS_USED, LINES, MESSAGES, RELEASES, line_hint
+
+PX4_MSGS = Path(__file__).resolve().parents[1] / "src" / "px4_msgs"
+HASH_LINE = re.compile(r"^\s+([0-9a-f]{64})  (msg/\S+\.msg)  (v\d+\.\d+\.\d+):(msg/\S+\.msg)$")
+
+
+def _listed() -> dict[str, tuple[str, str]]:
+    rows = [HASH_LINE.match(line) for line in (PX4_MSGS / "README.md").read_text().splitlines()]
+    return {m[2]: (m[1], f"{m[3]}:{m[4]}") for m in rows if m}
+
+
+def test_every_vendored_definition_is_the_tags_file():
+    listed = _listed()
+    files = sorted(str(p.relative_to(PX4_MSGS)) for p in (PX4_MSGS / "msg").glob("*.msg"))
+    assert files == sorted(listed), "src/px4_msgs/msg and its README's hash list differ"
+    for path, (sha, source) in listed.items():
+        got = hashlib.sha256((PX4_MSGS / path).read_bytes()).hexdigest()
+        assert got == sha, f"{path} is not {source} any more (edited?): sha256 {got}"
+    built = re.findall(r'"(msg/\w+\.msg)"', (PX4_MSGS / "CMakeLists.txt").read_text())
+    assert sorted(built) == files
+
+
+def _layout(topic):
+    px4 = pytest.importorskip("px4_msgs.msg")
+    return getattr(px4, topic.layout)
+
+
+@pytest.mark.parametrize("line", LINES)
+def test_each_topic_name_follows_px4s_rule_for_its_layout(line):
+    r = RELEASES[line]
+    assert set(r.topics) == set(MESSAGES)
+    for base, topic in r.topics.items():
+        layout = _layout(topic)
+        if line == "v1.15":
+            assert topic.name == base, "PX4 v1.15 has no message versioning"
+        else:
+            version = layout.MESSAGE_VERSION
+            assert topic.version == version
+            assert topic.name == (f"{base}_v{version}" if version else base)
+        assert topic.serialized == (topic.layout != MESSAGES[base])
+
+
+def test_the_lines_differ_where_the_tags_do():
+    status = {line: RELEASES[line].topic(px4_topics.VEHICLE_STATUS) for line in LINES}
+    assert status["v1.15"].name == "fmu/out/vehicle_status"
+    assert status["v1.15"].layout == "VehicleStatusV0" and status["v1.15"].serialized
+    assert status["v1.16"] == status["v1.17"]
+    assert status["v1.16"].name == "fmu/out/vehicle_status_v1"
+    for base in set(MESSAGES) - {px4_topics.VEHICLE_STATUS}:
+        assert {RELEASES[line].topic(base) for line in LINES} == {releases.Px4Topic(base)}
+
+
+@pytest.mark.parametrize("message", sorted(FIELDS_USED))
+def test_the_fields_the_bridge_uses_are_alike_in_every_line(message):
+    base = next(b for b, m in MESSAGES.items() if m == message)
+    kinds = []
+    for line in LINES:
+        fields = _layout(RELEASES[line].topic(base)).get_fields_and_field_types()
+        missing = [f for f in FIELDS_USED[message] if f not in fields]
+        assert not missing, f"{line} {message}: no {missing}"
+        kinds.append({f: fields[f] for f in FIELDS_USED[message]})
+    assert all(k == kinds[0] for k in kinds), kinds
+
+
+def test_v1_15_status_is_its_own_layout_on_the_wire():
+    px4 = pytest.importorskip("px4_msgs.msg")
+    from rclpy.serialization import deserialize_message, serialize_message
+    old = px4.VehicleStatusV0(nav_state=14, arming_state=2, failsafe=True,
+                              rc_calibration_in_progress=False, pre_flight_checks_pass=True)
+    data = serialize_message(old)
+    new_len = len(serialize_message(px4.VehicleStatus()))
+    # the two fields v1.16 removed: two bytes, as the definitions say
+    assert len(data) - new_len == 2, (len(data), new_len)
+    back = deserialize_message(data, px4.VehicleStatusV0)
+    assert (back.nav_state, back.arming_state, back.failsafe, back.pre_flight_checks_pass) == (
+        14, 2, True, True)
+
+
+def test_the_hint_names_the_line_px4_publishes():
+    on = {"fmu/out/vehicle_status": 0, "fmu/out/vehicle_status_v1": 1}
+    assert line_hint("v1.17", on) == ""
+    assert line_hint("v1.16", on) == ""
+    hint = line_hint("v1.15", on)
+    assert "fmu/out/vehicle_status_v1" in hint and "['v1.16', 'v1.17']" in hint
+    assert "['v1.15']" in line_hint("v1.17", {"fmu/out/vehicle_status": 1})
+    assert line_hint("v1.15", {}) == ""            # no PX4 at all: nothing to say about lines
+    assert releases.status_topics() == ("fmu/out/vehicle_status", "fmu/out/vehicle_status_v1")
+
+
+def test_px4_release_is_one_parameter_with_the_newest_by_default():
+    assert default_values()["px4_release"] == LINES[-1] == releases.DEFAULT_LINE
+    from coquad_model.vehicle import QuadrotorSpec
+    cfg = bridge_config(default_values() | {"px4_release": "v1.15"}, QuadrotorSpec())
+    assert cfg.release is RELEASES["v1.15"]
+    with pytest.raises(ValueError, match="px4_release"):
+        bridge_config(default_values() | {"px4_release": "1.16"}, QuadrotorSpec())
+    with pytest.raises(ValueError, match="supported PX4 release line"):
+        releases.release("v1.18")
