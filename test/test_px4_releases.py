@@ -7,8 +7,8 @@
   Message Translation Node"), its layout exists, and every field the bridge uses has the same
   name and type in every line's layout (so the bridge, ``health.py`` and the stand-in read and
   write them alike);
-* the v1.15 VehicleStatus travels as serialized data of its own layout, which is not v1.16's
-  on the wire; the hint names the line PX4 does publish.
+* v1.15's VehicleStatus (``VehicleStatusV0``) is not v1.16's on the wire but travels under
+  the same DDS type name (PX4's); the hint names the line PX4 does publish.
 """
 
 from __future__ import annotations
@@ -57,17 +57,16 @@ def test_each_topic_name_follows_px4s_rule_for_its_layout(line):
         layout = _layout(topic)
         if line == "v1.15":
             assert topic.name == base, "PX4 v1.15 has no message versioning"
-        else:
-            version = layout.MESSAGE_VERSION
+        else:                   # an unversioned definition has no MESSAGE_VERSION at all
+            version = getattr(layout, "MESSAGE_VERSION", 0)
             assert topic.version == version
             assert topic.name == (f"{base}_v{version}" if version else base)
-        assert topic.serialized == (topic.layout != MESSAGES[base])
 
 
 def test_the_lines_differ_where_the_tags_do():
     status = {line: RELEASES[line].topic(px4_topics.VEHICLE_STATUS) for line in LINES}
     assert status["v1.15"].name == "fmu/out/vehicle_status"
-    assert status["v1.15"].layout == "VehicleStatusV0" and status["v1.15"].serialized
+    assert status["v1.15"].layout == "VehicleStatusV0"
     assert status["v1.16"] == status["v1.17"]
     assert status["v1.16"].name == "fmu/out/vehicle_status_v1"
     for base in set(MESSAGES) - {px4_topics.VEHICLE_STATUS}:
@@ -92,12 +91,15 @@ def test_v1_15_status_is_its_own_layout_on_the_wire():
     old = px4.VehicleStatusV0(nav_state=14, arming_state=2, failsafe=True,
                               rc_calibration_in_progress=False, pre_flight_checks_pass=True)
     data = serialize_message(old)
-    new_len = len(serialize_message(px4.VehicleStatus()))
-    # the two fields v1.16 removed: two bytes, as the definitions say
-    assert len(data) - new_len == 2, (len(data), new_len)
+    # the two bools v1.16 removed, padded: 88 bytes against 84
+    assert (len(data), len(serialize_message(px4.VehicleStatus()))) == (88, 84)
     back = deserialize_message(data, px4.VehicleStatusV0)
     assert (back.nav_state, back.arming_state, back.failsafe, back.pre_flight_checks_pass) == (
         14, 2, True, True)
+    # read as v1.16's, the fields after the removed ones shift: v1.15 needs its own layout
+    wrong = deserialize_message(data, px4.VehicleStatus)
+    assert (wrong.nav_state, wrong.failsafe) == (14, True)
+    assert wrong.pre_flight_checks_pass is False
 
 
 def test_the_hint_names_the_line_px4_publishes():
@@ -120,3 +122,35 @@ def test_px4_release_is_one_parameter_with_the_newest_by_default():
         bridge_config(default_values() | {"px4_release": "1.16"}, QuadrotorSpec())
     with pytest.raises(ValueError, match="supported PX4 release line"):
         releases.release("v1.18")
+
+
+@pytest.mark.parametrize("line", LINES)
+def test_a_status_written_on_a_line_is_read_on_it(line, ros_context, spin_nodes):
+    """Through DDS, in-process: the stand-in's writer and the bridge's reader of one line
+    (``messages_ros.px4_class``); on the wire the type is PX4's ``VehicleStatus`` in every line
+    (v1.15's ``VehicleStatusV0`` built with that DDS type name)."""
+    import time
+
+    from rclpy.node import Node
+
+    from coquad_px4 import px4_qos
+    from coquad_px4.messages_ros import px4_class
+    topic = RELEASES[line].topic(px4_topics.VEHICLE_STATUS)
+    node = Node("px4_status_pair", context=ros_context, namespace="px4_1")
+    got = []
+    node.create_subscription(px4_class(topic), topic.name, got.append, px4_qos.FROM_PX4)
+    writer = node.create_publisher(px4_class(topic), topic.name, px4_qos.PX4_WRITER)
+    executor = spin_nodes(node)
+    sample = writer.msg_type(nav_state=14, arming_state=2, failsafe=True,
+                             pre_flight_checks_pass=True)
+    deadline = time.monotonic() + 10.0
+    while not got:
+        assert time.monotonic() < deadline, f"{line}: no VehicleStatus on {topic.name}"
+        writer.publish(sample)
+        executor.spin_once(timeout_sec=0.05)
+    m = got[-1]
+    assert type(m).__name__ == topic.layout
+    assert (m.nav_state, m.arming_state, m.failsafe, m.pre_flight_checks_pass) == (
+        14, 2, True, True)
+    types = dict(node.get_topic_names_and_types())
+    assert types[f"/px4_1/{topic.name}"] == ["px4_msgs/msg/VehicleStatus"], types

@@ -9,6 +9,19 @@ find_package(ament_cmake REQUIRED)
 find_package(builtin_interfaces REQUIRED)
 find_package(rosidl_default_generators REQUIRED)
 
+# VehicleStatusV0 travels under PX4's DDS type name of VehicleStatus (px4_msgs::msg::dds_::
+# VehicleStatus_), as PX4 v1.15 publishes it: every type support generator runs through
+# resource/archived_type_names.py.in, which puts that name back into the generated code.
+foreach(_ts rosidl_typesupport_fastrtps_c rosidl_typesupport_fastrtps_cpp
+    rosidl_typesupport_introspection_c rosidl_typesupport_introspection_cpp)
+  if(DEFINED ${_ts}_BIN)
+    set(GENERATOR "${${_ts}_BIN}")
+    set(${_ts}_BIN "${CMAKE_CURRENT_BINARY_DIR}/${_ts}_archived_type_names.py")
+    configure_file(resource/archived_type_names.py.in "${${_ts}_BIN}" @ONLY)
+    message(STATUS "px4_msgs: ${_ts} through ${${_ts}_BIN}")
+  endif()
+endforeach()
+
 rosidl_generate_interfaces(${PROJECT_NAME}
   "msg/OffboardControlMode.msg"
   "msg/VehicleThrustSetpoint.msg"

@@ -6,8 +6,7 @@ decides when the heartbeat flows and which VehicleCommand to send, ``px4_to_rep1
 (``odometry.py``) converts PX4's odometry, ``messages_ros.py`` builds the messages and the
 status, ``ToPx4`` writes to PX4. This node keeps the clocks and the counters. Setpoints carry
 ``timestamp_sample`` = the command's ``header.stamp`` (the state it answers) in microseconds.
-PX4's topic names and message versions are those of ``px4_release`` (``releases.py``;
-``px4_endpoints.py`` reads and writes them).
+PX4's topic names and message versions are those of ``px4_release`` (``releases.py``).
 As its agent's driver it publishes ``agent_j/status`` (``health.py``: from VehicleStatus and
 its own command watchdog) on change and every ``status_period_s``.
 """
@@ -30,12 +29,12 @@ from coquad_px4.health import ReportClock, px4_report
 from coquad_px4.messages_ros import (
     ToPx4,
     bridge_status,
+    px4_class,
     px4_odometry,
 )
 from coquad_px4.normalisation import Px4Allocation
 from coquad_px4.odometry import OdometryError
 from coquad_px4.offboard import OffboardSequencer, Phase
-from coquad_px4.px4_endpoints import px4_reader
 from coquad_ros import qos, topics
 from coquad_ros.conversions import fill_agent_status, new_agent_status
 from coquad_ros.diagnostics import DiagnosticsPublisher
@@ -81,7 +80,8 @@ class Px4BridgeNode(Node):
         for base, handler in ((px4_topics.VEHICLE_STATUS, self._on_status),
                               (px4_topics.VEHICLE_COMMAND_ACK, self._on_ack),
                               (px4_topics.VEHICLE_ODOMETRY, self._on_odom)):
-            px4_reader(self, px4.topic(base), handler, px4_qos.FROM_PX4)
+            t = px4.topic(base)
+            self.create_subscription(px4_class(t), t.name, handler, px4_qos.FROM_PX4)
         for name, handler in (("~/engage", self.seq.request_engage),
                               ("~/land", self.seq.request_land),
                               ("~/disarm", self.seq.request_disarm)):

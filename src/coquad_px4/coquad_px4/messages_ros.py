@@ -1,7 +1,7 @@
 """The bridge's messages: PX4's offboard heartbeat and VehicleCommand (of the release line's
-definitions, ``px4_endpoints.Px4Writer.message``), and the REP-103 odometry the estimator reads
-(from PX4's), filled from the pure conversions (``odometry.py``, ``offboard.py``); and the
-bridge's status. Node-side."""
+definitions, ``px4_class``), and the REP-103 odometry the estimator reads (from PX4's), filled
+from the pure conversions (``odometry.py``, ``offboard.py``); and the bridge's status.
+Node-side."""
 
 from __future__ import annotations
 
@@ -12,8 +12,15 @@ from coquad_px4 import px4_qos
 from coquad_px4 import topics as px4_topics
 from coquad_px4.odometry import px4_stamp_ns, px4_to_rep103
 from coquad_px4.offboard import Phase
-from coquad_px4.px4_endpoints import Px4Writer
 from coquad_ros import topics
+from px4_msgs import msg as px4_msg
+
+
+def px4_class(topic):
+    """The px4_msgs class of ``topic`` (``releases.Px4Topic``) on its release line: v1.15's
+    ``VehicleStatus`` is ``VehicleStatusV0``, built with PX4's DDS type name of
+    ``VehicleStatus`` (``src/px4_msgs/README.md``)."""
+    return getattr(px4_msg, topic.layout)
 
 
 class ToPx4:
@@ -24,10 +31,10 @@ class ToPx4:
 
     def __init__(self, node, release) -> None:
         self.mode_pub, self.thrust_pub, self.torque_pub, self.command_pub = (
-            Px4Writer(node, release.topic(base), px4_qos.TO_PX4) for base in (
-                px4_topics.OFFBOARD_CONTROL_MODE, px4_topics.THRUST_SETPOINT,
-                px4_topics.TORQUE_SETPOINT, px4_topics.VEHICLE_COMMAND))
-        self.thrust, self.torque = self.thrust_pub.message(), self.torque_pub.message()
+            node.create_publisher(px4_class(t), t.name, px4_qos.TO_PX4) for t in map(
+                release.topic, (px4_topics.OFFBOARD_CONTROL_MODE, px4_topics.THRUST_SETPOINT,
+                                px4_topics.TORQUE_SETPOINT, px4_topics.VEHICLE_COMMAND)))
+        self.thrust, self.torque = self.thrust_pub.msg_type(), self.torque_pub.msg_type()
         self.have = False        # a setpoint was set: the heartbeat repeats it
 
     def set(self, sample_us: int, out) -> None:
@@ -46,7 +53,7 @@ class ToPx4:
     def heartbeat(self, now_us: int) -> None:
         """The offboard heartbeat (thrust and torque setpoints follow), then the newest
         setpoints if there are any."""
-        mode = self.mode_pub.message()
+        mode = self.mode_pub.msg_type()
         mode.timestamp = now_us
         mode.thrust_and_torque = True
         self.mode_pub.publish(mode)
@@ -56,7 +63,7 @@ class ToPx4:
     def command(self, c, now_us: int, config):
         """Send the ``offboard.Command`` ``c`` to the bridge's PX4 (``config``:
         ``BridgeConfig``); the VehicleCommand sent."""
-        cmd = self.command_pub.message()
+        cmd = self.command_pub.msg_type()
         cmd.timestamp = now_us
         cmd.command, cmd.param1, cmd.param2 = c.command, float(c.param1), float(c.param2)
         cmd.target_system = config.sequencer.target_system

@@ -15,7 +15,9 @@ name), compared field by field (``git diff v1.15.4 v1.16.0 -- msg/VehicleStatus.
   Node", "In ROS Applications"). ``VehicleStatus`` is version 1: fields
   ``avoidance_system_required`` and ``avoidance_system_valid`` removed (PX4-Autopilot's own
   v0 <-> v1 mapping, ``msg/translation_node/translations/translation_vehicle_status_v1.h``,
-  copies every other field one to one); the six others are version 0, fields unchanged.
+  copies every other field one to one); ``VehicleCommand``, ``VehicleCommandAck`` and
+  ``VehicleOdometry`` are version 0 and ``OffboardControlMode`` and the two setpoints not
+  versioned (no ``MESSAGE_VERSION``): no suffix, fields unchanged.
 * v1.17 (v1.17.0): the seven definitions reworded (unit tags in the comments; constants
   ``NAVIGATION_STATE_FREE4`` -> ``NAVIGATION_STATE_ALTITUDE_CRUISE``,
   ``VEHICLE_TYPE_UNSPECIFIED``, ``VEHICLE_CMD_EXTERNAL_ATTITUDE_ESTIMATE`` added); no field and
@@ -23,11 +25,11 @@ name), compared field by field (``git diff v1.15.4 v1.16.0 -- msg/VehicleStatus.
 
 The DDS type of a topic is ``px4_msgs::msg::dds_::<Message>_`` in every release
 (PX4-Autopilot ``src/modules/uxrce_dds_client/generate_dds_topics.py``, ``dds_type``), whatever
-its version: PX4's translation node renames its archived ``<Message>V<N>`` types to it
-(``msg/px4_msgs_old/CMakeLists.txt``). coquad keeps an older definition under its archived name
-(``VehicleStatusV0``: v1.15.4's ``VehicleStatus``, byte for byte) and exchanges it as
-serialized data on an endpoint of the current type (``Px4Topic.serialized``): the same DDS type
-name as PX4's, the line's own field layout.
+its version. coquad keeps an older definition under PX4's archived name (``VehicleStatusV0``:
+v1.15.4's ``VehicleStatus``, byte for byte) and ``src/px4_msgs`` builds it with the DDS type
+name of ``VehicleStatus`` (as PX4 builds its own archive for its translation node,
+``msg/px4_msgs_old/CMakeLists.txt``): a ``VehicleStatusV0`` endpoint matches a PX4 v1.15's and
+carries its fields.
 """
 
 from __future__ import annotations
@@ -93,13 +95,8 @@ class Px4Topic:
 
     @property
     def layout(self) -> str:
-        """The px4_msgs message to (de)serialize this line's samples with."""
+        """The px4_msgs message of this line's fields: the endpoints' type."""
         return self.definition or self.message
-
-    @property
-    def serialized(self) -> bool:
-        """True if the line's fields are not the message's: exchanged as serialized CDR."""
-        return self.layout != self.message
 
 
 @dataclass(frozen=True)

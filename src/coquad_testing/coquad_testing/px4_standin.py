@@ -36,8 +36,8 @@ from coquad_model.model import VehicleModel
 from coquad_model.rotations import quat_from_matrix, rot_z
 from coquad_px4 import px4_qos
 from coquad_px4 import topics as px4_topics
+from coquad_px4.messages_ros import px4_class
 from coquad_px4.normalisation import Px4Allocation, geometry_from_quadrotor
-from coquad_px4.px4_endpoints import Px4Writer, px4_reader
 from coquad_px4.releases import DEFAULT_LINE, release
 from coquad_ros import topics
 from coquad_testing.px4_commander import StandInCommander
@@ -50,9 +50,9 @@ class _Vehicle:
         self.cmdr = StandInCommander(system_id=n + 1)
         self.ns = ns = px4_topics.vehicle_namespace(n)
         self.ack_pub, self.status_pub, self.odom_pub = (
-            Px4Writer(node, px4.topic(base), px4_qos.PX4_WRITER, f"{ns}/{px4.name(base)}")
-            for base in (px4_topics.VEHICLE_COMMAND_ACK, px4_topics.VEHICLE_STATUS,
-                         px4_topics.VEHICLE_ODOMETRY))
+            node.create_publisher(px4_class(t), f"{ns}/{t.name}", px4_qos.PX4_WRITER)
+            for t in map(px4.topic, (px4_topics.VEHICLE_COMMAND_ACK, px4_topics.VEHICLE_STATUS,
+                                     px4_topics.VEHICLE_ODOMETRY)))
         self.thrust_us: int | None = None
         self.torque_us: int | None = None
         self.last_status: tuple | None = None
@@ -93,8 +93,9 @@ class Px4StandInPlant(StartOnce, Node):
                                   (px4_topics.THRUST_SETPOINT, self._on_thrust),
                                   (px4_topics.TORQUE_SETPOINT, self._on_torque),
                                   (px4_topics.VEHICLE_COMMAND, self._on_command)):
-                px4_reader(self, px4.topic(base), partial(handler, v), px4_qos.PX4_READER,
-                           f"{v.ns}/{px4.name(base)}")
+                t = px4.topic(base)
+                self.create_subscription(px4_class(t), f"{v.ns}/{t.name}",
+                                         partial(handler, v), px4_qos.PX4_READER)
         self._out = StepPublisher(self, control_rate_hz,
                                   topics.GROUND_TRUTH if estimator else topics.STATE)
         self._serve_start()
@@ -128,7 +129,7 @@ class Px4StandInPlant(StartOnce, Node):
             result = v.cmdr.on_command(self._wall(), msg.command, msg.param1, msg.param2,
                                        msg.target_system)
             if result is not None:
-                ack = v.ack_pub.message(command=msg.command, result=result,
+                ack = v.ack_pub.msg_type(command=msg.command, result=result,
                                         target_system=msg.source_system,
                                         target_component=msg.source_component,
                                         from_external=False)
@@ -143,7 +144,7 @@ class Px4StandInPlant(StartOnce, Node):
         if not force and key == v.last_status:
             return
         v.last_status = key
-        status = v.status_pub.message      # the line's VehicleStatus (v1.15: VehicleStatusV0)
+        status = v.status_pub.msg_type     # the line's VehicleStatus (v1.15: VehicleStatusV0)
         s = status(nav_state=v.cmdr.nav_state, nav_state_user_intention=v.cmdr.nav_state,
                    arming_state=v.cmdr.arming_state, system_id=v.cmdr.system_id,
                    component_id=1, vehicle_type=status.VEHICLE_TYPE_ROTARY_WING,
@@ -216,7 +217,7 @@ class Px4StandInPlant(StartOnce, Node):
         psi = self.model.vehicle.agents[j].yaw_rad
         R = self.body.R
         r_agent = R @ rot_z(psi)
-        odometry = v.odom_pub.message
+        odometry = v.odom_pub.msg_type
         o = odometry(pose_frame=odometry.POSE_FRAME_NED,
                      velocity_frame=odometry.VELOCITY_FRAME_NED)
         o.timestamp = o.timestamp_sample = t_us
