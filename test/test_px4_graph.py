@@ -13,9 +13,13 @@ stream is cut: its watchdog must stop the heartbeat and command a landing.
 Once per PX4 release line (``px4_release``; the stand-in speaks that line's topics and
 definitions, ``coquad_px4.releases``): the whole mission and the cut on the default (newest)
 line, a short flight (armed in offboard, every step answered, the estimate equal to the truth,
-the agents reported ok) on each other line. What differs between lines is the topics' names and
-layouts, which this flight exercises end to end; the mapping itself is tested in-process
-(test_px4_releases).
+the agents reported ok; too short for the mission's tolerances, so the launcher's verdict may
+be only "out of tolerance") on each other line. What differs between lines is the topics'
+names and layouts, which this flight exercises end to end; the mapping itself is tested
+in-process (test_px4_releases). A line with an archived definition (v1.15's
+``VehicleStatusV0``, built with the DDS type name of ``VehicleStatus``) flies in a pytest
+process of its own: a process keeps the first type it registers under a DDS type name, and
+the suite's process registers ``VehicleStatus`` (src/px4_msgs/README.md).
 """
 
 from __future__ import annotations
@@ -33,9 +37,10 @@ from nav_msgs.msg import Odometry
 import numpy as np
 import pytest
 
+from coquad_bringup.exits import EXIT_OUT_OF_TOLERANCE
 from coquad_interfaces.msg import SystemState
 from coquad_model.agent_health import HEALTH_OK
-from coquad_px4.releases import DEFAULT_LINE, LINES
+from coquad_px4.releases import DEFAULT_LINE, LINES, MESSAGES, RELEASES
 from coquad_ros import qos, topics
 from coquad_ros.conversions import state_to_list
 from coquad_testing.graph_run import start_launcher
@@ -50,6 +55,7 @@ GOAL_XY_NED_M = (2.0, 1.0)
 ALTITUDE_M = 3.0
 DURATION_S = 10.0
 SHORT_S = 2.0               # the other lines' flight: engaged, stepping, estimating
+OWN_PROCESS = "COQUAD_TEST_PX4_LINE"    # set in the child process that flies one line
 TIMEOUT_S = 150.0
 
 
@@ -69,9 +75,30 @@ def _bridge(n: int, arm_file: Path) -> subprocess.Popen:
                             env=dict(os.environ))
 
 
+def _archived(line: str) -> bool:
+    """``line`` uses a definition other than px4_msgs' own (``releases.Px4Topic.layout``)."""
+    return any(t.layout != MESSAGES[t.base] for t in RELEASES[line].topics.values())
+
+
+def _in_own_process(line: str, test_id: str) -> None:
+    """Fly this test's ``line`` case in a pytest process of its own, and fail with its
+    output if it fails."""
+    r = subprocess.run([sys.executable, "-m", "pytest", "-q", "-s", "-p", "no:randomly",
+                        "-p", "no:cacheprovider", f"{__file__}::{test_id}"],
+                       env=dict(os.environ, **{OWN_PROCESS: line}), capture_output=True,
+                       text=True, timeout=TIMEOUT_S + 120.0)
+    print(r.stdout[-1500:])
+    assert r.returncode == 0, f"PX4 {line} flight (own process):\n{r.stdout[-6000:]}"
+
+
 @pytest.mark.parametrize("px4_release", LINES)
-def test_two_agents_fly_the_setpoint_mission_through_px4_bridges(px4_release, ros_context,
-                                                                 ros_domain, tmp_path):
+def test_two_agents_fly_the_setpoint_mission_through_px4_bridges(px4_release, request,
+                                                                 tmp_path):
+    if _archived(px4_release) and os.environ.get(OWN_PROCESS) != px4_release:
+        _in_own_process(px4_release, request.node.name)
+        return
+    ros_context, ros_domain = (request.getfixturevalue(f) for f in ("ros_context",
+                                                                       "ros_domain"))
     full = px4_release == DEFAULT_LINE
     duration_s = DURATION_S if full else SHORT_S
     model = default_model()
@@ -109,7 +136,8 @@ def test_two_agents_fly_the_setpoint_mission_through_px4_bridges(px4_release, ro
             f"vehicles {[(v.cmdr.nav_state, v.cmdr.arming_state) for v in plant.vehicles]}"
             f"\n{launcher.output}")
         code = launcher.wait(TIMEOUT_S, "end of the mission flown through the PX4 bridges")
-        assert code == 0, f"launcher exit {code}:\n{launcher.output}"
+        assert code in ((0,) if full else (0, EXIT_OUT_OF_TOLERANCE)), (
+            f"launcher exit {code}:\n{launcher.output}")
         assert plant.finished.is_set(), f"plant at step {plant.step} of {plant.final_step}"
         x = plant.last_state
         horizontal = math.dist(x[0:2], GOAL_XY_NED_M)

@@ -124,33 +124,45 @@ def test_px4_release_is_one_parameter_with_the_newest_by_default():
         releases.release("v1.18")
 
 
+#: one line's VehicleStatus writer and reader in one node (``messages_ros.px4_class``): the
+#: sample read, and the type the ROS graph sees on the topic (from the DDS type name)
+PAIR = """
+import json, sys, time
+import rclpy
+from rclpy.node import Node
+from coquad_px4 import px4_qos, topics
+from coquad_px4.messages_ros import px4_class
+from coquad_px4.releases import RELEASES
+topic = RELEASES[sys.argv[1]].topic(topics.VEHICLE_STATUS)
+rclpy.init()
+node = Node("px4_status_pair", namespace="px4_1")
+got = []
+node.create_subscription(px4_class(topic), topic.name, got.append, px4_qos.FROM_PX4)
+writer = node.create_publisher(px4_class(topic), topic.name, px4_qos.PX4_WRITER)
+sample = writer.msg_type(nav_state=14, arming_state=2, failsafe=True, pre_flight_checks_pass=True)
+deadline = time.monotonic() + 10.0
+while not got and time.monotonic() < deadline:
+    writer.publish(sample)
+    rclpy.spin_once(node, timeout_sec=0.05)
+m = got[-1]
+print(json.dumps({"class": type(m).__name__, "values": [m.nav_state, m.arming_state, m.failsafe,
+                  m.pre_flight_checks_pass], "types": dict(node.get_topic_names_and_types())}))
+"""
+
+
 @pytest.mark.parametrize("line", LINES)
-def test_a_status_written_on_a_line_is_read_on_it(line, ros_context, spin_nodes):
-    """Through DDS, in-process: the stand-in's writer and the bridge's reader of one line
-    (``messages_ros.px4_class``); on the wire the type is PX4's ``VehicleStatus`` in every line
-    (v1.15's ``VehicleStatusV0`` built with that DDS type name)."""
-    import time
-
-    from rclpy.node import Node
-
-    from coquad_px4 import px4_qos
-    from coquad_px4.messages_ros import px4_class
+def test_a_status_written_on_a_line_is_read_on_it(line, ros_domain):
+    """Through DDS, in a process of its own (a process keeps the first type registered under a
+    DDS type name, and v1.15's ``VehicleStatusV0`` has the name of ``VehicleStatus``): the
+    stand-in's writer and the bridge's reader of one line agree, and on the wire the type is
+    PX4's ``VehicleStatus`` in every line."""
+    import json
+    import subprocess
+    import sys
+    r = subprocess.run([sys.executable, "-c", PAIR, line], capture_output=True, text=True,
+                       timeout=60)
+    assert r.returncode == 0, r.stderr[-3000:]
+    out = json.loads(r.stdout.strip().splitlines()[-1])
     topic = RELEASES[line].topic(px4_topics.VEHICLE_STATUS)
-    node = Node("px4_status_pair", context=ros_context, namespace="px4_1")
-    got = []
-    node.create_subscription(px4_class(topic), topic.name, got.append, px4_qos.FROM_PX4)
-    writer = node.create_publisher(px4_class(topic), topic.name, px4_qos.PX4_WRITER)
-    executor = spin_nodes(node)
-    sample = writer.msg_type(nav_state=14, arming_state=2, failsafe=True,
-                             pre_flight_checks_pass=True)
-    deadline = time.monotonic() + 10.0
-    while not got:
-        assert time.monotonic() < deadline, f"{line}: no VehicleStatus on {topic.name}"
-        writer.publish(sample)
-        executor.spin_once(timeout_sec=0.05)
-    m = got[-1]
-    assert type(m).__name__ == topic.layout
-    assert (m.nav_state, m.arming_state, m.failsafe, m.pre_flight_checks_pass) == (
-        14, 2, True, True)
-    types = dict(node.get_topic_names_and_types())
-    assert types[f"/px4_1/{topic.name}"] == ["px4_msgs/msg/VehicleStatus"], types
+    assert out["class"] == topic.layout and out["values"] == [14, 2, True, True]
+    assert out["types"][f"/px4_1/{topic.name}"] == ["px4_msgs/msg/VehicleStatus"], out
