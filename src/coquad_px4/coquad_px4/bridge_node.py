@@ -26,12 +26,7 @@ from coquad_px4 import px4_qos, releases
 from coquad_px4 import topics as px4_topics
 from coquad_px4.config import BRIDGE_PARAMETERS, bridge_config
 from coquad_px4.health import ReportClock, px4_report
-from coquad_px4.messages_ros import (
-    ToPx4,
-    bridge_status,
-    px4_class,
-    px4_odometry,
-)
+from coquad_px4.messages_ros import ToPx4, bridge_status, px4_class, px4_odometry
 from coquad_px4.normalisation import Px4Allocation
 from coquad_px4.odometry import OdometryError
 from coquad_px4.offboard import OffboardSequencer, Phase
