@@ -84,7 +84,7 @@ def _in_own_process(line: str, test_id: str) -> None:
     """Fly this test's ``line`` case in a pytest process of its own, and fail with its
     output if it fails."""
     r = subprocess.run([sys.executable, "-m", "pytest", "-q", "-s", "-p", "no:randomly",
-                        "-p", "no:cacheprovider", f"{__file__}::{test_id}"],
+                        f"{__file__}::{test_id}"],
                        env=dict(os.environ, **{OWN_PROCESS: line}), capture_output=True,
                        text=True, timeout=TIMEOUT_S + 120.0)
     print(r.stdout[-1500:])
