@@ -9,6 +9,17 @@ config/px4_bridge.yaml, ``arm:=true``) turn ``agent_j/cmd`` into PX4 setpoints; 
 status, odometry) and the rigid system, de-normalising the setpoints through PX4's
 allocation, and publishes its truth on ``coquad/ground_truth``. Then one bridge's command
 stream is cut: its watchdog must stop the heartbeat and command a landing.
+
+Once per PX4 release line (``px4_release``; the stand-in speaks that line's topics and
+definitions, ``coquad_px4.releases``): the whole mission and the cut on the default (newest)
+line, a short flight (armed in offboard, every step answered, the estimate equal to the truth,
+the agents reported ok; too short for the mission's tolerances, so the launcher's verdict may
+be only "out of tolerance") on each other line. What differs between lines is the topics'
+names and layouts, which this flight exercises end to end; the mapping itself is tested
+in-process (test_px4_releases). A line with an archived definition (v1.15's
+``VehicleStatusV0``, built with the DDS type name of ``VehicleStatus``) flies in a pytest
+process of its own: a process keeps the first type it registers under a DDS type name, and
+the suite's process registers ``VehicleStatus`` (src/px4_msgs/README.md).
 """
 
 from __future__ import annotations
@@ -26,8 +37,10 @@ from nav_msgs.msg import Odometry
 import numpy as np
 import pytest
 
+from coquad_bringup.exits import EXIT_OUT_OF_TOLERANCE
 from coquad_interfaces.msg import SystemState
 from coquad_model.agent_health import HEALTH_OK
+from coquad_px4.releases import DEFAULT_LINE, LINES, MESSAGES, RELEASES
 from coquad_ros import qos, topics
 from coquad_ros.conversions import state_to_list
 from coquad_testing.graph_run import start_launcher
@@ -41,6 +54,8 @@ pytestmark = pytest.mark.graph
 GOAL_XY_NED_M = (2.0, 1.0)
 ALTITUDE_M = 3.0
 DURATION_S = 10.0
+SHORT_S = 2.0               # the other lines' flight: engaged, stepping, estimating
+OWN_PROCESS = "COQUAD_TEST_PX4_LINE"    # set in the child process that flies one line
 TIMEOUT_S = 150.0
 
 
@@ -60,10 +75,35 @@ def _bridge(n: int, arm_file: Path) -> subprocess.Popen:
                             env=dict(os.environ))
 
 
-def test_two_agents_fly_the_setpoint_mission_through_px4_bridges(ros_context, ros_domain,
+def _archived(line: str) -> bool:
+    """``line`` uses a definition other than px4_msgs' own (``releases.Px4Topic.layout``)."""
+    return any(t.layout != MESSAGES[t.base] for t in RELEASES[line].topics.values())
+
+
+def _in_own_process(line: str, test_id: str) -> None:
+    """Fly this test's ``line`` case in a pytest process of its own, and fail with its
+    output if it fails."""
+    r = subprocess.run([sys.executable, "-m", "pytest", "-q", "-s", "-p", "no:randomly",
+                        f"{__file__}::{test_id}"],
+                       env=dict(os.environ, **{OWN_PROCESS: line}), capture_output=True,
+                       text=True, timeout=TIMEOUT_S + 120.0)
+    print(r.stdout[-1500:])
+    assert r.returncode == 0, f"PX4 {line} flight (own process):\n{r.stdout[-6000:]}"
+
+
+@pytest.mark.parametrize("px4_release", LINES)
+def test_two_agents_fly_the_setpoint_mission_through_px4_bridges(px4_release, request,
                                                                  tmp_path):
+    if _archived(px4_release) and os.environ.get(OWN_PROCESS) != px4_release:
+        _in_own_process(px4_release, request.node.name)
+        return
+    ros_context, ros_domain = (request.getfixturevalue(f) for f in ("ros_context",
+                                                                       "ros_domain"))
+    full = px4_release == DEFAULT_LINE
+    duration_s = DURATION_S if full else SHORT_S
     model = default_model()
-    plant = Px4StandInPlant(model, DURATION_S, estimator=True, context=ros_context)
+    plant = Px4StandInPlant(model, duration_s, estimator=True, px4_release=px4_release,
+                            context=ros_context)
     odom_seen = threading.Event()
     odoms: list[Odometry] = []
     states: dict[str, dict[int, np.ndarray]] = {topics.STATE: {}, topics.GROUND_TRUTH: {}}
@@ -83,27 +123,29 @@ def test_two_agents_fly_the_setpoint_mission_through_px4_bridges(ros_context, ro
     stop_spin = spin_in_thread(plant)
     arm_file = tmp_path / "arm.yaml"
     arm_file.write_text("/**/px4_bridge:\n  ros__parameters:\n    arm: true\n"
-                        "    use_sim_time: true\n")
+                        f"    use_sim_time: true\n    px4_release: \"{px4_release}\"\n")
     bridges = [_bridge(1, arm_file), _bridge(2, arm_file)]
     launcher = WatchedLauncher(start_launcher(
-        tmp_path / "run", ros_domain, "--without", "sim", "--duration", str(DURATION_S),
+        tmp_path / "run", ros_domain, "--without", "sim", "--duration", str(duration_s),
         "--no-report", "--sensing", "odometry", "--set", "estimator:step_source=odometry",
         "--set", f"guidance:setpoint_xy_ned_m=[{GOAL_XY_NED_M[0]},{GOAL_XY_NED_M[1]}]"),
-        "launcher --without sim (PX4 bridges)")
+        f"launcher --without sim (PX4 {px4_release} bridges)")
     try:
         assert plant.all_armed.wait(60.0), (
             f"the bridges never got both stand-in PX4s armed in offboard; "
             f"vehicles {[(v.cmdr.nav_state, v.cmdr.arming_state) for v in plant.vehicles]}"
             f"\n{launcher.output}")
         code = launcher.wait(TIMEOUT_S, "end of the mission flown through the PX4 bridges")
-        assert code == 0, f"launcher exit {code}:\n{launcher.output}"
+        assert code in ((0,) if full else (0, EXIT_OUT_OF_TOLERANCE)), (
+            f"launcher exit {code}:\n{launcher.output}")
         assert plant.finished.is_set(), f"plant at step {plant.step} of {plant.final_step}"
         x = plant.last_state
         horizontal = math.dist(x[0:2], GOAL_XY_NED_M)
         altitude_err = abs(-x[2] - ALTITUDE_M)
-        print(f"final NED {np.round(x[0:3], 4).tolist()}: {horizontal:.4f} m from the goal, "
-              f"altitude error {altitude_err:.4f} m; steps {plant.final_step}")
-        assert horizontal < 0.3 and altitude_err < 0.1, np.round(x[0:3], 3)
+        print(f"PX4 {px4_release}: final NED {np.round(x[0:3], 4).tolist()}: {horizontal:.4f} m "
+              f"from the goal, altitude error {altitude_err:.4f} m; steps {plant.final_step}")
+        if full:
+            assert horizontal < 0.3 and altitude_err < 0.1, np.round(x[0:3], 3)
         # every step answered by both vehicles' setpoints, no lockstep timeout
         assert plant.lockstep_timeouts == 0
         assert plant.steps_with_setpoints == plant.final_step
@@ -114,7 +156,8 @@ def test_two_agents_fly_the_setpoint_mission_through_px4_bridges(ros_context, ro
         assert odom_seen.wait(10.0), "no agent_1/odometry"
         last = odoms[-1]
         assert last.header.frame_id == "map" and last.child_frame_id == "agent_1/base_link"
-        assert last.pose.pose.position.z == pytest.approx(ALTITUDE_M + 0.06, abs=0.15)
+        if full:
+            assert last.pose.pose.position.z == pytest.approx(ALTITUDE_M + 0.06, abs=0.15)
         # the estimate is the stand-in's truth carried from both vehicles' odometry (exact
         # odometry: only PX4's float32 fields and the arithmetic of lever arms, yaws, frames
         # and the average stand between them)
@@ -124,7 +167,7 @@ def test_two_agents_fly_the_setpoint_mission_through_px4_bridges(ros_context, ro
         print(f"estimate vs the stand-in's truth: worst {worst:.2e} over {len(est)} steps")
         assert worst < 1e-5
         m = json.loads((tmp_path / "run" / "metrics.json").read_text())   # the launcher's
-        assert m["run"]["recorded_sim_time_s"] == pytest.approx(DURATION_S, abs=0.01)
+        assert m["run"]["recorded_sim_time_s"] == pytest.approx(duration_s, abs=0.01)
         # each bridge, its agent's driver in place of the sim, reported it: lost while
         # disarmed, ok once armed in offboard on fresh commands; recorded, none refused
         flight = read_run(tmp_path / "run")
@@ -133,6 +176,8 @@ def test_two_agents_fly_the_setpoint_mission_through_px4_bridges(ros_context, ro
             assert any(r.health == HEALTH_OK and r.armed and r.link_ok for r in reports), (
                 j, reports)
 
+        if not full:
+            return
         # cut the commands: the launcher (its allocator) stops; the plant stands still, so
         # /clock is frozen and only the bridges' wall-clock backstop (cmd_timeout_wall_s,
         # 3 s) can see it. Each bridge must stop its heartbeat and command a landing.
