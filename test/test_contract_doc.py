@@ -23,6 +23,7 @@ def test_topics_match_code(n_agents):
         assert d["qos"] == t.qos, name
         assert d["publishers"] == tuple(sorted(t.publishers)), name
         assert d["subscribers"] == tuple(sorted(t.subscribers)), name
+        assert d["optional_subscribers"] == tuple(sorted(t.optional_subscribers)), name
 
 
 @pytest.mark.parametrize("sensing", ["mocap", "outdoor", "odometry"])
@@ -36,6 +37,7 @@ def test_sensing_topics_match_code(n_agents, sensing):
         assert (d["type"], d["qos"]) == (t.type, t.qos), name
         assert d["publishers"] == tuple(sorted(t.publishers)), name
         assert d["subscribers"] == tuple(sorted(t.subscribers)), name
+        assert d["optional_subscribers"] == tuple(sorted(t.optional_subscribers)), name
 
 
 def test_nodes_and_services_match_code():

@@ -88,6 +88,8 @@ def test_running_graph_matches_docs_refuses_a_second_and_reports_after_ctrl_c(
             live = topics[name]
             assert live["types"] == [doc["type"]], name
             assert tuple(sorted({i.node_name for i in live["pubs"]})) == doc["publishers"], name
+            # an optional reader (``name (parameter)``) reads with its parameter on only, and
+            # the default parameters turn none on (the allocator's detector is off)
             assert tuple(sorted({i.node_name for i in live["subs"]})) == doc["subscribers"], name
             reliability, durability, _ = profiles[doc["qos"]]
             for info in live["pubs"]:   # offered QoS is the profile; readers may ask less

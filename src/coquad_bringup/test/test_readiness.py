@@ -42,3 +42,13 @@ def test_the_progress_line_says_which_error_it_shows():
         mon = argparse.Namespace(args=argparse.Namespace(sensing=sensing), last_state=state,
                                  setpoint=[0.0, 0.0, -2.0], sim_time_s=lambda: 1.0)
         assert f"|error| ({which})   5.00 m" in progress_line(mon, 0.0, 0.0)
+
+
+def test_the_allocator_is_not_waited_for_on_the_state():
+    """The allocator reads the state for its residual detector only (faults.detect): an
+    optional reader, which the start does not wait for; nor for a replacement of it."""
+    state = SPECS[topics.STATE]
+    assert state.optional_subscribers == ("allocator",)
+    every = {"sim", "guidance", "controller", "allocator", "recorder"}
+    assert expected_endpoints(state, every, False) == (1, 3)
+    assert expected_endpoints(state, every - {"allocator"}, False) == (1, 3)

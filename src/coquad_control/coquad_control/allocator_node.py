@@ -1,8 +1,9 @@
 """``allocator`` node: system command k -> ``agent_j/cmd`` (step k) for j = 1..N.
 
 Thin: ``AllocationCore`` (``allocation_core.py``) merges the agents' drivers' reports
-(``agent_j/status``) and the residual detector's verdict (from ``coquad/state``) into the
-rotor effectiveness, and allocates over every rotor's limits; this node converts, pairs each
+(``agent_j/status``) and the residual detector's verdict (from ``coquad/state``, read only
+with ``faults.detect``) into the rotor effectiveness, and allocates over every rotor's
+limits; this node converts, pairs each
 system command with the state of its step (``StepPairing``), stamps each agent command with
 the system command's stamp and step, logs the fault events, and publishes its status on
 ``/diagnostics`` every second and at once when the fault picture changes. A non-finite
@@ -55,9 +56,12 @@ class AllocatorNode(Node):
         self.create_subscription(
             SystemCommand, topics.SYSTEM_COMMAND,
             gate.wrap(topics.SYSTEM_COMMAND, self._on_command, msg_step), qos.CONTROL)
-        # the state of each step for the residual detector (heard, not paired, without it)
-        self.create_subscription(SystemState, topics.STATE,
-                                 gate.wrap(topics.STATE, self._on_state, msg_step), qos.CONTROL)
+        if self._detecting:
+            # the state of each step, for the residual detector only: without it a reader
+            # would cost the state's writer a delivery and this node a deserialisation a step
+            self.create_subscription(SystemState, topics.STATE,
+                                     gate.wrap(topics.STATE, self._on_state, msg_step),
+                                     qos.CONTROL)
         for j in range(1, n + 1):
             self.create_subscription(AgentStatus, topics.agent_status(j),
                                      gate.wrap(topics.agent_status(j), self._on_status),
@@ -81,8 +85,6 @@ class AllocatorNode(Node):
         self.core.report(read_agent_status(msg))
 
     def _on_state(self, msg: SystemState) -> None:
-        if not self._detecting:
-            return
         for k, x, cmd in self._pairing.state(msg.step, state_to_list(msg)):
             self._allocate(k, x, cmd)
 

@@ -87,8 +87,12 @@ def test_controller_lockstep_waits_for_reference_of_previous_step(ros_context, s
     assert r[0].successful and ctrl.core.config.controller == "pd"
 
 
-def test_allocator_publishes_one_command_per_agent(ros_context, spin_nodes):
-    alloc = AllocatorNode(context=ros_context)
+@pytest.mark.parametrize("detect", [False, True])
+def test_allocator_publishes_one_command_per_agent(ros_context, spin_nodes, detect):
+    alloc = AllocatorNode(context=ros_context, parameter_overrides=[
+        Parameter("faults.detect", value=detect)])
+    # the state is read for the residual detector only
+    assert any(s.topic_name == "/" + topics.STATE for s in alloc.subscriptions) == detect
     io = rclpy.create_node("io", context=ros_context)
     ex = spin_nodes(alloc, io)
     got = {}
@@ -97,17 +101,19 @@ def test_allocator_publishes_one_command_per_agent(ros_context, spin_nodes):
                                lambda m, j=j: got.__setitem__(j, m), qos.CONTROL)
     pub = io.create_publisher(SystemCommand, topics.SYSTEM_COMMAND, qos.CONTROL)
     state_pub = io.create_publisher(SystemState, topics.STATE, qos.CONTROL)
-    spin_until(ex, lambda: pub.get_subscription_count() and state_pub.get_subscription_count()
+    spin_until(ex, lambda: pub.get_subscription_count()
+               and state_pub.get_subscription_count() == detect
                and io.count_publishers(topics.agent_command(2)), "discovery")
     cmd = SystemCommand()
     cmd.step, cmd.header.stamp.sec = 7, 3
     cmd.thrust_n, cmd.moment_frd_nm = MODEL.weight_n, [0.1, -0.2, 0.05]
     pub.publish(cmd)
-    # the command is answered with the state of its own step (the residual detector's pair:
-    # coquad_control.step_pairing, tested there)
-    state = SystemState()
-    state.step = 7
-    state_pub.publish(state)
+    if detect:
+        # the command is answered with the state of its own step (the residual detector's
+        # pair: coquad_control.step_pairing, tested there)
+        state = SystemState()
+        state.step = 7
+        state_pub.publish(state)
     spin_until(ex, lambda: len(got) == 2, "both agent commands")
     u = np.array([[got[j].thrust_n, got[j].moment_x_nm, got[j].moment_y_nm,
                    got[j].moment_z_nm] for j in (1, 2)])

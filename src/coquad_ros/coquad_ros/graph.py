@@ -63,11 +63,17 @@ class NodeSpec:
 
 @dataclass(frozen=True)
 class TopicSpec:
+    """One topic of the contract. ``subscribers``: the nodes that always read it (the
+    launcher's readiness waits for them); ``optional_subscribers``: nodes that read it only
+    when a setting asks (the allocator's state with ``faults.detect``), not waited for (a
+    late one still gets the transient-local history of a CONTROL topic)."""
+
     name: str                   # relative (or absolute for /clock)
     type: str                   # pkg/msg/Type
     qos: str                    # name of the profile in coquad_ros.qos
     publishers: tuple[str, ...]
     subscribers: tuple[str, ...]
+    optional_subscribers: tuple[str, ...] = ()
 
 
 @dataclass(frozen=True)
@@ -138,9 +144,10 @@ def topic_specs(n_agents: int, sensing: str = "ideal") -> tuple[TopicSpec, ...]:
         # no reader in the graph: the nodes' clocks follow their inputs' stamps
         # (coquad_ros.step_clock), the recorder's the states'; published for ROS tools
         TopicSpec(topics.CLOCK, "rosgraph_msgs/msg/Clock", "CLOCK", ("sim",), ()),
+        # the allocator reads the state only for its residual detector (faults.detect)
         TopicSpec(topics.STATE, "coquad_interfaces/msg/SystemState", "CONTROL",
                   ("sim",) if ideal else ("estimator",),
-                  ("guidance", "controller", "allocator", "recorder")),
+                  ("guidance", "controller", "recorder"), ("allocator",)),
         TopicSpec(topics.ODOMETRY, "nav_msgs/msg/Odometry", "TELEMETRY", ("sim",),
                   ("recorder",)),
         TopicSpec(topics.MARKERS, "visualization_msgs/msg/MarkerArray", "TELEMETRY", ("sim",),

@@ -28,13 +28,14 @@ class ContractDoc:
         return {r[0]: (r[1], r[2]) for r in self._table("Nodes")}
 
     def topics(self, n_agents: int) -> dict[str, dict]:
-        """Fully qualified topic -> {type, qos, publishers, subscribers}, agent rows expanded."""
+        """Fully qualified topic -> {type, qos, publishers, subscribers,
+        optional_subscribers}, agent rows expanded. An optional subscriber is written with the
+        parameter that makes it read in parentheses: ``allocator (faults.detect)``."""
         out = {}
         for name, type_, qos, pubs, subs in self._table("Topics"):
             for j in (range(1, n_agents + 1) if "agent_j" in name else [None]):
                 topic = name.replace("agent_j", f"agent_{j}") if j else name
-                out[topic] = {"type": type_, "qos": qos, "publishers": _names(pubs),
-                              "subscribers": _names(subs)}
+                out[topic] = _row(type_, qos, pubs, subs)
         return out
 
     def sensing_topics(self, n_agents: int, sensing: str) -> dict[str, dict]:
@@ -49,8 +50,7 @@ class ContractDoc:
                 continue
             for j in (range(1, n_agents + 1) if "agent_j" in name else [None]):
                 topic = name.replace("agent_j", f"agent_{j}") if j else name
-                out[topic] = {"type": type_, "qos": qos, "publishers": _names(pubs),
-                              "subscribers": _names(subs)}
+                out[topic] = _row(type_, qos, pubs, subs)
         return out
 
     def services(self) -> dict[str, tuple[str, str]]:
@@ -64,3 +64,13 @@ class ContractDoc:
 
 def _names(cell: str) -> tuple[str, ...]:
     return tuple(sorted(n.strip() for n in cell.split(",") if n.strip()))
+
+
+def _row(type_: str, qos: str, pubs: str, subs: str) -> dict:
+    """One topic's row: the subscribers cell split into the readers that always read and the
+    optional ones (``name (parameter)``)."""
+    names = _names(subs)
+    return {"type": type_, "qos": qos, "publishers": _names(pubs),
+            "subscribers": tuple(n for n in names if "(" not in n),
+            "optional_subscribers": tuple(sorted(n.split("(")[0].strip()
+                                         for n in names if "(" in n))}
