@@ -62,10 +62,17 @@ class Monitor:
                             reliability=qos.POLLED.reliability,
                             durability=qos.POLLED.durability)
         self._own_subscriptions = ("/" + topics.STATE, "/" + topics.POSITION_REFERENCE)
-        self._state_sub = self.node.create_subscription(SystemState, topics.STATE,
-                                                        self._on_state, recent)
+        # raw: a poll deserialises the newest admitted sample only, not every step's
+        from rclpy.serialization import deserialize_message
+        self._deserialize = deserialize_message
+        self._state_sub = self.node.create_subscription(
+            SystemState, topics.STATE,
+            lambda data: self._on_state(deserialize_message(data, SystemState)), recent,
+            raw=True)
         self._posref_sub = self.node.create_subscription(
-            PositionReference, topics.POSITION_REFERENCE, self._on_posref, recent)
+            PositionReference, topics.POSITION_REFERENCE,
+            lambda data: self._on_posref(deserialize_message(data, PositionReference)), recent,
+            raw=True)
         # every status of the sim, taken when polled: failsafe engagements named as they come
         from diagnostic_msgs.msg import DiagnosticArray
         self._diag_sub = self.node.create_subscription(
@@ -148,7 +155,7 @@ class Monitor:
                 if self.writers.admit(sub.topic_name, taken[1]):
                     newest = taken[0]
             if newest is not None:
-                on_msg(newest)
+                on_msg(self._deserialize(newest, sub.msg_type) if sub.raw else newest)
 
     def discover(self, seconds: float) -> list[tuple[str, str]]:
         """Spin ``seconds`` (discovery of what is already there), then list the nodes."""
