@@ -3,9 +3,16 @@ each one's header frame (``new_*``: one reused message per topic) and its layout
 flat float list, in the layouts of ``coquad_model.layout``; the agent report's fields are
 ``agent_status.py``'s, re-exported here). Hot path: plain lists out
 (``tolist`` on the message arrays), any sequence of floats in; header stamp and step are the
-caller's."""
+caller's.
+
+The chain's contract messages (state, system command, agent commands) also have their CDR
+form (``coquad_ros.wire``, compiled from the message types): ``*_writer`` gives one topic's
+writer of published bytes, ``read_*`` reads the bytes of a raw subscription. Both forms
+carry the same message on the wire."""
 
 from __future__ import annotations
+
+from typing import NamedTuple
 
 from coquad_interfaces.msg import (
     AgentCommand,
@@ -20,6 +27,25 @@ from coquad_model import layout as ly
 from coquad_ros import topics
 from coquad_ros.agent_status import fill_agent_status as fill_agent_status
 from coquad_ros.agent_status import read_agent_status as read_agent_status
+from coquad_ros.wire import HeaderedLayout, HeaderedWriter
+
+STATE_WIRE = HeaderedLayout(SystemState.get_fields_and_field_types())
+SYSTEM_COMMAND_WIRE = HeaderedLayout(SystemCommand.get_fields_and_field_types())
+AGENT_COMMAND_WIRE = HeaderedLayout(AgentCommand.get_fields_and_field_types())
+
+
+class Stepped(NamedTuple):
+    """A per-step message read from its bytes: header stamp, step, the fields after it
+    (flat floats, ``read_*``'s layout)."""
+
+    sec: int
+    nanosec: int
+    step: int
+    values: list
+
+    @property
+    def stamp_ns(self) -> int:
+        return self.sec * 1_000_000_000 + self.nanosec
 
 
 def _framed(msg, frame_id: str):
@@ -126,3 +152,41 @@ def fill_position_reference(msg: PositionReference, p) -> PositionReference:
     msg.setpoint_ned_m = p[ly.POSREF_SETPOINT]
     msg.yaw_rad = float(p[ly.POSREF_YAW])
     return msg
+
+
+# -- the CDR form (coquad_ros.wire) of the chain's messages ------------------------------------
+
+def state_writer() -> HeaderedWriter:
+    """``coquad/state``'s bytes (``new_state``'s frame): ``writer.pack(sec, nanosec, step,
+    *x)`` with the (15,) state ``x`` as floats."""
+    return STATE_WIRE.writer(topics.WORLD_FRAME_NED)
+
+
+def system_command_writer() -> HeaderedWriter:
+    """``coquad/system_command``'s bytes (``new_system_command``'s frame):
+    ``writer.pack(sec, nanosec, step, *u)`` with the (4,) system command ``u``."""
+    return SYSTEM_COMMAND_WIRE.writer(topics.BODY_FRAME_FRD)
+
+
+def agent_command_writer(j: int) -> HeaderedWriter:
+    """``agent_j/cmd``'s bytes (``new_agent_command``'s frame): ``writer.pack(sec, nanosec,
+    step, *u, saturated)`` with agent ``j``'s (4,) command ``u``."""
+    return AGENT_COMMAND_WIRE.writer(topics.agent_frame(j))
+
+
+def read_state(data: bytes) -> Stepped:
+    """SystemState bytes -> stamp, step and the (15,) state as 15 floats."""
+    sec, nsec, step, *x = STATE_WIRE.read(data)
+    return Stepped(sec, nsec, step, x)
+
+
+def read_system_command(data: bytes) -> Stepped:
+    """SystemCommand bytes -> stamp, step and the (4,) command [U_F, U_Mx, U_My, U_Mz]."""
+    sec, nsec, step, *u = SYSTEM_COMMAND_WIRE.read(data)
+    return Stepped(sec, nsec, step, u)
+
+
+def read_agent_command(data: bytes) -> Stepped:
+    """AgentCommand bytes -> stamp, step and [T, Mx, My, Mz, saturated]."""
+    sec, nsec, step, *u = AGENT_COMMAND_WIRE.read(data)
+    return Stepped(sec, nsec, step, u)

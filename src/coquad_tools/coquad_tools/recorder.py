@@ -62,8 +62,8 @@ from coquad_ros.graph import (
 )
 from coquad_ros.msgdefs import message_class, message_definition
 from coquad_ros.node_main import make_executor
+from coquad_ros.wire import header_step, stamp_ns
 from coquad_ros.writer_gate import WriterGate
-from coquad_tools.cdr import header_step, stamp_ns
 from coquad_tools.recording import REFUSED_METADATA
 
 # Discovery is periodic: topics that appear later (a node started late) are still recorded.

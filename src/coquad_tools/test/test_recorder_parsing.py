@@ -7,7 +7,7 @@ from rclpy.serialization import serialize_message
 from rosgraph_msgs.msg import Clock
 
 from coquad_interfaces.msg import SystemState
-from coquad_tools.cdr import header_step, stamp_ns
+from coquad_ros.wire import header_step, stamp_ns
 
 
 @pytest.mark.parametrize("frame", ["", "n", "ned", "ned_frame", "x" * 13])
