@@ -24,16 +24,18 @@ from coquad_model.model import VehicleModel
 from coquad_model.params import vehicle_from_parameters
 from coquad_ros import qos, topics
 from coquad_ros.conversions import (
-    fill_agent_command,
-    new_agent_command,
+    Stepped,
+    agent_command_writer,
     read_agent_status,
-    state_to_list,
+    read_state,
+    read_system_command,
 )
 from coquad_ros.diagnostics import DiagnosticsPublisher
 from coquad_ros.node_main import log_events, node_main
 from coquad_ros.parameters import declare_specs, dynamic_changes
 from coquad_ros.step_clock import StepClock
-from coquad_ros.writer_gate import WriterGate, msg_step
+from coquad_ros.wire import header_step
+from coquad_ros.writer_gate import WriterGate
 
 
 class AllocatorNode(Node):
@@ -46,7 +48,9 @@ class AllocatorNode(Node):
         self.core = allocation_core(self.model, self._values)
         self.add_on_set_parameters_callback(self._on_set_parameters)
         n = self.model.n_agents
-        self._msgs = [new_agent_command(j) for j in range(1, n + 1)]
+        # the agent commands' bytes (coquad_ros.wire): rclpy's message objects cost more here
+        # than the allocation
+        self._writers = [agent_command_writer(j) for j in range(1, n + 1)]
         self._pubs = [self.create_publisher(AgentCommand, topics.agent_command(j), qos.CONTROL)
                       for j in range(1, n + 1)]
         self._diagnostics = DiagnosticsPublisher(self)
@@ -55,13 +59,14 @@ class AllocatorNode(Node):
         self._detecting = self.core.detector is not None
         self.create_subscription(
             SystemCommand, topics.SYSTEM_COMMAND,
-            gate.wrap(topics.SYSTEM_COMMAND, self._on_command, msg_step), qos.CONTROL)
+            gate.wrap(topics.SYSTEM_COMMAND, self._on_command, header_step), qos.CONTROL,
+            raw=True)
         if self._detecting:
             # the state of each step, for the residual detector only: without it a reader
             # would cost the state's writer a delivery and this node a deserialisation a step
             self.create_subscription(SystemState, topics.STATE,
-                                     gate.wrap(topics.STATE, self._on_state, msg_step),
-                                     qos.CONTROL)
+                                     gate.wrap(topics.STATE, self._on_state, header_step),
+                                     qos.CONTROL, raw=True)
         for j in range(1, n + 1):
             self.create_subscription(AgentStatus, topics.agent_status(j),
                                      gate.wrap(topics.agent_status(j), self._on_status),
@@ -84,29 +89,31 @@ class AllocatorNode(Node):
     def _on_status(self, msg: AgentStatus) -> None:
         self.core.report(read_agent_status(msg))
 
-    def _on_state(self, msg: SystemState) -> None:
-        for k, x, cmd in self._pairing.state(msg.step, state_to_list(msg)):
+    def _on_state(self, data: bytes) -> None:
+        state = read_state(data)
+        for k, x, cmd in self._pairing.state(state.step, state.values):
             self._allocate(k, x, cmd)
 
-    def _on_command(self, msg: SystemCommand) -> None:
-        self._step_clock.tick(msg.header.stamp)
+    def _on_command(self, data: bytes) -> None:
+        cmd = read_system_command(data)
+        self._step_clock.tick_ns(cmd.stamp_ns)
         if self._detecting:
-            for k, x, cmd in self._pairing.command(msg.step, msg):
-                self._allocate(k, x, cmd)
+            for k, x, paired in self._pairing.command(cmd.step, cmd):
+                self._allocate(k, x, paired)
         else:
-            self._allocate(msg.step, None, msg)
+            self._allocate(cmd.step, None, cmd)
 
-    def _allocate(self, k: int, x, msg: SystemCommand) -> None:
-        out = self.core.step(k, x, (msg.thrust_n, *msg.moment_frd_nm))
+    def _allocate(self, k: int, x, cmd: Stepped) -> None:
+        out = self.core.step(k, x, cmd.values)
         log_events(self.get_logger(), out.events)
         if out.rows is None:
             self.get_logger().error(f"non-finite system command at step {k}: not allocated "
                                     f"({self.core.invalid_commands} so far)",
                                     throttle_duration_sec=2.0)
         else:
-            for m, pub, row, s in zip(self._msgs, self._pubs, out.rows, out.saturated):
-                m.header.stamp, m.step = msg.header.stamp, k
-                pub.publish(fill_agent_command(m, row, s))
+            sec, nsec = cmd.sec, cmd.nanosec
+            for w, pub, row, s in zip(self._writers, self._pubs, out.rows, out.saturated):
+                pub.publish(w.pack(sec, nsec, k, *row, bool(s)))
         if out.changed:
             self._publish_diagnostics()
 

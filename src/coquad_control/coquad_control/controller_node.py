@@ -1,11 +1,12 @@
 """``controller`` node: state k + reference k-1 -> system command k (docs/interfaces.md).
 
-Thin: converts messages to float lists, pairs states and references with ``ReferenceMatcher``
-(the step protocol: state k + the reference computed from state k-1), calls ``ControllerCore``,
-publishes. A state whose reference has not arrived waits for at most ``reference_timeout_s``
-of wall time, after which the newest reference is used and a warning is logged (throttled)
-and counted. With no reference ever received and no reference publisher in the graph, it
-commands zero thrust at once.
+Thin: reads the messages' bytes into float lists (``coquad_ros.conversions``'s CDR readers
+and writers: rclpy's message objects cost more than the node's own work), pairs states and
+references with ``ReferenceMatcher`` (the step protocol: state k + the reference computed
+from state k-1), calls ``ControllerCore``, publishes. A state whose reference has not
+arrived waits for at most ``reference_timeout_s`` of wall time, after which the newest
+reference is used and a warning is logged (throttled) and counted. With no reference ever
+received and no reference publisher in the graph, it commands zero thrust at once.
 """
 
 from __future__ import annotations
@@ -22,18 +23,18 @@ from coquad_model.model import VehicleModel
 from coquad_model.params import vehicle_from_parameters
 from coquad_ros import qos, topics
 from coquad_ros.conversions import (
-    fill_system_command,
-    fill_tracking_error,
-    new_system_command,
-    new_tracking_error,
-    reference_to_list,
-    state_to_list,
+    Stepped,
+    read_reference,
+    read_state,
+    system_command_writer,
+    tracking_error_writer,
 )
 from coquad_ros.diagnostics import DiagnosticsPublisher
 from coquad_ros.node_main import node_main
 from coquad_ros.parameters import declare_specs, dynamic_changes
 from coquad_ros.step_clock import StepClock
-from coquad_ros.writer_gate import WriterGate, msg_step, with_values
+from coquad_ros.wire import header_step
+from coquad_ros.writer_gate import WriterGate, with_values
 
 _THROTTLE_S = 2.0
 
@@ -50,17 +51,20 @@ class ControllerNode(Node):
         self.core = ControllerCore(self.model, controller_config(values))
         self.add_on_set_parameters_callback(self._on_set_parameters)
 
-        self._cmd, self._err = new_system_command(), new_tracking_error()
+        # the published and the read messages as bytes (coquad_ros.wire): the same messages
+        # on the wire, without rclpy's conversion of message objects
+        self._cmd, self._err = system_command_writer(), tracking_error_writer()
         self._cmd_pub = self.create_publisher(SystemCommand, topics.SYSTEM_COMMAND, qos.CONTROL)
         self._err_pub = self.create_publisher(TrackingError, topics.TRACKING_ERROR,
                                               qos.TELEMETRY)
         self._diagnostics = DiagnosticsPublisher(self)
         self.writers = gate = WriterGate(self)     # only the contract's writers are heard
         self.create_subscription(SystemState, topics.STATE,
-                                 gate.wrap(topics.STATE, self._on_state, msg_step), qos.CONTROL)
+                                 gate.wrap(topics.STATE, self._on_state, header_step),
+                                 qos.CONTROL, raw=True)
         self.create_subscription(AttitudeReference, topics.REFERENCE,
-                                 gate.wrap(topics.REFERENCE, self._on_reference, msg_step),
-                                 qos.CONTROL)
+                                 gate.wrap(topics.REFERENCE, self._on_reference, header_step),
+                                 qos.CONTROL, raw=True)
         self._step_clock = StepClock(self)
 
         self.matcher = ReferenceMatcher()
@@ -100,17 +104,19 @@ class ControllerNode(Node):
     def reference_timeouts(self) -> int:
         return self.matcher.timeouts
 
-    def _on_reference(self, msg: AttitudeReference) -> None:
-        ready = self.matcher.add_reference(int(msg.step), reference_to_list(msg))
+    def _on_reference(self, data: bytes) -> None:
+        ref = read_reference(data)
+        ready = self.matcher.add_reference(ref.step, ref.values)
         if ready is not None:
             self._timeout_timer.cancel()
             self._process(*ready)
 
-    def _on_state(self, msg: SystemState) -> None:
-        self._step_clock.tick(msg.header.stamp)
+    def _on_state(self, data: bytes) -> None:
+        state = read_state(data)
+        self._step_clock.tick_ns(state.stamp_ns)
         if self.matcher.pending is not None:   # a newer state overtook the buffered one
             self._on_ref_timeout()
-        ready = self.matcher.add_state(int(msg.step), msg)
+        ready = self.matcher.add_state(state.step, state)
         if ready is not None:
             self._process(*ready)
         else:
@@ -123,29 +129,25 @@ class ControllerNode(Node):
         if ready is None:
             return
         self.get_logger().warn(
-            f"reference of step {int(ready[0].step) - 1} not received within "
+            f"reference of step {ready[0].step - 1} not received within "
             f"{self._ref_timeout_s:g} s; using step {m.newest_step} "
             f"({m.timeouts} timeouts)", throttle_duration_sec=_THROTTLE_S)
         self._process(*ready)
 
-    def _process(self, msg: SystemState, ref: list[float] | None) -> None:
-        stamp = msg.header.stamp
+    def _process(self, state: Stepped, ref: list[float] | None) -> None:
+        sec, nsec, k = state.sec, state.nanosec, state.step
         core = self.core
         # plain lists: the core and law work on floats (cheaper than a (15,) array here)
-        mode = core.update(stamp.sec + 1e-9 * stamp.nanosec, state_to_list(msg), ref)
-        u = core.command
-        cmd = self._cmd
-        cmd.header.stamp, cmd.step = stamp, msg.step
-        self._cmd_pub.publish(fill_system_command(cmd, u))
-        err = self._err
-        err.header.stamp, err.step = stamp, msg.step
-        self._err_pub.publish(fill_tracking_error(err, core.error, core.degraded))
+        mode = core.update(sec + 1e-9 * nsec, state.values, ref)
+        self._cmd_pub.publish(self._cmd.pack(sec, nsec, k, *core.command))
+        degraded = bool(core.degraded)
+        self._err_pub.publish(self._err.pack(sec, nsec, k, *core.error, degraded))
         self.steps += 1
         if mode != self._reported_mode:
             self._publish_diagnostics()     # the record has the step of the change, not ~1 s later
-        if err.degraded:
+        if degraded:
             self.get_logger().warn(
-                f"non-finite state or reference at step {msg.step}: {mode} "
+                f"non-finite state or reference at step {k}: {mode} "
                 f"({core.bad_input_steps} bad steps, {core.failsafe_steps} in failsafe)",
                 throttle_duration_sec=_THROTTLE_S)
 

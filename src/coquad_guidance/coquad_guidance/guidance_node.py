@@ -26,18 +26,13 @@ from coquad_interfaces.msg import AttitudeReference, PositionReference, SystemSt
 from coquad_interfaces.srv import SetGoal
 from coquad_model.rotations import enu_to_ned
 from coquad_ros import qos, topics
-from coquad_ros.conversions import (
-    fill_position_reference,
-    fill_reference,
-    new_position_reference,
-    new_reference,
-    state_to_list,
-)
+from coquad_ros.conversions import position_reference_writer, read_state, reference_writer
 from coquad_ros.diagnostics import DiagnosticsPublisher
 from coquad_ros.node_main import node_main
 from coquad_ros.parameters import declare_specs, dynamic_changes
 from coquad_ros.step_clock import StepClock
-from coquad_ros.writer_gate import WriterGate, msg_step, with_values
+from coquad_ros.wire import header_step
+from coquad_ros.writer_gate import WriterGate, with_values
 
 #: [s] at most one goal log line per this (the counters in /diagnostics count all)
 _LOG_THROTTLE_S = 1.0
@@ -54,15 +49,16 @@ class GuidanceNode(Node):
         #: goals, counters and the status (coquad_guidance.desk)
         self.desk = GuidanceDesk(self.guidance, values["mission"], max(1, round(
             values["diagnostics_period_s"] * values["control_rate_hz"])))
-        self._ref, self._pos = new_reference(), new_position_reference()
+        # the messages as bytes (coquad_ros.wire): no rclpy message objects a step
+        self._ref, self._pos = reference_writer(), position_reference_writer()
         self._ref_pub = self.create_publisher(AttitudeReference, topics.REFERENCE, qos.CONTROL)
         self._pos_pub = self.create_publisher(PositionReference, topics.POSITION_REFERENCE,
                                               qos.TELEMETRY)
         self._diagnostics = DiagnosticsPublisher(self)
         self.writers = WriterGate(self)     # only the contract's writers are heard
         self.create_subscription(SystemState, topics.STATE,
-                                 self.writers.wrap(topics.STATE, self._on_state, msg_step),
-                                 qos.CONTROL)
+                                 self.writers.wrap(topics.STATE, self._on_state, header_step),
+                                 qos.CONTROL, raw=True)
         self._step_clock = StepClock(self)
         self.create_subscription(PointStamped, topics.GOAL, self._on_goal_topic, qos.GOAL)
         self.create_service(SetGoal, topics.SET_GOAL, self._on_set_goal,
@@ -74,21 +70,16 @@ class GuidanceNode(Node):
             f"h_ref {values['h_ref.form']}, waiting for {topics.STATE}")
 
     # -- hot path -------------------------------------------------------------------------
-    def _on_state(self, msg: SystemState) -> None:
+    def _on_state(self, data: bytes) -> None:
         t0 = time.perf_counter_ns()
-        stamp = msg.header.stamp
-        self._step_clock.tick(stamp)
-        t_s = stamp.sec + 1e-9 * stamp.nanosec
-        att, pos = self.guidance.update(state_to_list(msg), t_s)
-        ref = self._ref
-        ref.header.stamp = stamp
-        ref.step = msg.step
-        self._ref_pub.publish(fill_reference(ref, att))
-        p = self._pos
-        p.header.stamp = stamp
-        p.step = msg.step
-        self._pos_pub.publish(fill_position_reference(p, pos))
-        if self.desk.state(msg.step, t_s, time.perf_counter_ns() - t0):
+        state = read_state(data)
+        sec, nsec, k = state.sec, state.nanosec, state.step
+        self._step_clock.tick_ns(state.stamp_ns)
+        t_s = sec + 1e-9 * nsec
+        att, pos = self.guidance.update(state.values, t_s)
+        self._ref_pub.publish(self._ref.pack(sec, nsec, k, *att.tolist()))
+        self._pos_pub.publish(self._pos.pack(sec, nsec, k, *pos.tolist()))
+        if self.desk.state(k, t_s, time.perf_counter_ns() - t0):
             self._diagnostics.publish(with_values(self.desk.status(), self.writers))
 
     # -- goals ----------------------------------------------------------------------------

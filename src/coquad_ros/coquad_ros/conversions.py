@@ -5,7 +5,8 @@ flat float list, in the layouts of ``coquad_model.layout``; the agent report's f
 (``tolist`` on the message arrays), any sequence of floats in; header stamp and step are the
 caller's.
 
-The chain's contract messages (state, system command, agent commands) also have their CDR
+The per-step messages (state, references, system command, tracking error, agent commands)
+also have their CDR
 form (``coquad_ros.wire``, compiled from the message types): ``*_writer`` gives one topic's
 writer of published bytes, ``read_*`` reads the bytes of a raw subscription. Both forms
 carry the same message on the wire."""
@@ -32,6 +33,9 @@ from coquad_ros.wire import HeaderedLayout, HeaderedWriter
 STATE_WIRE = HeaderedLayout(SystemState.get_fields_and_field_types())
 SYSTEM_COMMAND_WIRE = HeaderedLayout(SystemCommand.get_fields_and_field_types())
 AGENT_COMMAND_WIRE = HeaderedLayout(AgentCommand.get_fields_and_field_types())
+REFERENCE_WIRE = HeaderedLayout(AttitudeReference.get_fields_and_field_types())
+TRACKING_ERROR_WIRE = HeaderedLayout(TrackingError.get_fields_and_field_types())
+POSITION_REFERENCE_WIRE = HeaderedLayout(PositionReference.get_fields_and_field_types())
 
 
 class Stepped(NamedTuple):
@@ -190,3 +194,28 @@ def read_agent_command(data: bytes) -> Stepped:
     """AgentCommand bytes -> stamp, step and [T, Mx, My, Mz, saturated]."""
     sec, nsec, step, *u = AGENT_COMMAND_WIRE.read(data)
     return Stepped(sec, nsec, step, u)
+
+
+def tracking_error_writer() -> HeaderedWriter:
+    """``coquad/tracking_error``'s bytes (no frame, as ``new_tracking_error``):
+    ``writer.pack(sec, nanosec, step, *e, degraded)`` with the (8,) error ``e``."""
+    return TRACKING_ERROR_WIRE.writer("")
+
+
+def read_reference(data: bytes) -> Stepped:
+    """AttitudeReference bytes -> stamp, step and the (12,) attitude reference as 12 floats
+    (``reference_to_list``'s order)."""
+    sec, nsec, step, *r = REFERENCE_WIRE.read(data)
+    return Stepped(sec, nsec, step, r)
+
+
+def reference_writer() -> HeaderedWriter:
+    """``coquad/reference``'s bytes (``new_reference``'s frame): ``writer.pack(sec, nanosec,
+    step, *r)`` with the (12,) attitude reference ``r``."""
+    return REFERENCE_WIRE.writer(topics.WORLD_FRAME_NED)
+
+
+def position_reference_writer() -> HeaderedWriter:
+    """``coquad/position_reference``'s bytes (``new_position_reference``'s frame):
+    ``writer.pack(sec, nanosec, step, *p)`` with the (13,) position reference ``p``."""
+    return POSITION_REFERENCE_WIRE.writer(topics.WORLD_FRAME_NED)

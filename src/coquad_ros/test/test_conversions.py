@@ -74,3 +74,45 @@ def test_agent_status_round_trip_names_the_agent_by_its_frame():
     msg.header.frame_id = "base_frd"
     with pytest.raises(ValueError, match="'base_frd': not an agent's"):
         cv.read_agent_status(msg)
+
+
+def _stamped(msg, step=41):
+    msg.header.stamp.sec, msg.header.stamp.nanosec, msg.step = 3, 250_000_000, step
+    return msg
+
+
+def test_the_cdr_forms_carry_the_messages_of_the_object_forms():
+    """Each writer writes the bytes of the filled message of its topic (frame included), and
+    each reader reads a serialized message into the object form's floats, in the layout's
+    order."""
+    from rclpy.serialization import serialize_message
+
+    from coquad_ros.wire import header_step
+    x = [0.5 + i for i in range(ly.STATE_SIZE)]
+    r = [0.25 * (i + 1) for i in range(ly.REF_SIZE)]
+    u, e = [20.0, 0.1, -0.2, 0.3], [0.01 * i for i in range(8)]
+    p = [0.5 - i for i in range(ly.POSREF_SIZE)]
+    cases = [
+        (cv.fill_state(_stamped(cv.new_state()), x), cv.state_writer(), x, cv.read_state),
+        (cv.fill_system_command(_stamped(cv.new_system_command()), u),
+         cv.system_command_writer(), u, cv.read_system_command),
+        (cv.fill_agent_command(_stamped(cv.new_agent_command(2)), u, True),
+         cv.agent_command_writer(2), [*u, True], cv.read_agent_command),
+        (cv.fill_tracking_error(_stamped(cv.new_tracking_error()), e, False),
+         cv.tracking_error_writer(), [*e, False], None),
+        (cv.fill_reference(_stamped(cv.new_reference()), r), cv.reference_writer(), r,
+         cv.read_reference),
+        (cv.fill_position_reference(_stamped(cv.new_position_reference()), p),
+         cv.position_reference_writer(), p, None),
+    ]
+    for msg, writer, flat, read in cases:
+        data = serialize_message(msg)
+        if writer is not None:
+            assert writer.frame_id == msg.header.frame_id
+            mine = writer.pack(3, 250_000_000, 41, *flat)
+            assert [b for i, b in enumerate(mine) if i not in writer.padding] == \
+                [b for i, b in enumerate(data) if i not in writer.padding]
+        if read is not None:
+            got = read(data)
+            assert (got.sec, got.nanosec, got.step, got.values) == (3, 250_000_000, 41, flat)
+            assert got.stamp_ns == 3_250_000_000 and header_step(data) == 41

@@ -17,7 +17,7 @@ from visualization_msgs.msg import MarkerArray
 
 from coquad_interfaces.msg import AgentStatus, SensorStep, SystemState
 from coquad_ros import qos, telemetry, topics
-from coquad_ros.conversions import fill_agent_status, fill_state, new_agent_status, new_state
+from coquad_ros.conversions import fill_agent_status, new_agent_status, state_writer
 from coquad_ros.sensor_messages import (
     SensorMessageConfig,
     fill_manifest,
@@ -52,7 +52,7 @@ class SimPublishers:
         self.odom_pub = pub(Odometry, topics.ODOMETRY, qos.TELEMETRY)
         self.marker_pub = pub(MarkerArray, topics.MARKERS, qos.TELEMETRY)
         self.wind_pub = pub(Vector3Stamped, topics.WIND, qos.TELEMETRY)
-        self.clock_msg, self.state_msg = Clock(), new_state()
+        self.clock_msg, self.state_wire = Clock(), state_writer()
         self.odom_msg = telemetry.new_odometry()
         self.markers = telemetry.new_markers(core.model)
         self.wind_msg = telemetry.new_wind()
@@ -83,9 +83,8 @@ class SimPublishers:
             for name, msg in sensed:
                 self.sensor_pubs[name].publish(msg)
             self.manifest_pub.publish(fill_manifest(self.manifest, k, ns, sensed))
-        msg = self.state_msg
-        msg.header.stamp.sec, msg.header.stamp.nanosec, msg.step = sec, nsec, k
-        self.state_pub.publish(fill_state(msg, out.state))
+        # its bytes (coquad_ros.wire): the message rclpy would write, without its conversion
+        self.state_pub.publish(self.state_wire.pack(sec, nsec, k, *out.state.tolist()))
         if out.odometry_quaternion is not None:
             self.odom_pub.publish(telemetry.fill_odometry(
                 self.odom_msg, out.state, out.odometry_quaternion, sec, nsec))

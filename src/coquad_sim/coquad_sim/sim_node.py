@@ -19,11 +19,13 @@ from coquad_interfaces.msg import AgentCommand, RecordProgress
 from coquad_interfaces.srv import InjectFault, NodeEvent
 from coquad_model.status import Event, Status
 from coquad_ros import qos, topics
+from coquad_ros.conversions import read_agent_command
 from coquad_ros.diagnostics import DiagnosticsPublisher
 from coquad_ros.graph import FAILSAFE, on_death
 from coquad_ros.node_main import configure_or_destroy, log_events, node_main
 from coquad_ros.parameters import declare_specs
-from coquad_ros.writer_gate import WriterGate, msg_step
+from coquad_ros.wire import header_step
+from coquad_ros.writer_gate import WriterGate
 from coquad_sim.config import SIM_DYNAMIC_PARAMETERS, SIM_NODE_PARAMETERS
 from coquad_sim.core import SimCore, SimStep
 from coquad_sim.driver import SimDriver
@@ -56,10 +58,11 @@ class SimNode(Node):
         self.messages = SimPublishers(self, core)
         self._diagnostics = DiagnosticsPublisher(self)
         self.writers = gate = WriterGate(self)      # only the contract's writers are heard
+        # raw: the commands' bytes read by their layout (coquad_ros.wire), no message objects
         cmd_subs = [self.create_subscription(
             AgentCommand, topics.agent_command(j + 1),
-            gate.wrap(topics.agent_command(j + 1), partial(self._on_command, j), msg_step),
-            qos.CONTROL) for j in range(n)]
+            gate.wrap(topics.agent_command(j + 1), partial(self._on_command, j), header_step),
+            qos.CONTROL, raw=True) for j in range(n)]
         progress = self.create_subscription(
             RecordProgress, topics.RECORD_PROGRESS,
             gate.wrap(topics.RECORD_PROGRESS, lambda msg: self.driver.progress(msg.step)),
@@ -106,9 +109,10 @@ class SimNode(Node):
         return self.driver.arrivals
 
     # ------------------------------------------------------------------ messages in
-    def _on_command(self, j: int, msg: AgentCommand) -> None:
-        self.driver.command(j, msg.step, msg.thrust_n, msg.moment_x_nm, msg.moment_y_nm,
-                            msg.moment_z_nm)
+    def _on_command(self, j: int, data: bytes) -> None:
+        cmd = read_agent_command(data)
+        thrust_n, mx, my, mz, _saturated = cmd.values
+        self.driver.command(j, cmd.step, thrust_n, mx, my, mz)
 
     def _on_start(self, request, response):
         response.success, response.message = self.driver.request_start()
