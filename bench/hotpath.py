@@ -136,7 +136,9 @@ def run(steps: int, real: bool, ctx) -> dict[str, float]:
                 (topics.TRACKING_ERROR, "err")) if out[key]}
             sent = [*last.items(), *((topics.agent_command(j + 1), m)
                                      for j, m in enumerate(out["agent"][-n:]))]
-            datas = [(rec_cbs["/" + t], serialize_message(m), infos.get("/" + t))
+            # a node that publishes bytes (coquad_ros.wire) has serialized already
+            datas = [(rec_cbs["/" + t], m if isinstance(m, bytes) else serialize_message(m),
+                      infos.get("/" + t))
                      for t, m in sent if "/" + t in rec_cbs]
             t6 = pc()
             for cb, d, info in datas:

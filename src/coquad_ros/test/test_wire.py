@@ -7,18 +7,14 @@ import struct
 import pytest
 from rclpy.serialization import deserialize_message, serialize_message
 
-from coquad_interfaces.msg import (
-    AgentCommand,
-    AttitudeReference,
-    PositionReference,
-    SystemCommand,
-    SystemState,
-    TrackingError,
-)
+from coquad_interfaces import msg as coquad_msg
+from coquad_interfaces.msg import AgentCommand, SystemCommand
 from coquad_ros.wire import HeaderedLayout, header_step, stamp_ns
 
-TYPES = (SystemState, SystemCommand, AgentCommand, AttitudeReference, PositionReference,
-         TrackingError)
+#: the per-step messages with a header and a step (every one with a fixed layout)
+TYPES = tuple(getattr(coquad_msg, name) for name in (
+    "SystemState", "SystemCommand", "AgentCommand", "AttitudeReference", "PositionReference",
+    "TrackingError"))
 #: doubles a random message draws from besides uniform ones: the bit patterns that a float
 #: conversion could lose (NaN and its payload, the sign of zero, infinities, subnormals)
 SPECIAL = (math.nan, -math.nan, struct.unpack("<d", b"\x01\x00\x00\x00\x00\x00\xf8\x7f")[0],
