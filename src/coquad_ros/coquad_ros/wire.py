@@ -67,16 +67,17 @@ def _fixed_fields(fields: dict[str, str]) -> list[tuple[str, str, int]]:
     return out
 
 
-def _format(fields: list[tuple[str, str, int]], start: int) -> tuple[str, int]:
+def _format(fields: list[tuple[str, str, int]], start: int) -> tuple[str, tuple[int, ...]]:
     """The struct format (padding as ``x``) of ``fields`` starting at buffer offset
-    ``start``, and the offset after them."""
-    fmt, pos = "", start
+    ``start``, and the offsets of its padding bytes."""
+    fmt, pos, padding = "", start, []
     for _name, code, count in fields:
         size = struct.calcsize(code)
         pad = _pad(pos, size)
+        padding += range(pos, pos + pad)
         fmt += "x" * pad + (f"{count}{code}" if count > 1 else code)
         pos += pad + size * count
-    return fmt, pos
+    return fmt, tuple(padding)
 
 
 class HeaderedLayout:
@@ -92,7 +93,6 @@ class HeaderedLayout:
             raise ValueError(f"the first field must be a {HEADER}, got {items[:1]}")
         self.body = _fixed_fields(dict(items[1:]))
         self.names = tuple(n for n, _c, _k in self.body)
-        self.values = sum(k for _n, _c, k in self.body)
         # the body's format depends on where it starts: the frame id's length mod 8
         self._readers: dict[tuple[bool, int], struct.Struct] = {}
 
@@ -100,7 +100,7 @@ class HeaderedLayout:
         key = (little, start % 8)
         s = self._readers.get(key)
         if s is None:
-            fmt, _end = _format(self.body, start)
+            fmt, _padding = _format(self.body, start)
             # a body at any start with the same remainder mod 8 has the same format
             s = self._readers[key] = struct.Struct(("<" if little else ">") + fmt)
         return s
@@ -132,19 +132,10 @@ class HeaderedWriter:
         if b"\x00" in raw:
             raise ValueError(f"frame id {frame_id!r}: a CDR string holds no NUL")
         self._frame, self._length = raw + b"\x00", len(raw) + 1
-        start = 16 + self._length
-        body, _end = _format(layout.body, start)
+        body, padding = _format(layout.body, 16 + self._length)
         self._struct = struct.Struct(f"<4siII{self._length}s{body}")
         #: byte offsets of the padding bytes (their value is not specified by CDR)
-        self.padding = tuple(self._padding(start))
-
-    def _padding(self, start: int):
-        pos = start
-        for _name, code, count in self.layout.body:
-            size = struct.calcsize(code)
-            pad = _pad(pos, size)
-            yield from range(pos, pos + pad)
-            pos += pad + size * count
+        self.padding = padding
 
     @property
     def size(self) -> int:

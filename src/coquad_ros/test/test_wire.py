@@ -64,6 +64,7 @@ def _same(a, b) -> bool:
 def test_writes_rclpys_bytes_and_reads_them_back(cls):
     rng = random.Random(cls.__name__)
     layout = HeaderedLayout(cls.get_fields_and_field_types())
+    assert layout.names == tuple(cls.get_fields_and_field_types())[1:]
     for _ in range(300):
         m, flat = _random_message(cls, rng)
         stamp = (m.header.stamp.sec, m.header.stamp.nanosec)
