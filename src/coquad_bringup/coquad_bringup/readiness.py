@@ -2,10 +2,11 @@
 
 from __future__ import annotations
 
+from dataclasses import replace
 import re
 
 from coquad_ros import topics
-from coquad_ros.graph import AGENT_STATUS_PATTERN
+from coquad_ros.graph import AGENT_STATUS_PATTERN, OBSERVERS
 
 #: a replacement need not read these: it may keep its own clock, and need not take the
 #: recorder's back-pressure
@@ -33,7 +34,11 @@ def expected_endpoints(spec, started: set[str], other_hosts: bool,
     need only do what the started nodes need (docs/interfaces.md, "Replacing a node"): one
     publisher of a topic a started node (not the recorder) subscribes to, one subscriber of a
     topic a started node publishes; the telemetry only the recorder listens to is optional.
+    An observer (``coquad_ros.graph.OBSERVERS``, the live view) is waited for by no one.
     """
+    started = set(started) - set(OBSERVERS)
+    spec = replace(spec, publishers=tuple(p for p in spec.publishers if p not in OBSERVERS),
+                   subscribers=tuple(s for s in spec.subscribers if s not in OBSERVERS))
     if other_hosts:
         skip = nowhere - started
         return (len([p for p in spec.publishers if p not in skip]),

@@ -42,7 +42,10 @@ class NodeSpec:
     the launcher starts the nodes in increasing rank (the recorder first: the sim refuses to
     start while a recorder it sees lacks a per-step topic, and a recorder started later would
     miss the first steps). ``parameters``: ``module:NAME`` of the node's parameter schema (a
-    sequence of ``coquad_model.params.ParameterSpec``), '' for none.
+    sequence of ``coquad_model.params.ParameterSpec``), '' for none. ``observer``: it only
+    watches the graph (a live view): started only when asked for (``nodes_for``), nothing
+    waits for it (not the launcher's readiness, not a step), and it reads best effort
+    (``coquad_ros.qos.VIEW``), so no writer waits for it either.
     """
 
     name: str
@@ -55,6 +58,7 @@ class NodeSpec:
     vehicle: bool = False
     start_rank: int = 0
     parameters: str = ""
+    observer: bool = False
 
     def __post_init__(self) -> None:
         if self.on_death not in ON_DEATH:
@@ -94,6 +98,9 @@ NODES = (
     NodeSpec("estimator", "coquad_estimation", "estimator", FAILSAFE, step_chain=True,
              sensing=ESTIMATED_PROFILES, vehicle=True, start_rank=2,
              parameters="coquad_estimation.params:ESTIMATOR_NODE_PARAMETERS"),
+    # viz: the live view (Foxglove WebSocket); the vehicle parameters say how many agents
+    NodeSpec("viz", "coquad_viz", "viz", FLY_ON, vehicle=True, start_rank=6,
+             parameters="coquad_viz.params:VIZ_NODE_PARAMETERS", observer=True),
 )
 NODE_NAMES = tuple(n.name for n in NODES)
 ROLES = {n.name: n for n in NODES}
@@ -103,6 +110,8 @@ COMMAND_PATH = tuple(n.name for n in NODES if n.command_path)
 STEP_CHAIN = tuple(n.name for n in NODES if n.step_chain)
 #: every node in the order the launcher starts them (``NodeSpec.start_rank``)
 START_ORDER = tuple(n.name for n in sorted(NODES, key=lambda n: n.start_rank))
+#: the nodes that only watch (``NodeSpec.observer``)
+OBSERVERS = tuple(n.name for n in NODES if n.observer)
 
 
 def on_death(name: str) -> str | None:
@@ -110,9 +119,11 @@ def on_death(name: str) -> str | None:
     return n.on_death if (n := ROLES.get(name)) is not None else None
 
 
-def nodes_for(sensing: str = "ideal") -> tuple[str, ...]:
-    """Names of the nodes of the graph for a sensing profile."""
-    return tuple(n.name for n in NODES if n.sensing is None or sensing in n.sensing)
+def nodes_for(sensing: str = "ideal", observers: bool = False) -> tuple[str, ...]:
+    """Names of the nodes of the graph for a sensing profile; ``observers``: with the
+    observers (``OBSERVERS``: only when asked for)."""
+    return tuple(n.name for n in NODES if (n.sensing is None or sensing in n.sensing)
+                 and (observers or not n.observer))
 
 
 def _sensing_specs(n_agents: int, sensing: str) -> tuple[TopicSpec, ...]:
@@ -156,7 +167,7 @@ def topic_specs(n_agents: int, sensing: str = "ideal") -> tuple[TopicSpec, ...]:
                   ("controller",), ("recorder",)),
         TopicSpec(topics.DIAGNOSTICS, "diagnostic_msgs/msg/DiagnosticArray", "TELEMETRY",
                   ("sim", "guidance", "controller", "allocator")
-                  + (() if ideal else ("estimator",)), ("recorder",)),
+                  + (() if ideal else ("estimator",)) + OBSERVERS, ("recorder",)),
         TopicSpec(topics.RECORD_PROGRESS, "coquad_interfaces/msg/RecordProgress", "CONTROL",
                   ("recorder",), ("sim", "recorder")),
         TopicSpec(topics.WIND, "geometry_msgs/msg/Vector3Stamped", "TELEMETRY", ("sim",),
