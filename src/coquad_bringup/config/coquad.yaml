@@ -582,3 +582,22 @@
     # [rad/s] std of the body-rate error per axis, where an agent's message gives none (covariance
     # <= 0) ([1e-09, inf])
     odometry.rate_std_rad_s: 0.002
+
+/**/viz:
+  ros__parameters:
+    # coquad_viz (src/coquad_viz/README.md): the live view, started by --foxglove [PORT] (it sets
+    # port; --sensing sets sensing). On the wall clock (use_sim_time false): with sim time rclpy
+    # would add a /clock reader, one more delivery per step for the sim.
+    # address the WebSocket server binds (0.0.0.0: every interface; the view then serves anyone who
+    # can reach the host)
+    host: "127.0.0.1"
+    # TCP port of the WebSocket server (0: any free port, logged) ([0, 65535])
+    port: 8765
+    # [messages] per client: the server's queue of outgoing messages; when it is full the oldest is
+    # dropped for that client (a stalled client) ([1, 1e+06])
+    backlog_messages: 1024
+    # [s] wall period of the view's status (drop counts) on /diagnostics ([0.05, 3600])
+    status_period_s: 1.0
+    # the graph's sensing profile (its topics; the launcher sets it from --sensing) (ideal / mocap
+    # / outdoor / odometry)
+    sensing: "ideal"

@@ -67,7 +67,7 @@ def _request(a: argparse.Namespace) -> LaunchRequest:
         **{name: getattr(a, name) for name in WALL_SECONDS}, figures=not a.no_report,
         compare=a.compare, quiet=a.quiet, priority=tuple(getattr(a, "priority", ())),
         cpus=tuple(getattr(a, "cpus", ())), pin_chain=a.pin_chain, fifo=a.fifo,
-        cpu_latency_us=a.cpu_latency)
+        cpu_latency_us=a.cpu_latency, foxglove=a.foxglove)
 
 
 def _vehicle_names() -> tuple[str, ...]:
@@ -79,6 +79,7 @@ def _parser(raising: bool = False) -> _Parser:
     from coquad_control import CONTROLLERS
     from coquad_guidance.missions import DEFAULT_DURATION_S, MISSIONS
     from coquad_sim.config import MODES
+    from coquad_viz.params import DEFAULT_PORT
 
     d = DEFAULTS
     p = _Parser(prog="coquad_launch", description=DESCRIPTION, raising=raising,
@@ -152,5 +153,11 @@ def _parser(raising: bool = False) -> _Parser:
                         "Linux PM QoS) while the graph runs: 0 keeps idle CPUs polling, so "
                         "waking a node costs no exit to the hypervisor; part of the real-time "
                         "set-up (needs root)")
+    p.add_argument("--foxglove", type=int, nargs="?", const=DEFAULT_PORT, default=None,
+                   metavar="PORT",
+                   help="the live view: a Foxglove WebSocket server on 127.0.0.1:PORT "
+                        f"(default {DEFAULT_PORT}; open ws://localhost:PORT in Foxglove or "
+                        "Lichtblick, layout share/coquad_viz/layouts/coquad.json; another "
+                        "address: --set viz:host=ADDRESS)")
     sensing.add_option(p)
     return p

@@ -8,11 +8,12 @@ import os
 from coquad_bringup import scheduling
 from coquad_ros.graph import NODE_NAMES, STEP_CHAIN
 
-# the recorder only listens: it yields to the others and stays on one CPU. Guidance has one
-# step of slack only (docs/interfaces.md, "The step protocol"): lowered, its first reference
-# can come late (docs/decisions/0007-cpu-placement.md)
-DEFAULT_PRIORITY = {"recorder": "nice:10"}
-DEFAULT_CPUS = {"recorder": "last"}
+# the recorder and the live view only listen: they yield to the others and stay on one CPU
+# (docs/decisions/0013-live-view.md). Guidance has one step of slack only (docs/interfaces.md,
+# "The step protocol"): lowered, its first reference can come late
+# (docs/decisions/0007-cpu-placement.md)
+DEFAULT_PRIORITY = {"recorder": "nice:10", "viz": "nice:10"}
+DEFAULT_CPUS = {"recorder": "last", "viz": "last"}
 
 
 def defaults_text(defaults: dict) -> str:

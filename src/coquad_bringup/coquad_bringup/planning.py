@@ -64,10 +64,13 @@ class LaunchRequest:
     pin_chain: bool = False                 # --pin-chain
     fifo: int | None = None                 # --fifo P
     cpu_latency_us: int | None = None       # --cpu-latency US
+    foxglove: int | None = None             # --foxglove [PORT]: the live view (viz node)
 
     def started(self) -> frozenset[str]:
         """The nodes this launcher starts."""
         names = set(self.only) if self.only else set(nodes_for(self.sensing))
+        if self.foxglove is not None:
+            names.add("viz")
         return frozenset(names - set(self.without))
 
     def elsewhere(self) -> frozenset[str]:
@@ -75,8 +78,10 @@ class LaunchRequest:
         return frozenset(set(nodes_for(self.sensing)) - self.started())
 
     def node_sets(self) -> tuple[str, ...]:
-        """``sets`` and what ``--sensing`` sets (the profile of the sim and the estimator)."""
-        return self.sets + sensing.profile_sets(self.sensing)
+        """``sets`` and what ``--sensing`` sets (the profile of the sim, the estimator and the
+        view), after the view's port of ``--foxglove`` (a ``--set viz:port`` wins)."""
+        port = () if self.foxglove is None else (f"viz:port={self.foxglove}",)
+        return port + self.sets + sensing.profile_sets(self.sensing)
 
 
 #: the request's wall-clock durations [s]: field -> what it bounds (the option's help); the
@@ -140,6 +145,8 @@ def check_request(r: LaunchRequest) -> None:
         why = "must be >= 0" if r.cpu_latency_us < 0 else cpu_latency.check_allowed()
         if why:
             raise UsageError(f"--cpu-latency {number(r.cpu_latency_us)}: {why}")
+    if r.foxglove is not None and not 0 <= r.foxglove <= 65535:
+        raise UsageError(f"--foxglove {number(r.foxglove)}: a TCP port, 0..65535")
     if r.agents is not None and r.agents < 2:
         raise UsageError("--agents must be >= 2")
     if r.vehicle is not None:

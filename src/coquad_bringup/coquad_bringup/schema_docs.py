@@ -31,11 +31,17 @@ NODE_NOTES = {
     "recorder": "coquad_tools (src/coquad_tools/README.md).",
     "estimator": "coquad_estimation (src/coquad_estimation/README.md): the filter's model "
                  "of the sensors; --sensing sets profile.",
+    "viz": "coquad_viz (src/coquad_viz/README.md): the live view, started by --foxglove "
+           "[PORT] (it sets port; --sensing sets sensing). On the wall clock (use_sim_time "
+           "false): with sim time rclpy would add a /clock reader, one more delivery per step "
+           "for the sim.",
 }
+#: the nodes on the wall clock (the others follow /clock)
+WALL_CLOCK_NODES = ("sim", "viz")
 READMES = {
     "shared": "coquad_model", "sim": "coquad_sim", "guidance": "coquad_guidance",
     "controller": "coquad_control", "allocator": "coquad_control",
-    "estimator": "coquad_estimation", "px4_bridge": "coquad_px4",
+    "estimator": "coquad_estimation", "px4_bridge": "coquad_px4", "viz": "coquad_viz",
 }
 END = "<!-- /parameters -->"
 
@@ -101,7 +107,7 @@ def render_yaml() -> str:
     own = sections()
     for node, note in NODE_NOTES.items():
         lines += ["", f"/**/{node}:", "  ros__parameters:"]
-        if node != "sim":
+        if node not in WALL_CLOCK_NODES:
             lines.append(f"{ind}use_sim_time: true")
         lines += [f"{ind}# {line}" for line in textwrap.wrap(note, 95)]
         for spec in own[node]:

@@ -5,7 +5,8 @@ estimator. ``mocap`` / ``outdoor`` / ``odometry``: the sim publishes every agent
 (odometry: each agent's own autopilot estimate, ``agent_j/odometry``, what the PX4 bridge
 publishes for a real vehicle) and the truth on ``coquad/ground_truth``; the ``estimator`` node
 publishes ``coquad/state``. The profile is passed to both nodes as parameters
-(``sim:sensing.profile``, ``estimator:profile``), so the run's launch_params.yaml and run.json
+(``sim:sensing.profile``, ``estimator:profile``; the live view's topics too,
+``viz:sensing``), so the run's launch_params.yaml and run.json
 say what was flown.
 """
 
@@ -15,7 +16,7 @@ import argparse
 
 from coquad_ros.graph import SENSING_PROFILES
 
-OWNED = (("sim", "sensing.profile"), ("estimator", "profile"))
+OWNED = (("sim", "sensing.profile"), ("estimator", "profile"), ("viz", "sensing"))
 
 
 def add_option(p: argparse.ArgumentParser) -> None:

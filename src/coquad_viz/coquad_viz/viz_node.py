@@ -63,7 +63,8 @@ class VizNode(Node):
         n_agents = declare_vehicle(self).n_agents
         table = channel_table(n_agents, v["sensing"], self.get_namespace())
         foxglove.set_log_level("INFO")
-        context = Context()
+        # held: the SDK disconnects a context's channels from its server when it is dropped
+        self.foxglove_context = context = Context()
         self.server = None
         ledger = ViewLedger([c.topic for c in table], v["backlog_messages"], "")
         logging.getLogger("foxglove").addHandler(_ServerLog(ledger))

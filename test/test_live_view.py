@@ -1,0 +1,150 @@
+"""The live view with real clients of the Foxglove WebSocket protocol (the ``websockets``
+library on the SDK's subprotocol): one lockstep flight with ``--foxglove``, a client that
+reads and one that subscribes to every channel and never reads.
+
+- the reading client sees every channel of the graph's registry with its ``ros2msg``
+  schema (the recorder's), subscribes ``/coquad/state`` and decodes (CDR) states equal,
+  field for field, to the record's states of the same steps;
+- the record of that flight is the in-process runner's, message for message, on every
+  per-step topic and the odometry: the view and its stalled client changed nothing;
+- the view's status in the record counts what it handed to the server for each client.
+"""
+
+import asyncio
+import json
+import socket
+import struct
+
+from mcap.reader import make_reader
+import pytest
+from rclpy.serialization import deserialize_message
+
+from coquad_interfaces.msg import SystemState
+from coquad_ros.msgdefs import message_class, message_definition
+from coquad_testing import in_process
+from coquad_testing.graph_run import assert_flown, start_launcher
+from coquad_viz.channels_ros import channel_table
+from coquad_viz.view import STATUS_NAME
+
+pytestmark = pytest.mark.graph
+
+DURATION_S = 3
+MISSION = ("--set", "guidance:setpoint_xy_ned_m=[2.0,1.0]", "--duration", str(DURATION_S),
+           "--no-report")
+PER_STEP = ["/coquad/state", "/coquad/reference", "/coquad/position_reference",
+            "/coquad/system_command", "/coquad/tracking_error", "/agent_1/cmd", "/agent_2/cmd",
+            "/coquad/odom", "/coquad/markers"]
+SUBPROTOCOL = "foxglove.sdk.v1"
+#: [s] wall: the graph connects in about 8 s on this host, the flight lasts a few more
+CLIENT_TIMEOUT_S = 120.0
+MESSAGE_DATA = 0x01
+#: [messages] a small server backlog, so that the stalled client overflows it
+BACKLOG = 16
+
+
+def free_port() -> int:
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return s.getsockname()[1]
+
+
+def recorded(path, topic):
+    with open(path, "rb") as f:
+        return [deserialize_message(m.data, message_class(s.name))
+                for s, _, m in make_reader(f).iter_messages(topics=[topic])]
+
+
+async def connect(url, **kw):
+    """The first connection to ``url`` and its iterator (the view starts with the graph: a
+    connection is refused until then, and websockets' connect iterator retries it with its
+    backoff; the connection stays open while the iterator is held, not advanced)."""
+    from websockets.asyncio.client import connect as ws_connect
+    connections = aiter(ws_connect(url, subprotocols=[SUBPROTOCOL], max_size=None, **kw))
+    return await anext(connections), connections
+
+
+async def advertised(ws):
+    """serverInfo, then the channels of the advertise messages until every topic is in."""
+    info = json.loads(await ws.recv())
+    assert info["op"] == "serverInfo", info
+    channels = {}
+    while len(channels) < len(channel_table(2)):
+        msg = json.loads(await ws.recv())
+        if msg["op"] == "advertise":
+            channels.update({c["topic"]: c for c in msg["channels"]})
+    return channels
+
+
+async def clients(url, launcher_done):
+    reader, held = await connect(url)
+    # never read: websockets stops taking from the socket once its queue holds one frame
+    stalled, held_too = await connect(url, max_queue=1)
+    channels = await advertised(reader)
+    stalled_channels = await advertised(stalled)
+    await stalled.send(json.dumps({"op": "subscribe", "subscriptions": [
+        {"id": i, "channelId": c["id"]} for i, c in enumerate(stalled_channels.values())]}))
+    await reader.send(json.dumps({"op": "subscribe", "subscriptions": [
+        {"id": 7, "channelId": channels["/coquad/state"]["id"]}]}))
+    states = []
+    try:
+        while not launcher_done.is_set():
+            frame = await asyncio.wait_for(reader.recv(), CLIENT_TIMEOUT_S)
+            if isinstance(frame, bytes) and frame[0] == MESSAGE_DATA:
+                sub, _t_ns = struct.unpack_from("<IQ", frame, 1)
+                assert sub == 7
+                states.append(deserialize_message(frame[13:], SystemState))
+    except Exception:   # noqa: BLE001 - the server closes the connection when the view stops
+        pass
+    await reader.close()
+    stalled.transport.abort()
+    return channels, states
+
+
+def test_live_view_serves_the_record_and_changes_nothing(ros_domain, tmp_path):
+    port = free_port()
+    proc = start_launcher(tmp_path / "graph", ros_domain, *MISSION, "--foxglove", str(port),
+                          "--set", f"viz:backlog_messages={BACKLOG}",
+                          "--set", "viz:status_period_s=0.2")
+
+    async def run():
+        done = asyncio.Event()
+        loop = asyncio.get_running_loop()
+        waiter = loop.run_in_executor(None, proc.wait, 300)
+        task = asyncio.ensure_future(clients(f"ws://127.0.0.1:{port}", done))
+        code = await waiter
+        done.set()
+        return code, await asyncio.wait_for(task, CLIENT_TIMEOUT_S)
+
+    try:
+        code, (channels, states) = asyncio.run(run())
+    finally:
+        proc.kill()
+    output = proc.stdout.read()
+    graph = tmp_path / "graph"
+    assert_flown(code, graph, output)
+
+    for c in channel_table(2):
+        ch = channels[c.topic]
+        assert (ch["encoding"], ch["schemaName"], ch["schemaEncoding"]) == \
+            ("cdr", c.type, "ros2msg"), c.topic
+        assert ch["schema"] == message_definition(c.type), c.topic
+    record_states = {s.step: s for s in recorded(graph / "run.mcap", "/coquad/state")}
+    assert len(states) > 100, f"the client received {len(states)} states"
+    for s in states:
+        assert s == record_states[s.step], f"step {s.step}: the live state differs"
+
+    runner = in_process.fly(tmp_path / "runner", *MISSION)
+    assert_flown(runner.code, runner.out, runner.output)
+    for topic in PER_STEP:
+        g, r = (recorded(x / "run.mcap", topic) for x in (graph, runner.out))
+        n = min(len(g), len(r))
+        assert n >= len(r) - 1 and g[:n] == r[:n], f"{topic}: the record differs"
+
+    views = [s for d in recorded(graph / "run.mcap", "/diagnostics") for s in d.status
+             if s.name == STATUS_NAME]
+    assert views, "no status of the view in the record"
+    last = {kv.key: kv.value for kv in views[-1].values}
+    offered = sorted(int(v) for k, v in last.items() if k.endswith(".offered"))
+    assert len(offered) == 2 and offered[0] > 100, last
+    print(f"\nview status: {views[-1].message}; offered per client {offered}, "
+          f"outbox full reports {last['outbox_full_reports']}, lost {last['lost']}")
