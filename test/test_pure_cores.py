@@ -10,7 +10,8 @@ import subprocess
 import sys
 
 SRC = Path(__file__).resolve().parents[1] / "src"
-PACKAGES = ["coquad_model", "coquad_sim", "coquad_control", "coquad_guidance", "coquad_estimation"]
+PACKAGES = ["coquad_model", "coquad_sim", "coquad_control", "coquad_guidance", "coquad_estimation",
+            "coquad_viz"]
 BLOCKED = ["rclpy", "coquad_interfaces", "builtin_interfaces", "std_msgs", "nav_msgs",
            "geometry_msgs", "rcl_interfaces", "coquad_ros", "sensor_msgs"]
 
