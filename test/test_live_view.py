@@ -147,4 +147,5 @@ def test_live_view_serves_the_record_and_changes_nothing(ros_domain, tmp_path):
     offered = sorted(int(v) for k, v in last.items() if k.endswith(".offered"))
     assert len(offered) == 2 and offered[0] > 100, last
     print(f"\nview status: {views[-1].message}; offered per client {offered}, "
-          f"outbox full reports {last['outbox_full_reports']}, lost {last['lost']}")
+          f"outbox full reports {last['outbox_full_reports']}, lost {last['lost']}; states "
+          f"read live {len(states)}, steps {states[0].step}..{states[-1].step}")

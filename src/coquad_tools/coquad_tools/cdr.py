@@ -19,9 +19,10 @@ def header_step(data: bytes) -> int:
     return struct.unpack_from("<Q" if le else ">Q", data, pos)[0]
 
 
-def stamp_ns(data: bytes) -> int:
+def stamp_ns(data: bytes, offset: int = 4) -> int:
     """Nanoseconds of a serialized rosgraph_msgs/Clock, or the header stamp of a message
     that starts with ``std_msgs/Header`` (CDR: 4-byte header, int32 sec, uint32 nanosec;
-    byte 1 of the header is 1 for little endian)."""
-    sec, nsec = (_TIME_LE if data[1] == 1 else _TIME_BE).unpack_from(data, 4)
+    byte 1 of the header is 1 for little endian); ``offset``: where the stamp is (8: the
+    first element's of a sequence of such messages)."""
+    sec, nsec = (_TIME_LE if data[1] == 1 else _TIME_BE).unpack_from(data, offset)
     return sec * 1_000_000_000 + nsec

@@ -21,12 +21,41 @@ SCHEMA_ENCODING, MESSAGE_ENCODING = "ros2msg", "cdr"
 @dataclass(frozen=True)
 class ViewChannel:
     """One channel: the topic's full name, its ``pkg/msg/Type``, the type's full ``ros2msg``
-    definition, and its QoS profile's name in the graph (``coquad_ros.qos``)."""
+    definition, its QoS profile's name in the graph (``coquad_ros.qos``), and where in its
+    CDR bytes the message's time is (``stamp_offset``)."""
 
     topic: str
     type: str
     schema: str
     qos: str
+    stamp_offset: int | None
+
+
+def _first_field(text: str) -> tuple[str, str]:
+    """(type, name) of the first field of a ``.msg`` text."""
+    for line in text.splitlines():
+        tokens = line.split("#", 1)[0].split()
+        if len(tokens) >= 2 and "=" not in line.split("#", 1)[0]:
+            return tokens[0], tokens[1]
+    return "", ""
+
+
+def stamp_offset(definition: str) -> int | None:
+    """The offset in a message's CDR bytes of the header stamp (int32 sec, uint32 nanosec)
+    it starts with: 4 (after the encapsulation header) for a message whose first field is a
+    ``std_msgs/Header``, 8 (after the sequence length) for an array of such messages (a
+    ``MarkerArray``: the first marker's), None otherwise."""
+    parts = definition.split("=" * 80)
+    kind, _ = _first_field(parts[0])
+    if kind in ("Header", "std_msgs/Header"):
+        return 4
+    if kind.endswith("[]"):
+        base = kind[:-2].rsplit("/", 1)[-1]
+        for part in parts[1:]:
+            head, _, body = part.strip("\n").partition("\n")
+            if head.rsplit("/", 1)[-1] == base:
+                return 8 if _first_field(body)[0] in ("Header", "std_msgs/Header") else None
+    return None
 
 
 def channel_table(n_agents: int, sensing: str = "ideal",
@@ -34,5 +63,5 @@ def channel_table(n_agents: int, sensing: str = "ideal",
     """The channels of the graph of ``n_agents`` agents and ``sensing`` profile under
     ``namespace``: every topic of the registry but ``NOT_VIEWED``, in its order."""
     return tuple(ViewChannel(resolve(t.name, namespace), t.type, message_definition(t.type),
-                             t.qos)
+                             t.qos, stamp_offset(message_definition(t.type)))
                  for t in topic_specs(n_agents, sensing) if t.name not in NOT_VIEWED)

@@ -7,7 +7,8 @@ when that queue is full (a slow or stalled client), drops that client's oldest m
 does not expose how many it dropped; it logs ``outbox for client ADDR full``, at most once
 per 30 s over all clients. So the view counts what is exact, and says what it cannot:
 
-- per topic: ``received`` (taken from DDS), ``forwarded`` (handed to the server while a client
+- per topic (the view subscribes a topic only while a client subscribes to its channel):
+  ``received`` (taken from DDS), ``forwarded`` (handed to the server while a client
   was subscribed), ``lost`` (samples DDS lost before the view took them: its best-effort
   reader's keep-last queue overflowed, the view was too slow);
 - per client: ``offered``, the messages handed to the server for it since it subscribed;
@@ -53,6 +54,10 @@ class ViewLedger:
             self.forwarded[topic] += 1
             return True
         return False
+
+    def wanted(self) -> set[str]:
+        """The topics a client is subscribed to."""
+        return {t for t, clients in list(self.subscribers.items()) if clients}
 
     def subscribe(self, client: int, topic: str) -> None:
         if topic not in self.subscribers or client in self.subscribers[topic]:

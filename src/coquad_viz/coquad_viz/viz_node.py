@@ -3,12 +3,14 @@ server, with its ``ros2msg`` schema (``channels_ros``): Foxglove or Lichtblick o
 ``ws://HOST:PORT`` and show the flight live, with the layout ``share/coquad_viz/layouts``.
 
 Thin: a raw subscription per topic hands each message's bytes to its channel unchanged
-(no deserialisation); ``log_time`` is the sim time of the newest state (its stamp, read from
-its bytes, as the recorder does), so the live view and ``run.mcap`` share a time axis.
-Off the critical path: its readers are best effort (``coquad_ros.qos.VIEW``: no writer keeps,
-resends or waits for anything for it), the launcher waits for none of it, and the server
-never blocks (a slow client's messages are dropped for it). The counts (``view.ViewLedger``)
-are its status on /diagnostics every ``status_period_s``.
+(no deserialisation); ``log_time`` is the message's header stamp (sim time, read from its
+bytes as the recorder reads it; the newest one seen for a message without), so the live view
+and ``run.mcap`` share a time axis. Off the critical path: a topic is subscribed only while a
+client subscribes to its channel (``SYNC_PERIOD_S``), with best-effort readers
+(``coquad_ros.qos.VIEW``: no writer keeps, resends or waits for anything for them); the
+launcher waits for none of it; the server never blocks (a slow client's messages are dropped
+for it). The counts (``view.ViewLedger``) are its status on /diagnostics every
+``status_period_s``.
 """
 
 from __future__ import annotations
@@ -20,9 +22,8 @@ from foxglove import Channel, Context, Schema
 from rclpy.event_handler import SubscriptionEventCallbacks
 from rclpy.node import Node
 
-from coquad_ros import qos, topics
+from coquad_ros import qos
 from coquad_ros.diagnostics import DiagnosticsPublisher
-from coquad_ros.graph import resolve
 from coquad_ros.msgdefs import message_class
 from coquad_ros.node_main import node_main
 from coquad_ros.parameters import declare_specs, declare_vehicle
@@ -30,6 +31,10 @@ from coquad_tools.cdr import stamp_ns
 from coquad_viz.channels_ros import MESSAGE_ENCODING, SCHEMA_ENCODING, channel_table
 from coquad_viz.params import VIZ_PARAMETERS
 from coquad_viz.view import ViewLedger
+
+#: [s] wall: how often the subscriptions follow the clients' (the server's events come from
+#: its own threads; rclpy's entities are made and destroyed in the executor's)
+SYNC_PERIOD_S = 0.1
 
 
 class _Clients:
@@ -61,44 +66,56 @@ class VizNode(Node):
         super().__init__("viz", **kwargs)
         v = declare_specs(self, VIZ_PARAMETERS)
         n_agents = declare_vehicle(self).n_agents
-        table = channel_table(n_agents, v["sensing"], self.get_namespace())
+        self.table = {c.topic: c for c in channel_table(n_agents, v["sensing"],
+                                                        self.get_namespace())}
         foxglove.set_log_level("INFO")
         # held: the SDK disconnects a context's channels from its server when it is dropped
         self.foxglove_context = context = Context()
         self.server = None
-        ledger = ViewLedger([c.topic for c in table], v["backlog_messages"], "")
+        self.ledger = ledger = ViewLedger(self.table, v["backlog_messages"], "")
         logging.getLogger("foxglove").addHandler(_ServerLog(ledger))
+        self.channels = {t: Channel(t, message_encoding=MESSAGE_ENCODING, context=context,
+                                    schema=Schema(name=c.type, encoding=SCHEMA_ENCODING,
+                                                  data=c.schema.encode()))
+                         for t, c in self.table.items()}
         self.server = foxglove.start_server(
             name="coquad", host=v["host"], port=v["port"], context=context,
             server_listener=_Clients(ledger), message_backlog_size=v["backlog_messages"])
         ledger.address = f"ws://{v['host']}:{self.server.port}"
-        self.ledger, self.sim_time_ns = ledger, 0
-        self.get_logger().info(f"live view on {ledger.address} ({len(table)} topics)")
-        state = resolve(topics.STATE, self.get_namespace())
-        for c in table:
-            channel = Channel(c.topic, message_encoding=MESSAGE_ENCODING, context=context,
-                              schema=Schema(name=c.type, encoding=SCHEMA_ENCODING,
-                                            data=c.schema.encode()))
-            lost = SubscriptionEventCallbacks(
-                message_lost=lambda info, t=c.topic: ledger.dds_lost(t, info.total_count_change))
-            self.create_subscription(message_class(c.type), c.topic,
-                                     self._forward(c.topic, channel, c.topic == state),
-                                     qos.VIEW, raw=True, event_callbacks=lost)
+        #: [ns] the newest message time seen (sim time)
+        self.time_ns = 0
+        self.subscriptions_by_topic: dict = {}
+        self.get_logger().info(f"live view on {ledger.address} ({len(self.table)} topics)")
         self._diag = DiagnosticsPublisher(self)
+        self.create_timer(SYNC_PERIOD_S, self._sync)
         self.create_timer(v["status_period_s"], self._publish_status)
 
-    def _forward(self, topic: str, channel: Channel, is_state: bool):
-        take, log = self.ledger.take, channel.log
+    def _sync(self) -> None:
+        """Subscribe the topics a client wants, unsubscribe the others."""
+        wanted, subs = self.ledger.wanted(), self.subscriptions_by_topic
+        for topic in [t for t in subs if t not in wanted]:
+            self.destroy_subscription(subs.pop(topic))
+        for topic in [t for t in wanted if t not in subs]:
+            c = self.table[topic]
+            lost = SubscriptionEventCallbacks(
+                message_lost=lambda info, t=topic: self.ledger.dds_lost(
+                    t, info.total_count_change))
+            subs[topic] = self.create_subscription(
+                message_class(c.type), topic, self._forward(topic, c.stamp_offset), qos.VIEW,
+                raw=True, event_callbacks=lost)
+
+    def _forward(self, topic: str, offset: int | None):
+        take, log = self.ledger.take, self.channels[topic].log
 
         def forward(data: bytes) -> None:
-            if is_state:
-                self.sim_time_ns = stamp_ns(data)
+            if offset is not None and len(data) >= offset + 8:
+                self.time_ns = stamp_ns(data, offset)
             if take(topic):
-                log(data, log_time=self.sim_time_ns)
+                log(data, log_time=self.time_ns)
         return forward
 
     def _publish_status(self) -> None:
-        self._diag.publish(self.ledger.status(), self.sim_time_ns)
+        self._diag.publish(self.ledger.status(), self.time_ns)
 
     def destroy_node(self) -> None:
         if self.server is not None:

@@ -63,3 +63,21 @@ def test_the_layout_has_the_3d_view_on_the_markers_and_the_diagnostics():
     assert panels["DiagnosticSummary!coquad"]["topicToRender"] == "/diagnostics"
     leaves = re.findall(r'"([\w]+![\w]+)"', json.dumps(json.loads(LAYOUT.read_text())["layout"]))
     assert set(leaves) == set(panels)
+
+
+def test_each_messages_time_is_read_from_its_bytes_where_its_header_is():
+    from geometry_msgs.msg import Vector3Stamped
+    from rclpy.serialization import serialize_message
+    from visualization_msgs.msg import Marker, MarkerArray
+
+    from coquad_tools.cdr import stamp_ns
+    offsets = {c.topic: c.stamp_offset for c in channel_table(2)}
+    assert offsets["/coquad/state"] == offsets["/diagnostics"] == 4
+    assert offsets["/coquad/markers"] == 8
+    w = Vector3Stamped()
+    w.header.stamp.sec, w.header.stamp.nanosec = 3, 4_000
+    assert stamp_ns(serialize_message(w), offsets["/coquad/wind"]) == 3_000_004_000
+    m = Marker()
+    m.header.stamp.sec, m.header.stamp.nanosec = 7, 25
+    data = serialize_message(MarkerArray(markers=[m, Marker()]))
+    assert stamp_ns(data, offsets["/coquad/markers"]) == 7_000_000_025

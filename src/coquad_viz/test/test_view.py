@@ -55,3 +55,16 @@ def test_the_servers_outbox_full_reports_and_dds_losses_make_it_warn():
     assert (d["outbox_full 127.0.0.1:40000"], d["outbox_full_reports"], d["lost"],
             d["/agent_1/cmd.lost"]) == (2, 2, 4, 4)
     assert "/coquad/state.lost" not in d        # only the topics that lost something
+
+
+def test_the_view_wants_the_topics_a_client_is_subscribed_to():
+    v = ViewLedger(TOPICS, 16, "")
+    assert v.wanted() == set()
+    v.subscribe(1, "/agent_1/cmd")
+    v.subscribe(2, "/agent_1/cmd")
+    v.subscribe(2, "/not/a/channel")        # ignored
+    assert v.wanted() == {"/agent_1/cmd"}
+    v.unsubscribe(1, "/agent_1/cmd")
+    assert v.wanted() == {"/agent_1/cmd"}
+    v.unsubscribe(2, "/agent_1/cmd")
+    assert v.wanted() == set()
