@@ -11,6 +11,7 @@ reads and one that subscribes to every channel and never reads.
 """
 
 import asyncio
+import itertools
 import json
 import socket
 import struct
@@ -38,6 +39,8 @@ SUBPROTOCOL = "foxglove.sdk.v1"
 #: [s] wall: the graph connects in about 8 s on this host, the flight lasts a few more
 CLIENT_TIMEOUT_S = 120.0
 MESSAGE_DATA = 0x01
+#: [s] wall, between the attempts to connect while the view is not up yet
+RETRY_S = 0.05
 #: [messages] a small server backlog, so that the stalled client overflows it
 BACKLOG = 16
 
@@ -56,10 +59,11 @@ def recorded(path, topic):
 
 async def connect(url, **kw):
     """The first connection to ``url`` and its iterator (the view starts with the graph: a
-    connection is refused until then, and websockets' connect iterator retries it with its
-    backoff; the connection stays open while the iterator is held, not advanced)."""
+    connection is refused until then, and websockets' connect iterator retries it every
+    ``RETRY_S``; the connection stays open while the iterator is held, not advanced)."""
     from websockets.asyncio.client import connect as ws_connect
-    connections = aiter(ws_connect(url, subprotocols=[SUBPROTOCOL], max_size=None, **kw))
+    connections = aiter(ws_connect(url, subprotocols=[SUBPROTOCOL], max_size=None,
+                                   reconnect_delays=lambda: itertools.repeat(RETRY_S), **kw))
     return await anext(connections), connections
 
 
@@ -129,7 +133,14 @@ def test_live_view_serves_the_record_and_changes_nothing(ros_domain, tmp_path):
             ("cdr", c.type, "ros2msg"), c.topic
         assert ch["schema"] == message_definition(c.type), c.topic
     record_states = {s.step: s for s in recorded(graph / "run.mcap", "/coquad/state")}
-    assert len(states) > 100, f"the client received {len(states)} states"
+    # connected before the flight started (the graph connects in seconds, the view in less);
+    # the view is lossy by design (best-effort readers, a server backlog of BACKLOG messages
+    # per client, kept small for the stalled client): a few states may be dropped, in order
+    print(f"\nread live {len(states)} of {len(record_states)} states, steps "
+          f"{states[0].step}..{states[-1].step}")
+    assert len(states) >= 0.9 * len(record_states), \
+        f"the client read {len(states)} of {len(record_states)} states"
+    assert all(a.step < b.step for a, b in zip(states, states[1:]))
     for s in states:
         assert s == record_states[s.step], f"step {s.step}: the live state differs"
 
@@ -147,5 +158,4 @@ def test_live_view_serves_the_record_and_changes_nothing(ros_domain, tmp_path):
     offered = sorted(int(v) for k, v in last.items() if k.endswith(".offered"))
     assert len(offered) == 2 and offered[0] > 100, last
     print(f"\nview status: {views[-1].message}; offered per client {offered}, "
-          f"outbox full reports {last['outbox_full_reports']}, lost {last['lost']}; states "
-          f"read live {len(states)}, steps {states[0].step}..{states[-1].step}")
+          f"outbox full reports {last['outbox_full_reports']}, lost {last['lost']}")
