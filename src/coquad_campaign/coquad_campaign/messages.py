@@ -41,7 +41,7 @@ def step_messages(r, types: dict) -> Iterator[tuple[str, int, bytes]]:
     agents = [{row[0]: row for row in rows} for rows in r.agent_rows]
     for i, srow in enumerate(r.states):
         k = srow[0]
-        ns, q, odometry, markers = r.extra[i]
+        ns, q, odometry, markers, thrusts = r.extra[i]
         sec, nsec = divmod(ns, 1_000_000_000)
         x = np.array([v for part in srow[2:] for v in part])
         while ri < len(r.reports) and r.reports[ri][0] <= ns:   # before the state, as the sim
@@ -68,7 +68,7 @@ def step_messages(r, types: dict) -> Iterator[tuple[str, int, bytes]]:
             yield rec.ODOM, ns, ser(telemetry.fill_odometry(m[rec.ODOM], x, q, sec, nsec))
         if markers:
             yield rec.MARKERS, ns, ser(telemetry.fill_markers(m[rec.MARKERS], r.model, x, sec,
-                                                               nsec))
+                                                               nsec, thrusts))
         if k in r.winds:
             yield rec.WIND, ns, ser(telemetry.fill_wind(m[rec.WIND], r.winds[k][1], sec, nsec))
         while di < len(diags) and (diags[di].header.stamp.sec * 1_000_000_000

@@ -31,7 +31,8 @@ class Record:
         self.model = model
         self.n_agents = model.n_agents
         self.states: list[tuple] = []
-        self.extra: list[tuple] = []   # (ns, q, odometry?, markers?) per state, for odom/markers
+        # (ns, q, odometry?, markers?, rotor thrusts [N] or None) per state, for odom/markers
+        self.extra: list[tuple] = []
         self.references: list[tuple] = []
         self.position_references: list[tuple] = []
         self.commands: list[tuple] = []
@@ -49,10 +50,11 @@ class Record:
         self.sensor_types: dict[str, type] = {}
 
     # --- the sink (hot path: appends only) -------------------------------------------------
-    def state(self, k: int, ns: int, x, xl, q, odometry: bool, markers: bool) -> None:
+    def state(self, k: int, ns: int, x, xl, q, odometry: bool, markers: bool,
+              rotor_thrusts_n=None) -> None:
         t = ns // 1_000_000_000 + (ns % 1_000_000_000) * 1e-9
         self.states.append((k, t, xl[0:3], xl[3:6], xl[6:9], xl[9:12], xl[12:15]))
-        self.extra.append((ns, q, odometry, markers))
+        self.extra.append((ns, q, odometry, markers, rotor_thrusts_n))
 
     def agent_status(self, k: int, ns: int, reports) -> None:
         self.reports += [(ns, r) for r in reports]

@@ -131,7 +131,7 @@ class Flight:
             if sink is not None:
                 q = out.odometry_quaternion
                 sink.state(k, ns, x, x.tolist() if estimator is not None else xl, q,
-                           q is not None, out.markers)
+                           q is not None, out.markers, out.rotor_thrusts_n)
                 if out.wind_ned_m_s is not None:
                     sink.wind(k, ns, out.wind_ned_m_s)
             diag_now = bool(out.faults_started) or k - diag_step >= diag_steps

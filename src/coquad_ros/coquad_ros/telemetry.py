@@ -12,7 +12,14 @@ from coquad_model.model import VehicleModel
 from coquad_model.rotations import quat_from_euler
 from coquad_model.sensor_kinds.odometry import fill_motion
 from coquad_ros import topics
-from coquad_ros.frames import marker_poses
+from coquad_ros.frames import marker_poses, rotor_arrows, rotor_positions_m
+
+#: [m/N] length of a rotor's thrust arrow per newton of its thrust
+THRUST_ARROW_M_PER_N = 0.1
+#: the trail's points: the CG's positions at the newest markers (10 s at the default 10 Hz;
+#: each point costs the sim's marker publication a Python object to convert)
+TRAIL_POINTS = 100
+_SHAPES = ("cube", "cylinder", "line_list", "line_strip")
 
 
 def new_odometry() -> Odometry:
@@ -48,21 +55,28 @@ def fill_wind(w, wind_ned_m_s, sec: int, nsec: int):
 
 def marker_specs(model: VehicleModel) -> list[tuple[str, int, str, tuple, tuple]]:
     """``(namespace, id, shape, scale_m (x, y, z), rgb)`` of every marker: the payload beam
-    (``"cube"``) and one rotor disc per agent (``"cylinder"``)."""
+    (``"cube"``), one rotor disc per agent (``"cylinder"``), the rotors' thrust arrows (one
+    ``"line_list"``: a segment per rotor, from the rotor along its thrust; one marker, not an
+    arrow marker per rotor, as each marker costs the sim's publication a message to convert)
+    and the CG's trail (``"line_strip"``); scale x of a line: its width."""
     payload = model.vehicle.payload
     d = 2.0 * model.vehicle.quad.arm_length_m
     specs = [("payload", 0, "cube", (payload.length_m, payload.width_m, payload.height_m),
               (0.8, 0.6, 0.2))]
     specs += [("agents", j + 1, "cylinder", (d, d, 0.04), (0.2, 0.4, 0.9))
               for j in range(model.n_agents)]
+    specs += [("thrust", 0, "line_list", (0.03, 0.0, 0.0), (0.9, 0.2, 0.1)),
+              ("trail", 0, "line_strip", (0.02, 0.0, 0.0), (0.1, 0.8, 0.3))]
     return specs
 
 
 def new_markers(model: VehicleModel):
     """The ``MarkerArray`` of ``marker_specs``, in the world ENU frame, ready for
     ``fill_markers``."""
+    from geometry_msgs.msg import Point
     from visualization_msgs.msg import Marker, MarkerArray
-    shapes = {"cube": Marker.CUBE, "cylinder": Marker.CYLINDER}
+    shapes = dict(zip(_SHAPES, (Marker.CUBE, Marker.CYLINDER, Marker.LINE_LIST,
+                                Marker.LINE_STRIP)))
     markers = MarkerArray()
     for ns, mid, shape, scale, rgb in marker_specs(model):
         m = Marker()
@@ -70,17 +84,36 @@ def new_markers(model: VehicleModel):
         m.ns, m.id, m.type, m.action = ns, mid, shapes[shape], Marker.ADD
         m.scale.x, m.scale.y, m.scale.z = scale
         m.color.r, m.color.g, m.color.b, m.color.a = (*rgb, 1.0)
+        if shape == "line_list":
+            m.points = [Point() for _ in range(8 * model.n_agents)]
         markers.markers.append(m)
     return markers
 
 
-def fill_markers(markers, model: VehicleModel, x, sec: int, nsec: int):
+def fill_markers(markers, model: VehicleModel, x, sec: int, nsec: int,
+                 rotor_thrusts_n=None):
     """Pose every marker of the ``MarkerArray`` (made from ``marker_specs``) from the (15,)
-    state ``x``."""
+    state ``x``: the beam and the agents; the thrust segments from ``rotor_thrusts_n`` ((N, 4)
+    [N], left as they were when None); the trail gets the CG's position (ENU), its oldest
+    point dropped beyond ``TRAIL_POINTS``."""
+    from geometry_msgs.msg import Point
     q = quat_from_euler(x[ly.EULER])
-    for m, (pos, quat) in zip(markers.markers, marker_poses(model, x[ly.POSITION], q)):
+    n = model.n_agents
+    for m in markers.markers:
         m.header.stamp.sec, m.header.stamp.nanosec = sec, nsec
+    for m, (pos, quat) in zip(markers.markers, marker_poses(model, x[ly.POSITION], q)):
         m.pose.position.x, m.pose.position.y, m.pose.position.z = map(float, pos)
         o = m.pose.orientation
         o.w, o.x, o.y, o.z = map(float, quat)
+    if rotor_thrusts_n is not None:
+        ends = rotor_arrows(rotor_positions_m(model), x[ly.POSITION], q, rotor_thrusts_n,
+                            THRUST_ARROW_M_PER_N).reshape(-1, 3).tolist()
+        for point, (px, py, pz) in zip(markers.markers[1 + n].points, ends):
+            point.x, point.y, point.z = px, py, pz
+    # in place: the message's list itself (its setter would check every point again)
+    trail = markers.markers[2 + n].points
+    n_, e_, d_ = x[ly.POSITION].tolist()
+    trail.append(Point(x=e_, y=n_, z=-d_))
+    if len(trail) > TRAIL_POINTS:
+        del trail[0]
     return markers

@@ -50,7 +50,8 @@ class SimStep:
     sensor samples released at this step, in publication order; ``final``: the last step of
     ``duration_s``; ``agent_reports``: the agents' reports released at this step (published
     before the state: ``agent_reports.py``), ``health_changed``: one of them says a change;
-    ``faults_started``: the plant faults that act from this step on."""
+    ``faults_started``: the plant faults that act from this step on; ``rotor_thrusts_n``:
+    (N, 4) [N] each rotor's thrust, on the steps that publish the markers (their arrows)."""
 
     step: int
     stamp_ns: int
@@ -63,6 +64,7 @@ class SimStep:
     agent_reports: tuple[AgentReport, ...] = ()
     health_changed: bool = False
     faults_started: tuple[Fault, ...] = ()
+    rotor_thrusts_n: np.ndarray | None = None
 
 
 @dataclass(frozen=True)
@@ -202,7 +204,8 @@ class SimCore:
         wind = (tuple(float(v) for v in plant.wind.velocity_ned_m_s)
                 if self.wind_every_step or markers else None)
         final = self.final_step is not None and k >= self.final_step
-        return SimStep(k, ns, x, q, markers, wind, samples, final, reports, changed, started)
+        return SimStep(k, ns, x, q, markers, wind, samples, final, reports, changed, started,
+                       plant.rotor_thrusts_n if markers else None)
 
     # ------------------------------------------------------------------ settings
     def reconfigure(self, **changes) -> None:

@@ -325,6 +325,13 @@ class Plant:
         return self._transient.speeds(self._held_s).reshape(self.n_agents, 4)
 
     @property
+    def rotor_thrusts_n(self) -> np.ndarray:
+        """(N, 4) [N] each rotor's thrust now, ``b W^2`` (eq. 9) of its actual speed times its
+        fault factor (``rotor_factors``)."""
+        b = self.model.vehicle.quad.thrust_coeff_n_s2
+        return b * self.rotor_speeds_rad_s ** 2 * self.rotor_factors
+
+    @property
     def thrust_n(self) -> float:
         """[N] ``U_F`` the rotors produce now (along -z body)."""
         return self._wrench_at(self._held_s)[0]

@@ -90,8 +90,8 @@ class SimPublishers:
             self.odom_pub.publish(telemetry.fill_odometry(
                 self.odom_msg, out.state, out.odometry_quaternion, sec, nsec))
         if out.markers:
-            self.marker_pub.publish(telemetry.fill_markers(self.markers, self.core.model,
-                                                           out.state, sec, nsec))
+            self.marker_pub.publish(telemetry.fill_markers(
+                self.markers, self.core.model, out.state, sec, nsec, out.rotor_thrusts_n))
         if out.wind_ned_m_s is not None:
             self.wind_pub.publish(telemetry.fill_wind(self.wind_msg, out.wind_ned_m_s,
                                                       sec, nsec))

@@ -122,3 +122,21 @@ def test_bad_rotor_faults_are_refused(default_model):
         plant.set_rotor_faults(np.full((2, 4), 1.5))
     with pytest.raises(ValueError, match="shape"):
         plant.set_rotor_faults(np.ones((3, 4)))
+
+
+@pytest.mark.parametrize("f", [0.37, 1.0])
+def test_the_rotor_thrusts_sum_to_the_plants_thrust_faults_included(irregular_model, f):
+    """The markers' thrust arrows (``Plant.rotor_thrusts_n``, b W^2 times the fault factor,
+    eq. 9) add up to the U_F the plant integrates."""
+    model = irregular_model()
+    plant, u = Plant(model, AIR), _command(model)
+    factor = np.ones((3, 4))
+    factor[1, 2] = f
+    plant.set_rotor_faults(factor)
+    plant.set_commands(u)
+    thrusts = plant.rotor_thrusts_n
+    assert thrusts.shape == (3, 4) and (thrusts > 0).all()
+    np.testing.assert_allclose(thrusts.sum(), plant.thrust_n, rtol=1e-12)
+    b = model.vehicle.quad.thrust_coeff_n_s2
+    np.testing.assert_allclose(thrusts[1, 2], f * b * plant.rotor_speeds_rad_s[1, 2] ** 2,
+                               rtol=1e-15)

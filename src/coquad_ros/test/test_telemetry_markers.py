@@ -1,0 +1,66 @@
+"""The markers of coquad/markers (coquad_ros.telemetry, frames): the rotors' thrust segments
+and the CG's trail, in the world ENU frame."""
+
+import numpy as np
+
+from coquad_model.model import VehicleModel
+from coquad_model.params import VEHICLE_PARAMETERS, vehicle_from_parameters
+from coquad_model.rotations import quat_from_euler
+from coquad_ros import telemetry, topics
+from coquad_ros.frames import rotor_arrows, rotor_positions_m
+
+MODEL = VehicleModel.from_description(
+    vehicle_from_parameters({p.name: p.default for p in VEHICLE_PARAMETERS}))
+N = MODEL.n_agents
+
+
+def test_each_rotor_sits_at_its_arm_and_the_rotors_make_the_agents_mixing():
+    r = rotor_positions_m(MODEL)
+    assert r.shape == (4 * N, 3)
+    arm = MODEL.vehicle.quad.arm_length_m
+    for j in range(N):
+        rotors = r[4 * j:4 * j + 4] - MODEL.mass.agent_positions_m[j]
+        np.testing.assert_allclose(np.linalg.norm(rotors, axis=1), arm, atol=1e-12)
+        np.testing.assert_allclose(rotors.mean(axis=0), 0.0, atol=1e-12)
+    # equal rotor thrusts T: the roll/pitch moments about the CG are those of the agents'
+    # thrusts 4T at their CGs (eq. 14: (-y T, x T))
+    t = 2.0
+    moment = sum(np.array([-p[1] * t, p[0] * t]) for p in r)
+    want = sum(np.array([-p[1] * 4 * t, p[0] * 4 * t]) for p in MODEL.mass.agent_positions_m)
+    np.testing.assert_allclose(moment, want, atol=1e-12)
+
+
+def test_a_thrust_points_up_the_body_and_is_as_long_as_its_newtons():
+    thrusts = np.arange(1.0, 4 * N + 1).reshape(N, 4)
+    level = rotor_arrows(rotor_positions_m(MODEL), np.array([1.0, 2.0, -3.0]),
+                         np.array([1.0, 0.0, 0.0, 0.0]), thrusts, 0.1)
+    up = level[:, 1] - level[:, 0]
+    np.testing.assert_allclose(up[:, :2], 0.0, atol=1e-12)
+    np.testing.assert_allclose(up[:, 2], 0.1 * thrusts.ravel(), atol=1e-12)   # ENU up
+    first = rotor_positions_m(MODEL)[0]
+    np.testing.assert_allclose(level[0, 0], [2.0 + first[1], 1.0 + first[0], 3.0 - first[2]],
+                               atol=1e-12)
+    # rolled 90 deg right (NED roll +pi/2): the thrust axis (body -z) points east, ENU +x
+    q = quat_from_euler(np.array([np.pi / 2, 0.0, 0.0]))
+    rolled = rotor_arrows(rotor_positions_m(MODEL), np.zeros(3), q, np.ones((N, 4)), 1.0)
+    np.testing.assert_allclose(rolled[:, 1] - rolled[:, 0], [[1.0, 0.0, 0.0]] * 4 * N,
+                               atol=1e-12)
+
+
+def test_the_markers_carry_the_thrusts_and_a_bounded_trail_in_the_world_frame():
+    markers = telemetry.new_markers(MODEL)
+    by_ns = {m.ns: m for m in markers.markers}
+    assert {m.header.frame_id for m in markers.markers} == {topics.WORLD_FRAME_ENU}
+    assert len(by_ns["thrust"].points) == 8 * N and not by_ns["trail"].points
+    x = np.zeros(15)
+    thrusts = np.full((N, 4), 3.0)
+    for k in range(telemetry.TRAIL_POINTS + 5):
+        x[0] = 0.01 * k                               # north
+        telemetry.fill_markers(markers, MODEL, x, 1, 2,
+                               thrusts if k == 0 else None)
+    trail = by_ns["trail"].points
+    assert len(trail) == telemetry.TRAIL_POINTS
+    assert (trail[-1].y, trail[-1].x) == (0.01 * (telemetry.TRAIL_POINTS + 4), 0.0)
+    seg = by_ns["thrust"].points
+    assert seg[1].z - seg[0].z == 3.0 * telemetry.THRUST_ARROW_M_PER_N   # kept from k = 0
+    assert by_ns["payload"].header.stamp.nanosec == 2
