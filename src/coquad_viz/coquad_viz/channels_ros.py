@@ -6,9 +6,10 @@
 from __future__ import annotations
 
 from dataclasses import dataclass
+import re
 
 from coquad_ros import topics
-from coquad_ros.graph import resolve, topic_specs
+from coquad_ros.graph import AGENT_COMMAND_PATTERN, STEP_TOPICS, resolve, topic_specs
 from coquad_ros.msgdefs import message_definition
 
 #: not viewed: ``/clock`` has no reader in the graph (every message carries its stamp), and
@@ -21,14 +22,17 @@ SCHEMA_ENCODING, MESSAGE_ENCODING = "ros2msg", "cdr"
 @dataclass(frozen=True)
 class ViewChannel:
     """One channel: the topic's full name, its ``pkg/msg/Type``, the type's full ``ros2msg``
-    definition, its QoS profile's name in the graph (``coquad_ros.qos``), and where in its
-    CDR bytes the message's time is (``stamp_offset``)."""
+    definition, its QoS profile's name in the graph (``coquad_ros.qos``), where in its
+    CDR bytes the message's time is (``stamp_offset``), and whether it carries one message
+    per step (``coquad_ros.graph.STEP_TOPICS``, the agents' commands: a gap in its stamps is
+    a message lost)."""
 
     topic: str
     type: str
     schema: str
     qos: str
     stamp_offset: int | None
+    per_step: bool
 
 
 def _first_field(text: str) -> tuple[str, str]:
@@ -63,5 +67,7 @@ def channel_table(n_agents: int, sensing: str = "ideal",
     """The channels of the graph of ``n_agents`` agents and ``sensing`` profile under
     ``namespace``: every topic of the registry but ``NOT_VIEWED``, in its order."""
     return tuple(ViewChannel(resolve(t.name, namespace), t.type, message_definition(t.type),
-                             t.qos, stamp_offset(message_definition(t.type)))
+                             t.qos, stamp_offset(message_definition(t.type)),
+                             t.name in STEP_TOPICS
+                             or re.fullmatch(AGENT_COMMAND_PATTERN, t.name) is not None)
                  for t in topic_specs(n_agents, sensing) if t.name not in NOT_VIEWED)

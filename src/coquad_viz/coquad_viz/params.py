@@ -1,12 +1,13 @@
 """The viz node's ROS parameters as a pure schema (``coquad_model.schema.ParameterSpec``).
 
-The vehicle parameters say how many agents the graph has (its ``agent_j`` topics); the
+The vehicle parameters say how many agents the graph has (its ``agent_j`` topics), the
+control rate how far apart a per-step topic's stamps are; the
 launcher sets ``sensing`` from ``--sensing`` and ``port`` from ``--foxglove [PORT]``.
 """
 
 from __future__ import annotations
 
-from coquad_model.params import VEHICLE_PARAMETERS
+from coquad_model.params import CONTROL_RATE, VEHICLE_PARAMETERS
 from coquad_model.schema import ParameterSpec
 from coquad_model.sensing import SENSING_PROFILES
 
@@ -28,4 +29,6 @@ VIZ_PARAMETERS: tuple[ParameterSpec, ...] = (
     ParameterSpec("sensing", "ideal", "the graph's sensing profile (its topics; the "
                   "launcher sets it from --sensing)", choices=SENSING_PROFILES),
 )
-VIZ_NODE_PARAMETERS: tuple[ParameterSpec, ...] = (*VIZ_PARAMETERS, *VEHICLE_PARAMETERS)
+#: with the control rate (a per-step topic's stamps are a period apart: a gap is a loss)
+VIZ_NODE_PARAMETERS: tuple[ParameterSpec, ...] = (CONTROL_RATE, *VIZ_PARAMETERS,
+                                                  *VEHICLE_PARAMETERS)

@@ -9,8 +9,10 @@ per 30 s over all clients. So the view counts what is exact, and says what it ca
 
 - per topic (the view subscribes a topic only while a client subscribes to its channel):
   ``received`` (taken from DDS), ``forwarded`` (handed to the server while a client
-  was subscribed), ``lost`` (samples DDS lost before the view took them: its best-effort
-  reader's keep-last queue overflowed, the view was too slow);
+  was subscribed), and for a per-step topic ``lost``: the steps missing between two of its
+  messages' stamps (its best-effort reader's queue overflowed or the transport dropped
+  them; a sample lost after the newest one received is not known yet). Losses of the other
+  topics are not counted: their stamps have no fixed spacing;
 - per client: ``offered``, the messages handed to the server for it since it subscribed;
   what it did not read of them the server dropped, at least ``offered - backlog - what its
   socket buffers hold`` for a client that reads nothing;
@@ -33,9 +35,13 @@ class ViewLedger:
     client. ``take`` runs in the view's executor, the client events in the server's threads:
     every shared container is replaced, never mutated while another thread may iterate it."""
 
-    def __init__(self, topic_names, backlog: int, address: str) -> None:
+    def __init__(self, topic_names, backlog: int, address: str, per_step=(),
+                 period_ns: int = 4_000_000) -> None:
         self.topics = tuple(topic_names)
         self.backlog, self.address = backlog, address
+        #: [ns] newest stamp of each per-step topic (one message per ``period_ns``)
+        self._stamps: dict[str, int | None] = dict.fromkeys(per_step)
+        self.period_ns = period_ns
         self.received = dict.fromkeys(self.topics, 0)
         self.forwarded = dict.fromkeys(self.topics, 0)
         self.lost = dict.fromkeys(self.topics, 0)
@@ -46,10 +52,15 @@ class ViewLedger:
         self._offered: dict[int, int] = {}
         self.outbox_full: dict[str, int] = {}
 
-    def take(self, topic: str) -> bool:
-        """One message of ``topic`` from DDS: is it to be handed to the server (a client is
-        subscribed)?"""
+    def take(self, topic: str, stamp_ns: int | None = None) -> bool:
+        """One message of ``topic`` (stamped ``stamp_ns``) from DDS: is it to be handed to the
+        server (a client is subscribed)?"""
         self.received[topic] += 1
+        if stamp_ns is not None and topic in self._stamps:
+            last = self._stamps[topic]
+            if last is not None and stamp_ns > last:
+                self.lost[topic] += max(0, round((stamp_ns - last) / self.period_ns) - 1)
+            self._stamps[topic] = stamp_ns if last is None else max(last, stamp_ns)
         if self.subscribers[topic]:
             self.forwarded[topic] += 1
             return True
@@ -71,10 +82,8 @@ class ViewLedger:
             return
         self.subscribers[topic] = tuple(c for c in self.subscribers[topic] if c != client)
         self._offered[client] += self.forwarded[topic] - self._since.pop((client, topic))
-
-    def dds_lost(self, topic: str, count: int) -> None:
-        """``count`` more samples of ``topic`` that DDS lost before the view took them."""
-        self.lost[topic] += count
+        if topic in self._stamps and not self.subscribers[topic]:
+            self._stamps[topic] = None     # unsubscribed: the gap until again is not a loss
 
     def server_log(self, text: str) -> bool:
         """A line of the SDK's log: counted when it says a client's outbox was full."""

@@ -19,17 +19,17 @@ import logging
 
 import foxglove
 from foxglove import Channel, Context, Schema
-from rclpy.event_handler import SubscriptionEventCallbacks
 from rclpy.node import Node
 
+from coquad_model.params import vehicle_from_parameters
 from coquad_ros import qos
 from coquad_ros.diagnostics import DiagnosticsPublisher
 from coquad_ros.msgdefs import message_class
 from coquad_ros.node_main import node_main
-from coquad_ros.parameters import declare_specs, declare_vehicle
+from coquad_ros.parameters import declare_specs
 from coquad_tools.cdr import stamp_ns
 from coquad_viz.channels_ros import MESSAGE_ENCODING, SCHEMA_ENCODING, channel_table
-from coquad_viz.params import VIZ_PARAMETERS
+from coquad_viz.params import VIZ_NODE_PARAMETERS
 from coquad_viz.view import ViewLedger
 
 #: [s] wall: how often the subscriptions follow the clients' (the server's events come from
@@ -64,15 +64,18 @@ class _ServerLog(logging.Handler):
 class VizNode(Node):
     def __init__(self, **kwargs) -> None:
         super().__init__("viz", **kwargs)
-        v = declare_specs(self, VIZ_PARAMETERS)
-        n_agents = declare_vehicle(self).n_agents
+        v = declare_specs(self, VIZ_NODE_PARAMETERS)
+        n_agents = vehicle_from_parameters(v).n_agents
         self.table = {c.topic: c for c in channel_table(n_agents, v["sensing"],
                                                         self.get_namespace())}
         foxglove.set_log_level("INFO")
         # held: the SDK disconnects a context's channels from its server when it is dropped
         self.foxglove_context = context = Context()
         self.server = None
-        self.ledger = ledger = ViewLedger(self.table, v["backlog_messages"], "")
+        self.ledger = ledger = ViewLedger(
+            self.table, v["backlog_messages"], "",
+            per_step=[t for t, c in self.table.items() if c.per_step],
+            period_ns=round(1e9 / v["control_rate_hz"]))
         logging.getLogger("foxglove").addHandler(_ServerLog(ledger))
         self.channels = {t: Channel(t, message_encoding=MESSAGE_ENCODING, context=context,
                                     schema=Schema(name=c.type, encoding=SCHEMA_ENCODING,
@@ -97,20 +100,18 @@ class VizNode(Node):
             self.destroy_subscription(subs.pop(topic))
         for topic in [t for t in wanted if t not in subs]:
             c = self.table[topic]
-            lost = SubscriptionEventCallbacks(
-                message_lost=lambda info, t=topic: self.ledger.dds_lost(
-                    t, info.total_count_change))
             subs[topic] = self.create_subscription(
                 message_class(c.type), topic, self._forward(topic, c.stamp_offset), qos.VIEW,
-                raw=True, event_callbacks=lost)
+                raw=True)
 
     def _forward(self, topic: str, offset: int | None):
         take, log = self.ledger.take, self.channels[topic].log
 
         def forward(data: bytes) -> None:
+            stamp = None
             if offset is not None and len(data) >= offset + 8:
-                self.time_ns = stamp_ns(data, offset)
-            if take(topic):
+                self.time_ns = stamp = stamp_ns(data, offset)
+            if take(topic, stamp):
                 log(data, log_time=self.time_ns)
         return forward
 

@@ -7,7 +7,7 @@ import re
 
 import pytest
 
-from coquad_ros.graph import resolve, topic_specs
+from coquad_ros.graph import STEP_TOPICS, resolve, topic_specs
 from coquad_ros.msgdefs import message_definition
 from coquad_viz.channels_ros import NOT_VIEWED, channel_table
 
@@ -24,6 +24,9 @@ def test_every_topic_but_the_clock_with_the_records_schema(sensing):
     for c, t in zip(table, want):
         assert (c.type, c.qos) == (t.type, t.qos)
         assert c.schema == message_definition(t.type)
+    per_step = {c.topic for c in table if c.per_step}
+    assert per_step == {resolve(t, "/lab") for t in STEP_TOPICS} | {
+        f"/lab/agent_{j}/cmd" for j in (1, 2, 3)}
 
 
 def _fields(definition: str) -> dict[str, list[str]]:

@@ -42,13 +42,29 @@ def test_offered_counts_each_clients_messages_since_it_subscribed():
     assert values(v)["client_1.offered"] == 8 and v.clients() == (1, 2)
 
 
-def test_the_servers_outbox_full_reports_and_dds_losses_make_it_warn():
-    v = ViewLedger(TOPICS, 16, "ws://h:1")
+def test_a_gap_in_a_per_step_topics_stamps_is_counted_lost():
+    v = ViewLedger(TOPICS, 16, "", per_step=["/agent_1/cmd"], period_ns=4_000_000)
+    v.subscribe(1, "/agent_1/cmd")
+    for k in (0, 1, 2, 5, 6, 6, 4, 10):     # 3, 4 missing (4 comes late), 7..9 missing
+        v.take("/agent_1/cmd", 4_000_000 * k)
+    assert v.lost["/agent_1/cmd"] == 5
+    v.take("/coquad/state", 0)
+    v.take("/coquad/state", 400_000_000)     # not a per-step topic of this ledger
+    assert v.lost["/coquad/state"] == 0
+    v.unsubscribe(1, "/agent_1/cmd")         # the gap while nobody wants it is no loss
+    v.subscribe(1, "/agent_1/cmd")
+    v.take("/agent_1/cmd", 4_000_000 * 50)
+    assert v.lost["/agent_1/cmd"] == 5
+
+
+def test_the_servers_outbox_full_reports_and_losses_make_it_warn():
+    v = ViewLedger(TOPICS, 16, "ws://h:1", per_step=["/agent_1/cmd"], period_ns=10)
     assert v.status().level == OK and v.status().name == STATUS_NAME
     assert v.server_log("Registered client 127.0.0.1:5") is False
     assert v.server_log("outbox for client 127.0.0.1:40000 full") is True
     v.server_log("outbox for client 127.0.0.1:40000 full")
-    v.dds_lost("/agent_1/cmd", 4)
+    v.take("/agent_1/cmd", 0)
+    v.take("/agent_1/cmd", 50)
     s = v.status()
     assert s.level == WARN and "2 outbox-full reports" in s.message
     d = dict(s.values)
