@@ -3,14 +3,15 @@ server, with its ``ros2msg`` schema (``channels_ros``): Foxglove or Lichtblick o
 ``ws://HOST:PORT`` and show the flight live, with the layout ``share/coquad_viz/layouts``.
 
 Thin: a raw subscription per topic hands each message's bytes to its channel unchanged
-(no deserialisation); ``log_time`` is the message's header stamp (sim time, read from its
-bytes as the recorder reads it; the newest one seen for a message without), so the live view
-and ``run.mcap`` share a time axis. Off the critical path: a topic is subscribed only while a
-client subscribes to its channel (``SYNC_PERIOD_S``), with best-effort readers
-(``coquad_ros.qos.VIEW``: no writer keeps, resends or waits for anything for them); the
-launcher waits for none of it; the server never blocks (a slow client's messages are dropped
-for it). The counts (``view.ViewLedger``) are its status on /diagnostics every
-``status_period_s``.
+(no deserialisation), from the topic's planned writer only (``coquad_ros.writer_gate``: the
+view shows what the record holds); ``log_time`` is the message's header stamp (sim time,
+read from its bytes as the recorder reads it; the newest one seen for a message without), so
+the live view and ``run.mcap`` share a time axis. Off the critical path: a topic is
+subscribed only while a client subscribes to its channel (``SYNC_PERIOD_S``), with
+best-effort readers (``coquad_ros.qos.VIEW``: no writer keeps, resends or waits for anything
+for them); the launcher waits for none of it; the server never blocks (a slow client's
+messages are dropped for it). The counts (``view.ViewLedger``) are its status on
+/diagnostics every ``status_period_s``.
 """
 
 from __future__ import annotations
@@ -27,6 +28,7 @@ from coquad_ros.diagnostics import DiagnosticsPublisher
 from coquad_ros.msgdefs import message_class
 from coquad_ros.node_main import node_main
 from coquad_ros.parameters import declare_specs
+from coquad_ros.writer_gate import WriterGate, with_values
 from coquad_tools.cdr import stamp_ns
 from coquad_viz.channels_ros import MESSAGE_ENCODING, SCHEMA_ENCODING, channel_table
 from coquad_viz.params import VIZ_NODE_PARAMETERS
@@ -88,6 +90,8 @@ class VizNode(Node):
         #: [ns] the newest message time seen (sim time)
         self.time_ns = 0
         self.subscriptions_by_topic: dict = {}
+        #: a contract topic is shown from its planned writer only, as the record has it
+        self.writers = WriterGate(self)
         self.get_logger().info(f"live view on {ledger.address} ({len(self.table)} topics)")
         self._diag = DiagnosticsPublisher(self)
         self.create_timer(SYNC_PERIOD_S, self._sync)
@@ -101,7 +105,8 @@ class VizNode(Node):
         for topic in [t for t in wanted if t not in subs]:
             c = self.table[topic]
             subs[topic] = self.create_subscription(
-                message_class(c.type), topic, self._forward(topic, c.stamp_offset), qos.VIEW,
+                message_class(c.type), topic,
+                self.writers.wrap(topic, self._forward(topic, c.stamp_offset)), qos.VIEW,
                 raw=True)
 
     def _forward(self, topic: str, offset: int | None):
@@ -116,7 +121,7 @@ class VizNode(Node):
         return forward
 
     def _publish_status(self) -> None:
-        self._diag.publish(self.ledger.status(), self.time_ns)
+        self._diag.publish(with_values(self.ledger.status(), self.writers), self.time_ns)
 
     def destroy_node(self) -> None:
         if self.server is not None:
