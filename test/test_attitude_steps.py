@@ -56,7 +56,7 @@ class Sink:
     def __init__(self):
         self.t, self.y, self.thrust_t, self.thrust, self.sim = [], [], [], [], {}
 
-    def state(self, k, ns, x, xl, q, odometry, markers):
+    def state(self, k, ns, x, xl, q, odometry, markers, rotor_thrusts_n=None):
         self.t.append(ns * 1e-9)
         self.y.append([*xl[6:9], xl[2]])            # (phi, theta, psi, z)
 

@@ -31,7 +31,7 @@ class Sink:
     def __init__(self):
         self.p, self.m, self.sim = [], [], {}
 
-    def state(self, k, ns, x, xl, q, odometry, markers):
+    def state(self, k, ns, x, xl, q, odometry, markers, rotor_thrusts_n=None):
         self.p.append(xl[0:3])
 
     def agents(self, k, ns, rows, saturated):

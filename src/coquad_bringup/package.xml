@@ -19,6 +19,7 @@
   <exec_depend>coquad_guidance</exec_depend>
   <exec_depend>coquad_tools</exec_depend>
   <exec_depend>coquad_estimation</exec_depend>
+  <exec_depend>coquad_viz</exec_depend>
   <exec_depend>coquad_px4</exec_depend>  <!-- schema_docs: the bridge's parameter table -->
   <exec_depend>python3-yaml</exec_depend>
   <exec_depend>python3-psutil</exec_depend>

@@ -11,7 +11,15 @@
   <exec_depend>coquad_interfaces</exec_depend>
   <exec_depend>coquad_model</exec_depend>
   <exec_depend>coquad_ros</exec_depend>
+  <exec_depend>coquad_tools</exec_depend>
   <exec_depend>diagnostic_msgs</exec_depend>
+  <!-- the graph's message types, imported by name (coquad_ros.msgdefs.message_class) -->
+  <exec_depend>geometry_msgs</exec_depend>
+  <exec_depend>nav_msgs</exec_depend>
+  <exec_depend>sensor_msgs</exec_depend>
+  <exec_depend>visualization_msgs</exec_depend>
+  <exec_depend>python3-foxglove-sdk-pip</exec_depend>
+  <test_depend>coquad_bringup</test_depend>
   <test_depend>python3-pytest</test_depend>
 
   <export>

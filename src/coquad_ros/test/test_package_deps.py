@@ -30,6 +30,8 @@ ROSDEP_KEYS = {
     "ray": "python3-ray-pip",        # no distribution package: rosdep installs it with pip
     "daqp": "python3-daqp-pip",      # the same
     "matplotlib": "python3-matplotlib",
+    "foxglove": "python3-foxglove-sdk-pip",   # PyPI only (foxglove-sdk): rosdep's pip installer
+    "websockets": "python3-websockets",
 }
 #: ROS packages: the module name is the package name (and its rosdep key)
 ROS_SUFFIXES = ("_msgs", "_srvs", "_interfaces")
