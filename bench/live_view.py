@@ -47,7 +47,8 @@ class Client(threading.Thread):
         while not self.stop.is_set():
             try:
                 ws = connect(f"ws://127.0.0.1:{self.port}", subprotocols=[SUBPROTOCOL],
-                             max_size=None, max_queue=1 if not self.read else 16)
+                             max_size=None, max_queue=1 if not self.read else 16,
+                             ping_interval=None)   # a stalled client answers no ping
                 break
             except OSError:
                 time.sleep(0.1)       # a bench polls: the view is not up yet

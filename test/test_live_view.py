@@ -63,6 +63,7 @@ async def connect(url, **kw):
     ``RETRY_S``; the connection stays open while the iterator is held, not advanced)."""
     from websockets.asyncio.client import connect as ws_connect
     connections = aiter(ws_connect(url, subprotocols=[SUBPROTOCOL], max_size=None,
+                                   ping_interval=None,    # the stalled one answers no ping
                                    reconnect_delays=lambda: itertools.repeat(RETRY_S), **kw))
     return await anext(connections), connections
 
