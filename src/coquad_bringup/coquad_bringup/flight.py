@@ -15,6 +15,7 @@ from pathlib import Path
 import signal
 import sys
 import time
+import weakref
 
 from coquad_bringup import census, config, planning, rundir
 from coquad_bringup.cpu_latency import CpuLatency
@@ -29,7 +30,7 @@ from coquad_bringup.exits import (
 from coquad_bringup.monitor import Monitor, progress_line
 from coquad_bringup.planning import LaunchRequest, UsageError
 from coquad_bringup.supervisor import Child, node_command, stop_children, wait_for_exit
-from coquad_ros.graph import END_RUN, on_death
+from coquad_ros.graph import END_RUN, OBSERVERS, on_death
 
 PROGRESS_PERIOD_S = 2.0
 POLL_S = 0.1                        # flight loop: children and the newest state
@@ -279,7 +280,22 @@ def _say_failsafes(monitor: Monitor) -> None:
 
 
 def _dead(children: list[Child]) -> Child | None:
-    return next((c for c in children if c.poll() is not None), None)
+    """The first child that died, but an observer (``coquad_ros.graph.OBSERVERS``, the live
+    view): the flight flies on without it, said once."""
+    for c in children:
+        if c.poll() is None:
+            continue
+        if c.name not in OBSERVERS:
+            return c
+        if c not in _SAID_DEAD:
+            _SAID_DEAD.add(c)
+            say(f"{c.name} died (exit code {c.poll()}): the flight flies on without it "
+                f"(its log: {c.log_path})")
+    return None
+
+
+#: the observers' children whose death was said
+_SAID_DEAD: weakref.WeakSet = weakref.WeakSet()
 
 
 def compare(request: LaunchRequest) -> int:
