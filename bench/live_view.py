@@ -86,7 +86,11 @@ def fly(case: str, n: int, a, r: int) -> dict:
         client = Client(port, n, case == "reader")
         client.start()
     try:
-        g = run_graph(n, a.duration, a.domain_id, a.out / f"{case}{r}", extra)
+        try:
+            g = run_graph(n, a.duration, a.domain_id, a.out / f"{case}{r}", extra)
+        except FileNotFoundError as exc:     # no record_counts.json: the recorder failed
+            g = {"rc": None, "rtf": float("nan"), "lossless": False, "loss": str(exc),
+                 "cpu_ms_per_step": {}}
     finally:
         if client is not None:
             client.stop.set()

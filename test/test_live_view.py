@@ -34,7 +34,7 @@ MISSION = ("--set", "guidance:setpoint_xy_ned_m=[2.0,1.0]", "--duration", str(DU
            "--no-report")
 PER_STEP = ["/coquad/state", "/coquad/reference", "/coquad/position_reference",
             "/coquad/system_command", "/coquad/tracking_error", "/agent_1/cmd", "/agent_2/cmd",
-            "/coquad/odom", "/coquad/markers"]
+            "/coquad/odom", "/coquad/markers", "/coquad/reference_markers"]
 SUBPROTOCOL = "foxglove.sdk.v1"
 #: [s] wall: the graph connects in about 8 s on this host, the flight lasts a few more
 CLIENT_TIMEOUT_S = 120.0

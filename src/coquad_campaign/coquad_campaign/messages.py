@@ -25,7 +25,8 @@ def step_messages(r, types: dict) -> Iterator[tuple[str, int, bytes]]:
     m.update({rec.STATE: cv.new_state(), rec.REFERENCE: cv.new_reference(),
               rec.POSREF: cv.new_position_reference(), rec.COMMAND: cv.new_system_command(),
               rec.ERROR: cv.new_tracking_error(), rec.ODOM: telemetry.new_odometry(),
-              rec.WIND: telemetry.new_wind(), rec.MARKERS: telemetry.new_markers(r.model)})
+              rec.WIND: telemetry.new_wind(), rec.MARKERS: telemetry.new_markers(r.model),
+              rec.REFMARKERS: telemetry.new_reference_markers()})
     if rec.TRUTH in m:
         m[rec.TRUTH] = cv.new_state()
     agent_topics = ["/" + topics.agent_command(j + 1) for j in range(r.n_agents)]
@@ -88,6 +89,9 @@ def step_messages(r, types: dict) -> Iterator[tuple[str, int, bytes]]:
         msg.header.stamp.sec, msg.header.stamp.nanosec, msg.step = sec, nsec, k
         yield rec.POSREF, ns, ser(cv.fill_position_reference(msg, np.array(
             [*pos[2], *pos[3], *pos[4], *pos[5], pos[6]])))
+        if k % telemetry.REFERENCE_MARKER_EVERY_STEPS == 0:
+            yield rec.REFMARKERS, ns, ser(telemetry.fill_reference_markers(
+                m[rec.REFMARKERS], msg.position_ned_m, msg.setpoint_ned_m, sec, nsec))
         msg = m[rec.COMMAND]
         msg.header.stamp.sec, msg.header.stamp.nanosec, msg.step = sec, nsec, k
         yield rec.COMMAND, ns, ser(cv.fill_system_command(msg, [cmd[2], *cmd[3]]))

@@ -17,6 +17,7 @@ from coquad_ros import topics
 #: the library field of the MCAP header (the recorder's is coquad_tools.recorder)
 LIBRARY = "coquad_campaign.record"
 STATE, ODOM, MARKERS = "/" + topics.STATE, "/" + topics.ODOMETRY, "/" + topics.MARKERS
+REFMARKERS = "/" + topics.REFERENCE_MARKERS
 REFERENCE, POSREF = "/" + topics.REFERENCE, "/" + topics.POSITION_REFERENCE
 COMMAND, ERROR = "/" + topics.SYSTEM_COMMAND, "/" + topics.TRACKING_ERROR
 DIAGNOSTICS = "/" + topics.DIAGNOSTICS
@@ -92,11 +93,14 @@ class Record:
 
     # --- what the report reads -------------------------------------------------------------
     def counts(self) -> dict[str, int]:
+        from coquad_ros.telemetry import REFERENCE_MARKER_EVERY_STEPS
         c = {STATE: len(self.states), ODOM: sum(1 for e in self.extra if e[2]),
              MARKERS: sum(1 for e in self.extra if e[3]), REFERENCE: len(self.references),
              POSREF: len(self.position_references), COMMAND: len(self.commands),
              ERROR: len(self.errors), DIAGNOSTICS: len(self.diagnostic_msgs),
-             WIND: len(self.winds)}
+             WIND: len(self.winds),
+             REFMARKERS: sum(1 for row in self.position_references
+                             if row[0] % REFERENCE_MARKER_EVERY_STEPS == 0)}
         c.update({"/" + topics.agent_command(j + 1): len(r)
                   for j, r in enumerate(self.agent_rows)})
         for _ns, r in self.reports:
@@ -138,16 +142,17 @@ class Record:
     def _types(self) -> dict:
         from coquad_ros.msgdefs import message_class
         names = [topics.STATE, topics.ODOMETRY, topics.MARKERS, topics.REFERENCE,
-                 topics.POSITION_REFERENCE, topics.SYSTEM_COMMAND, topics.TRACKING_ERROR,
-                 topics.DIAGNOSTICS, topics.WIND]
+                 topics.POSITION_REFERENCE, topics.REFERENCE_MARKERS, topics.SYSTEM_COMMAND,
+                 topics.TRACKING_ERROR, topics.DIAGNOSTICS, topics.WIND]
+        base = len(names)
         if self.estimates:
             names += [topics.GROUND_TRUTH, topics.SENSOR_STEP]
-        types = {"/" + t: message_class(topics.MESSAGE_TYPES[t]) for t in names[:9]}
+        types = {"/" + t: message_class(topics.MESSAGE_TYPES[t]) for t in names[:base]}
         command = message_class(topics.AGENT_COMMAND_TYPE)
         types.update({"/" + topics.agent_command(j + 1): command for j in range(self.n_agents)})
         status = message_class(topics.AGENT_STATUS_TYPE)
         types.update({"/" + topics.agent_status(j + 1): status for j in range(self.n_agents)})
-        types.update({"/" + t: message_class(topics.MESSAGE_TYPES[t]) for t in names[9:]})
+        types.update({"/" + t: message_class(topics.MESSAGE_TYPES[t]) for t in names[base:]})
         if self.estimates:
             types.update(self.sensor_types)
         return types

@@ -17,6 +17,7 @@ import time
 from geometry_msgs.msg import PointStamped
 from rcl_interfaces.msg import SetParametersResult
 from rclpy.node import Node
+from visualization_msgs.msg import MarkerArray
 
 from coquad_guidance.checks import GuidanceConfigError
 from coquad_guidance.desk import GuidanceDesk
@@ -25,7 +26,7 @@ from coquad_guidance.params import GUIDANCE_PARAMETERS, config_from_parameters
 from coquad_interfaces.msg import AttitudeReference, PositionReference, SystemState
 from coquad_interfaces.srv import SetGoal
 from coquad_model.rotations import enu_to_ned
-from coquad_ros import qos, topics
+from coquad_ros import qos, telemetry, topics
 from coquad_ros.conversions import (
     fill_position_reference,
     fill_reference,
@@ -58,6 +59,10 @@ class GuidanceNode(Node):
         self._ref_pub = self.create_publisher(AttitudeReference, topics.REFERENCE, qos.CONTROL)
         self._pos_pub = self.create_publisher(PositionReference, topics.POSITION_REFERENCE,
                                               qos.TELEMETRY)
+        #: the reference path for the 3D views (decimated: telemetry)
+        self._path = telemetry.new_reference_markers()
+        self._path_pub = self.create_publisher(MarkerArray, topics.REFERENCE_MARKERS,
+                                               qos.TELEMETRY)
         self._diagnostics = DiagnosticsPublisher(self)
         self.writers = WriterGate(self)     # only the contract's writers are heard
         self.create_subscription(SystemState, topics.STATE,
@@ -88,6 +93,9 @@ class GuidanceNode(Node):
         p.header.stamp = stamp
         p.step = msg.step
         self._pos_pub.publish(fill_position_reference(p, pos))
+        if msg.step % telemetry.REFERENCE_MARKER_EVERY_STEPS == 0:
+            self._path_pub.publish(telemetry.fill_reference_markers(
+                self._path, p.position_ned_m, p.setpoint_ned_m, stamp.sec, stamp.nanosec))
         if self.desk.state(msg.step, t_s, time.perf_counter_ns() - t0):
             self._diagnostics.publish(with_values(self.desk.status(), self.writers))
 

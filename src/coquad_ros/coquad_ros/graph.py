@@ -160,6 +160,8 @@ def topic_specs(n_agents: int, sensing: str = "ideal") -> tuple[TopicSpec, ...]:
                   ("guidance",), ("controller", "recorder")),
         TopicSpec(topics.POSITION_REFERENCE, "coquad_interfaces/msg/PositionReference",
                   "TELEMETRY", ("guidance",), ("recorder",)),
+        TopicSpec(topics.REFERENCE_MARKERS, "visualization_msgs/msg/MarkerArray", "TELEMETRY",
+                  ("guidance",), ("recorder",)),
         TopicSpec(topics.GOAL, "geometry_msgs/msg/PointStamped", "GOAL", (), ("guidance",)),
         TopicSpec(topics.SYSTEM_COMMAND, "coquad_interfaces/msg/SystemCommand", "CONTROL",
                   ("controller",), ("allocator", "recorder")),

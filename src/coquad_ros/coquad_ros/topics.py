@@ -14,6 +14,7 @@ ODOMETRY = "coquad/odom"                    # nav_msgs/Odometry, REP-103 ENU/FLU
 MARKERS = "coquad/markers"                  # visualization_msgs/MarkerArray, ENU
 REFERENCE = "coquad/reference"              # coquad_interfaces/AttitudeReference
 POSITION_REFERENCE = "coquad/position_reference"   # coquad_interfaces/PositionReference
+REFERENCE_MARKERS = "coquad/reference_markers"     # visualization_msgs/MarkerArray, ENU
 SYSTEM_COMMAND = "coquad/system_command"    # coquad_interfaces/SystemCommand
 TRACKING_ERROR = "coquad/tracking_error"    # coquad_interfaces/TrackingError
 GOAL = "coquad/goal"                        # geometry_msgs/PointStamped, ENU
@@ -79,6 +80,7 @@ MESSAGE_TYPES = {
     MARKERS: "visualization_msgs/msg/MarkerArray",
     REFERENCE: "coquad_interfaces/msg/AttitudeReference",
     POSITION_REFERENCE: "coquad_interfaces/msg/PositionReference",
+    REFERENCE_MARKERS: "visualization_msgs/msg/MarkerArray",
     SYSTEM_COMMAND: "coquad_interfaces/msg/SystemCommand",
     TRACKING_ERROR: "coquad_interfaces/msg/TrackingError", GOAL: "geometry_msgs/msg/PointStamped",
     RECORD_PROGRESS: "coquad_interfaces/msg/RecordProgress",

@@ -63,6 +63,7 @@ def test_the_layout_has_the_3d_view_on_the_markers_and_the_diagnostics():
     panels = _panels()
     view = panels["3D!coquad"]
     assert view["followTf"] == "map" and view["topics"]["/coquad/markers"]["visible"]
+    assert view["topics"]["/coquad/reference_markers"]["visible"]
     assert panels["DiagnosticSummary!coquad"]["topicToRender"] == "/diagnostics"
     leaves = re.findall(r'"([\w]+![\w]+)"', json.dumps(json.loads(LAYOUT.read_text())["layout"]))
     assert set(leaves) == set(panels)
