@@ -2,7 +2,8 @@
 """Lockstep RTF with the live view (``--foxglove``) off and on, side by side: alternating
 runs of the set-point mission, the view with no client, with a client that reads every
 channel (as Foxglove does), and with a client that subscribes to every channel and never
-reads (stalled: the server drops its messages). Prints the medians, the paired ratios to the
+reads (stalled: the server drops its messages), each round in a rotated order. Prints the
+medians, the paired ratios to the
 run without the view, the record check (lossless) and the view's CPU per step.
 
     python bench/live_view.py --agents 2 --repeat 3 --duration 10 --domain-id 126
@@ -110,7 +111,8 @@ def main() -> None:
     a = ap.parse_args()
     runs: dict[str, list[dict]] = {c: [] for c in CASES}
     for r in range(a.repeat):
-        for case in CASES:
+        # each round in another order: a host whose load drifts favours no case
+        for case in CASES[r % len(CASES):] + CASES[:r % len(CASES)]:
             g = fly(case, a.agents, a, r)
             runs[case].append(g)
             print(f"  run {r + 1} {case:8s} RTF {g['rtf']:.2f}  record {g['loss']}"
