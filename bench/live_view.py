@@ -3,8 +3,8 @@
 runs of the set-point mission, the view with no client, with a client that reads every
 channel (as Foxglove does), and with a client that subscribes to every channel and never
 reads (stalled: the server drops its messages), each round in a rotated order. Prints the
-medians, the paired ratios to the
-run without the view, the record check (lossless) and the view's CPU per step.
+medians, the paired ratios to the run without the view, the record check (lossless) and the
+view's CPU per step.
 
     python bench/live_view.py --agents 2 --repeat 3 --duration 10 --domain-id 126
 """
