@@ -17,6 +17,7 @@ import rclpy
 from rclpy.executors import SingleThreadedExecutor
 from rclpy.qos import DurabilityPolicy, ReliabilityPolicy
 
+from coquad_ros.graph import OBSERVERS as GRAPH_OBSERVERS
 from coquad_ros.graph import nodes_for
 from coquad_testing.contract import ContractDoc
 from coquad_testing.graph_run import launch, start_launcher
@@ -77,7 +78,10 @@ def test_running_graph_matches_docs_refuses_a_second_and_reports_after_ctrl_c(
     node = rclpy.create_node("contract_probe", context=ros_context)
     executor = SingleThreadedExecutor(context=ros_context)
     executor.add_node(node)
-    expected = DOC.topics(N_AGENTS)
+    # the graph's own observers (the live view) fly only when asked for: not in this flight
+    expected = {t: {**d, **{k: tuple(n for n in d[k] if n not in GRAPH_OBSERVERS)
+                            for k in ("publishers", "subscribers")}}
+                for t, d in DOC.topics(N_AGENTS).items()}
     try:
         nodes, topics = wait_for_graph(node, executor, expected)
 
