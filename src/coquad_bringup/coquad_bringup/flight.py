@@ -118,6 +118,10 @@ def fly(request: LaunchRequest) -> int:
                                   out / "logs" / f"{name}.log", plan.placement[name]))
         say("started " + ", ".join(f"{c.name} (pid {c.proc.pid})" for c in children))
         say("scheduling: " + "; ".join(f"{n} {plan.placement[n]}" for n in names))
+        if "viz" in names:
+            v = plan.node_parameters["viz"]
+            say(f"live view: ws://{v['host']}:{v['port']} (Foxglove or Lichtblick: open "
+                "connection; layout: share/coquad_viz/layouts/coquad.json)")
         _connect(request, monitor, children, interrupted, wall0)
         _start(request, monitor, started)
         began = True
