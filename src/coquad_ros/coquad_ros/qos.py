@@ -57,9 +57,9 @@ POLLED = keep_last(50, ReliabilityPolicy.BEST_EFFORT, DurabilityPolicy.VOLATILE)
 
 #: the live view's readers (``coquad_viz``) of every topic: best effort, so that no writer
 #: keeps a sample, resends it, or waits for an acknowledgement for it (the sim's wait for its
-#: reports' readers, decision 0012, counts only reliable readers); keep last 10 is a burst
-#: of a busy viewer's executor, older samples are dropped and counted (lost)
-VIEW = keep_last(10, ReliabilityPolicy.BEST_EFFORT, DurabilityPolicy.VOLATILE)
+#: reports' readers, decision 0012, counts only reliable readers); keep last 50 (0.2 s of
+#: steps) is a burst of a busy viewer's executor, older samples are dropped and counted
+VIEW = keep_last(50, ReliabilityPolicy.BEST_EFFORT, DurabilityPolicy.VOLATILE)
 
 #: service servers: every request kept until it is answered (rcl's default keeps 10, and a
 #: burst of calls then goes unanswered)
