@@ -158,9 +158,10 @@ def header_step(data) -> int:
     return struct.unpack_from("<Q" if little else ">Q", data, pos)[0]
 
 
-def stamp_ns(data) -> int:
+def stamp_ns(data, offset: int = _ENCAPSULATION) -> int:
     """Nanoseconds of a serialized rosgraph_msgs/Clock, or the header stamp of a message
     that starts with ``std_msgs/Header`` (int32 sec, uint32 nanosec after the encapsulation
-    header)."""
-    sec, nsec = (_TIME_LE if _little_endian(data) else _TIME_BE).unpack_from(data, 4)
+    header); ``offset``: where the stamp is (8: the first element's of a sequence of such
+    messages, a MarkerArray)."""
+    sec, nsec = (_TIME_LE if _little_endian(data) else _TIME_BE).unpack_from(data, offset)
     return sec * 1_000_000_000 + nsec
