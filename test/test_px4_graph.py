@@ -10,13 +10,16 @@ status, odometry) and the rigid system, de-normalising the setpoints through PX4
 allocation, and publishes its truth on ``coquad/ground_truth``. Then one bridge's command
 stream is cut: its watchdog must stop the heartbeat and command a landing.
 
-Once per PX4 release line (``px4_release``; the stand-in speaks that line's topics and
+Once per PX4 wire format (``px4_release``; the stand-in speaks that line's topics and
 definitions, ``coquad_px4.releases``): the whole mission and the cut on the default (newest)
-line, a short flight (armed in offboard, every step answered, the estimate equal to the truth,
-the agents reported ok; too short for the mission's tolerances, so the launcher's verdict may
-be only "out of tolerance") on each other line. What differs between lines is the topics'
-names and layouts, which this flight exercises end to end; the mapping itself is tested
-in-process (test_px4_releases). A line with an archived definition (v1.15's
+line, v1.17, a short flight (armed in offboard, every step answered, the estimate equal to the
+truth, the agents reported ok; too short for the mission's tolerances, so the launcher's
+verdict may be only "out of tolerance") on v1.15. v1.16 is not flown: its table (every topic's
+name, version and layout) is v1.17's and its layouts serialize alike
+(test_px4_releases::test_v1_16_is_v1_17_on_the_wire), and the bridge and the stand-in take
+nothing else from the line, so the v1.17 flight is v1.16's. What differs between lines is the
+topics' names and layouts, which this flight exercises end to end; the mapping itself is
+tested in-process (test_px4_releases). A line with an archived definition (v1.15's
 ``VehicleStatusV0``, built with the DDS type name of ``VehicleStatus``) flies in a pytest
 process of its own: a process keeps the first type it registers under a DDS type name, and
 the suite's process registers ``VehicleStatus`` (src/px4_msgs/README.md).
@@ -40,7 +43,7 @@ import pytest
 from coquad_bringup.exits import EXIT_OUT_OF_TOLERANCE
 from coquad_interfaces.msg import SystemState
 from coquad_model.agent_health import HEALTH_OK
-from coquad_px4.releases import DEFAULT_LINE, LINES, MESSAGES, RELEASES
+from coquad_px4.releases import DEFAULT_LINE, MESSAGES, RELEASES
 from coquad_ros import qos, topics
 from coquad_ros.conversions import state_to_list
 from coquad_testing.graph_run import start_launcher
@@ -53,6 +56,8 @@ pytestmark = pytest.mark.graph
 
 GOAL_XY_NED_M = (2.0, 1.0)
 ALTITUDE_M = 3.0
+#: the wire formats flown: v1.16's is v1.17's (test_px4_releases), the v1.17 flight covers it
+FLOWN_LINES = ("v1.15", DEFAULT_LINE)
 DURATION_S = 10.0
 SHORT_S = 2.0               # the other lines' flight: engaged, stepping, estimating
 OWN_PROCESS = "COQUAD_TEST_PX4_LINE"    # set in the child process that flies one line
@@ -91,7 +96,7 @@ def _in_own_process(line: str, test_id: str) -> None:
     assert r.returncode == 0, f"PX4 {line} flight (own process):\n{r.stdout[-6000:]}"
 
 
-@pytest.mark.parametrize("px4_release", LINES)
+@pytest.mark.parametrize("px4_release", FLOWN_LINES)
 def test_two_agents_fly_the_setpoint_mission_through_px4_bridges(px4_release, request,
                                                                  tmp_path):
     if _archived(px4_release) and os.environ.get(OWN_PROCESS) != px4_release:

@@ -7,6 +7,7 @@
   Message Translation Node"), its layout exists, and every field the bridge uses has the same
   name and type in every line's layout (so the bridge, ``health.py`` and the stand-in read and
   write them alike);
+* v1.16's table and layouts are v1.17's (what lets the graph fly v1.17 for both);
 * v1.15's VehicleStatus (``VehicleStatusV0``) is not v1.16's on the wire but travels under
   the same DDS type name (PX4's); the hint names the line PX4 does publish.
 """
@@ -71,6 +72,23 @@ def test_the_lines_differ_where_the_tags_do():
     assert status["v1.16"].name == "fmu/out/vehicle_status_v1"
     for base in set(MESSAGES) - {px4_topics.VEHICLE_STATUS}:
         assert {RELEASES[line].topic(base) for line in LINES} == {releases.Px4Topic(base)}
+
+
+def test_v1_16_is_v1_17_on_the_wire():
+    """v1.16's table is v1.17's (every topic's name, version, message and layout) and every
+    layout serializes alike, so the graph's v1.17 flight (test_px4_graph) flies v1.16 too: the
+    bridge and the stand-in take from the line nothing but its table (``releases.release``)."""
+    px4 = pytest.importorskip("px4_msgs.msg")
+    from rclpy.serialization import serialize_message
+    old, new = RELEASES["v1.16"], RELEASES["v1.17"]
+    assert old.topics == new.topics
+    for base, topic in new.topics.items():
+        mine = old.topic(base)
+        assert (mine.name, mine.version, mine.message, mine.layout) == (
+            topic.name, topic.version, topic.message, topic.layout)
+        a, b = getattr(px4, mine.layout), getattr(px4, topic.layout)
+        assert a.get_fields_and_field_types() == b.get_fields_and_field_types()
+        assert serialize_message(a()) == serialize_message(b())
 
 
 @pytest.mark.parametrize("message", sorted(FIELDS_USED))
