@@ -123,6 +123,8 @@ def fly(request: LaunchRequest) -> int:
             say(f"live view: ws://{v['host']}:{v['port']} (Foxglove or Lichtblick: open "
                 "connection; layout: share/coquad_viz/layouts/coquad.json)")
         _connect(request, monitor, children, interrupted, wall0)
+        for c in children:
+            c.connected()
         _start(request, monitor, started)
         began = True
         rundir.drop_aside(out)

@@ -1,4 +1,5 @@
-"""OS scheduling of one child process (priority and CPUs), applied before it starts.
+"""OS scheduling of one child process (priority and CPUs), applied before it starts (one that
+only yields, once the graph is connected: ``deferred``).
 
 On a machine with few cores, the lockstep's critical path (sim -> controller -> allocator ->
 sim) competes with the processes off it (guidance has a whole step of slack, the recorder only
@@ -80,6 +81,33 @@ def parse_cpus(text: str, base: Placement = Placement()) -> Placement:
     if not cpus or not cpus <= allowed:
         raise ValueError(f"{text!r}: this process may use CPUs {format_cpus(allowed)} only")
     return replace(base, cpus=frozenset(cpus))
+
+
+def deferred(p: Placement) -> tuple[Placement, Placement | None]:
+    """(what a child starts with, what it gets once the graph is connected, or None: nothing
+    later). A placement that only yields (a niceness above this process's, no SCHED_FIFO)
+    waits for the connection: on a loaded host a yielding node (the recorder at nice 10 on one
+    CPU) starves through its start-up (imports, DDS discovery) while every other node starts,
+    and the whole graph waits for its subscriptions; what its placement is for is the flight."""
+    mine = os.getpriority(os.PRIO_PROCESS, 0)
+    if p.fifo is None and p.nice is not None and p.nice > mine:
+        return Placement(nice=mine, cpus=frozenset(os.sched_getaffinity(0))), p
+    return p, None
+
+
+def apply_to(pid: int, p: Placement) -> None:
+    """Set ``p``'s CPUs and niceness on every thread of the running process ``pid`` (each
+    thread has its own: the DDS threads it started have to be set one by one; threads it
+    starts later inherit them). A thread that ended meanwhile is skipped; OSError if refused
+    or if the process is gone."""
+    for tid in (int(t) for t in os.listdir(f"/proc/{pid}/task")):
+        try:
+            if p.cpus is not None:
+                os.sched_setaffinity(tid, p.cpus)
+            if p.nice is not None:
+                os.setpriority(os.PRIO_PROCESS, tid, p.nice)
+        except ProcessLookupError:
+            continue
 
 
 def format_cpus(cpus) -> str:

@@ -38,19 +38,33 @@ class Child:
         self._env, self._placement = env, placement
         self.respawns = 0
         self._log = open(log_path, "wb")
-        self.proc = self._spawn()
+        # a yielding placement once the graph is connected (``connected``), not through the
+        # start-up (scheduling.deferred)
+        first, self._later = (placement, None) if placement is None else \
+            scheduling.deferred(placement)
+        self.proc = self._spawn(first)
 
-    def _spawn(self) -> subprocess.Popen:
+    def _spawn(self, placement: scheduling.Placement | None) -> subprocess.Popen:
         return subprocess.Popen(self.cmd, env=self._env, stdout=self._log,
                                 stderr=subprocess.STDOUT, stdin=subprocess.DEVNULL,
-                                preexec_fn=_pre_exec(self._placement))
+                                preexec_fn=_pre_exec(placement))
+
+    def connected(self) -> None:
+        """The graph is connected: a deferred placement now applies (every thread). A child
+        that has died meanwhile is left to the launcher's death check."""
+        if self._later is not None and self.poll() is None:
+            try:
+                scheduling.apply_to(self.proc.pid, self._later)
+            except FileNotFoundError:
+                pass
+            self._later = None
 
     def respawn(self) -> None:
         self._log.write(f"\n[coquad_launch] {self.name} exited ({self.proc.returncode}): "
                         "respawned\n".encode())
         self._log.flush()
         self.respawns += 1
-        self.proc = self._spawn()
+        self.proc = self._spawn(self._placement)
 
     def poll(self):
         return self.proc.poll()
