@@ -23,7 +23,14 @@ from dataclasses import dataclass
 import math
 
 import numpy as np
-import scipy.linalg
+
+
+def _linalg():
+    """``scipy.linalg``, imported at its first use: ~0.3-0.5 s of CPU at every node's start
+    otherwise (the allocator and the sim import this module through the laws, a PD controller
+    never designs), paid beside every other node's start-up on a loaded host."""
+    import scipy.linalg
+    return scipy.linalg
 
 #: Eq. 35-36: attitude weights.
 ATTITUDE_Q_DIAG = (1.0, 1.0, 1.0, 1.0, 1.0, 1.0)
@@ -63,7 +70,7 @@ def zoh(a: np.ndarray, b: np.ndarray, dt_s: float) -> tuple[np.ndarray, np.ndarr
     n, m = b.shape
     blk = np.zeros((n + m, n + m))
     blk[:n, :n], blk[:n, n:] = a, b
-    e = scipy.linalg.expm(blk * dt_s)
+    e = _linalg().expm(blk * dt_s)
     return e[:n, :n], e[:n, n:]
 
 
@@ -97,7 +104,7 @@ def lqr(a: np.ndarray, b: np.ndarray, q: np.ndarray, r: np.ndarray
         ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Eq. 30-31: ``P`` the stabilising solution of ``A^T P + P A - P B R^-1 B^T P + Q = 0``,
     ``K = R^-1 B^T P``; returns ``(K, P, eig(A - B K))``."""
-    p = scipy.linalg.solve_continuous_are(a, b, q, r)
+    p = _linalg().solve_continuous_are(a, b, q, r)
     k = np.linalg.solve(r, b.T @ p)
     return k, p, np.linalg.eigvals(a - b @ k)
 
@@ -107,7 +114,7 @@ def dlqr(ad: np.ndarray, bd: np.ndarray, q: np.ndarray, r: np.ndarray
     """The discrete counterpart (errata 17; Franklin, Powell and Workman, "Digital Control of
     Dynamic Systems", 3rd ed., sec. 9.2): ``P`` the stabilising solution of the discrete
     Riccati equation, ``K = (R + Bd^T P Bd)^-1 Bd^T P Ad``; returns ``(K, P, eig(Ad - Bd K))``."""
-    p = scipy.linalg.solve_discrete_are(ad, bd, q, r)
+    p = _linalg().solve_discrete_are(ad, bd, q, r)
     k = np.linalg.solve(r + bd.T @ p @ bd, bd.T @ p @ ad)
     return k, p, np.linalg.eigvals(ad - bd @ k)
 
