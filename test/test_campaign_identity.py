@@ -1,8 +1,10 @@
 """The in-process runner flies bit-identically to the lockstep graph: every recorded state and
-agent command of a short flight, both controllers, with the estimator on every sensing profile,
-compared exactly (read from each run.mcap). Two graph cases of a campaign (TLQR and PD, ideal
-sensing) flown side by side on their own domains record what the same cases flown alone
-in-process record, and give their metrics: the ideal profile's identity, both controllers.
+agent command of a short flight, both controllers, the ideal profile and the estimator on every
+sensing profile, compared exactly (read from each run.mcap). Two graph cases of a campaign
+(TLQR on ideal sensing, PD on mocap) flown side by side on their own domains record what the
+same cases flown alone in-process record (the estimate and the sensor topics too), and give
+their metrics: the ideal profile's identity and the mocap one's, PD's and TLQR's, each graph's
+start-up paid once for two proofs; the other profiles (outdoor, odometry) are flown alone.
 
 Each graph is flown once: a start that broke the step protocol (state 0 answered with a
 reference of its own step, or no reference for the first steps) fails the test.
@@ -48,29 +50,37 @@ def same(a, b, what: str) -> None:
                                 f"graph {a[name][diff[0]]} runner {values[diff[0]]}")
 
 
-# ideal sensing, both controllers: flown side by side below
-@pytest.mark.parametrize("controller, sensing", [("pd", "mocap"), ("tlqr", "outdoor"),
-                                                 ("tlqr", "odometry")])
+#: (controller, sensing) flown side by side (one campaign, two graphs at once) below
+SIDE_BY_SIDE = (("tlqr", "ideal"), ("pd", "mocap"))
+
+
+@pytest.mark.parametrize("controller, sensing", [("tlqr", "outdoor"), ("tlqr", "odometry")])
 def test_runner_is_bit_identical_to_the_graph(controller, sensing, ros_domain, tmp_path):
     args = ["--controller", controller, "--duration", DURATION_S, "--sensing", sensing, *EXTRA]
     runner = read_run(fly(args, tmp_path / "runner")["directory"])
     r = launch(tmp_path / "graph", ros_domain, *args, "--no-report")
     assert (r.out / "run.mcap").exists(), r.output
     graph = read_run(r.out)
-    assert protocol_kept(graph), "the graph broke the step protocol at its start"
     assert protocol_kept(runner)
-    same(graph.state, runner.state, "state")      # with sensing: the ground truth
+    same_flight(graph, runner, sensing, f"{controller}-{sensing}")
+
+
+def same_flight(graph, runner, sensing: str, what: str) -> None:
+    """The graph's record is the runner's: protocol, states, estimate and sensor topics (with
+    sensing), both agents' commands."""
+    assert protocol_kept(graph), f"{what}: the graph broke the step protocol at its start"
+    same(graph.state, runner.state, f"{what}: state")      # with sensing: the ground truth
     if sensing != "ideal":
         assert graph.estimate is not None and runner.estimate is not None
-        same(graph.estimate, runner.estimate, "estimate (coquad/state)")
+        same(graph.estimate, runner.estimate, f"{what}: estimate (coquad/state)")
         sensed = {t: c for t, c in graph.counts.items()
                   if t.startswith("/agent_") and not t.endswith("/cmd")
                   or t in ("/coquad/ground_truth", "/coquad/sensor_step")}
         assert len(sensed) > 2 and sensed == {t: runner.counts.get(t) for t in sensed}, \
-            "the records hold different sensor topics or counts"
+            f"{what}: the records hold different sensor topics or counts"
     assert set(graph.agents) == set(runner.agents) == {1, 2}
     for j in graph.agents:
-        same(graph.agents[j], runner.agents[j], f"agent_{j}/cmd")
+        same(graph.agents[j], runner.agents[j], f"{what}: agent_{j}/cmd")
 
 
 def test_two_concurrent_graph_cases_record_and_measure_what_each_flown_alone_does(
@@ -80,8 +90,10 @@ def test_two_concurrent_graph_cases_record_and_measure_what_each_flown_alone_doe
         "name": "side_by_side", "record": True,
         "base": {"scenario": "setpoint", "duration_s": float(DURATION_S),
                  "set": EXTRA_SET},
-        "factors": {"controller": ["tlqr", "pd"]}}))
-    cases = spec.load(path).cases
+        "factors": {"controller": ["tlqr", "pd"], "sensing": ["ideal", "mocap"]}}))
+    cases = [c for c in spec.load(path).cases
+             if (c.factors["controller"], c.factors["sensing"]) in SIDE_BY_SIDE]
+    assert len(cases) == len(SIDE_BY_SIDE)
     keys = ("status", "final_horizontal_error_m", "final_altitude_error_m", "position_rms_m",
             "altitude_rms_m", "saturation_pct")
     alone = {r["id"]: r for r in execute.run(cases, tmp_path / "alone", workers=1)}
@@ -90,9 +102,6 @@ def test_two_concurrent_graph_cases_record_and_measure_what_each_flown_alone_doe
     assert {r.get("domain_id") for r in side} == set(ros_domain_pair)
     for r in side:
         graph, runner = read_run(r["directory"]), read_run(alone[r["id"]]["directory"])
-        assert protocol_kept(graph), f"{r['id']}: the step protocol broke"
-        same(graph.state, runner.state, f"{r['id']}: state")
-        assert set(graph.agents) == set(runner.agents) == {1, 2}
-        for j in graph.agents:
-            same(graph.agents[j], runner.agents[j], f"{r['id']}: agent_{j}/cmd")
+        case = next(c for c in cases if c.id == r["id"])
+        same_flight(graph, runner, case.factors["sensing"], r["id"])
         assert [r[k] for k in keys] == [alone[r["id"]][k] for k in keys], r
