@@ -24,11 +24,16 @@ GOAL_XY_NED_M = (2.0, 1.0)
 ALTITUDE_M = 3.0                 # guidance.takeoff_altitude_m (config/coquad.yaml)
 SHORT_MISSION = ("--set", f"guidance:setpoint_xy_ned_m=[{GOAL_XY_NED_M[0]},{GOAL_XY_NED_M[1]}]")
 LAUNCH_TIMEOUT_S = 150.0         # generous: a busy 2-core machine
+#: the set-point mission is within 2 cm of its goal from 6 s (the in-process runner, TLQR:
+#: 0.10 m at 5 s, 0.017 m at 6 s, 0.002 m at 7 s): 7 s reach it, the tolerances below are 0.3 m
+#: and 0.1 m
+DURATION_S = 7.0
 
 
 def _assert_at_goal(position_ned_m, label: str) -> None:
     horizontal = math.dist(position_ned_m[:2], GOAL_XY_NED_M)
     altitude_err = abs(-position_ned_m[2] - ALTITUDE_M)
+    print(f"{label}: {horizontal:.4f} m from the goal, altitude error {altitude_err:.4f} m")
     assert horizontal < 0.3 and altitude_err < 0.1, (
         f"{label}: final position {np.round(position_ned_m, 3)} is {horizontal:.3f} m from the "
         f"goal {GOAL_XY_NED_M} horizontally and {altitude_err:.3f} m off {ALTITUDE_M} m altitude")
@@ -36,7 +41,7 @@ def _assert_at_goal(position_ned_m, label: str) -> None:
 
 def test_standin_plant_replaces_the_sim(ros_context, ros_domain, tmp_path):
     """``--without sim`` + a test-side plant: guidance, controller, allocator close the loop."""
-    duration_s = 10.0
+    duration_s = DURATION_S
     plant = StandInPlant(default_model(), duration_s, context=ros_context)
     stop_spin = spin_in_thread(plant)
     launcher = WatchedLauncher(start_launcher(
@@ -64,7 +69,7 @@ def test_standin_plant_replaces_the_sim(ros_context, ros_domain, tmp_path):
 
 def test_standin_controller_replaces_the_controller(ros_context, ros_domain, tmp_path):
     """``--without controller`` + a test-side PD: sim, guidance, allocator still fly."""
-    duration_s = 10.0
+    duration_s = DURATION_S
     ctrl = StandInController(default_model(), context=ros_context)
     stop_spin = spin_in_thread(ctrl)
     out = tmp_path / "run"
