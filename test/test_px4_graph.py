@@ -58,7 +58,9 @@ GOAL_XY_NED_M = (2.0, 1.0)
 ALTITUDE_M = 3.0
 #: the wire formats flown: v1.16's is v1.17's (test_px4_releases), the v1.17 flight covers it
 FLOWN_LINES = ("v1.15", DEFAULT_LINE)
-DURATION_S = 10.0
+#: the set-point mission is within 2 cm of its goal from 6 s (the in-process runner: 0.017 m at
+#: 6 s, 0.002 m at 7 s), the tolerances below are 0.3 m and 0.1 m
+DURATION_S = 7.0
 SHORT_S = 2.0               # the other lines' flight: engaged, stepping, estimating
 OWN_PROCESS = "COQUAD_TEST_PX4_LINE"    # set in the child process that flies one line
 TIMEOUT_S = 150.0
