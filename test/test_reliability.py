@@ -69,13 +69,16 @@ def test_a_full_disk_is_a_clear_message_and_a_clean_exit(ros_domain, small_disk:
 
 def test_a_respawned_controller_resumes_the_mission(ros_domain, tmp_path):
     out = tmp_path / "run"
-    # killed from 3 s (at 3 m, on its way to the goal): killed at 3.08 s, the failsafe held
-    # 0.6 s and the mission was 2 cm from the goal at 10.4 s; 20 s leave twice that
+    # killed from 6 s, hovering near the goal: the sim's "level" failsafe holds zero torque,
+    # so a kill while the system tilts on its way (3 s) flew off with the tilt it had when
+    # the respawn was slow (5.7 s of failsafe on a loaded host: 88 m off at 20 s); level and
+    # nearly still at the kill, a slow respawn leaves it near the goal, and the respawned
+    # controller still has to bring it back within tolerance (failsafe 6.7-8.1 s here)
     w = WatchedLauncher(start_launcher(out, ros_domain, "--duration", "20", *SHORT,
                                        "--respawn", "controller", "--no-report", quiet=False))
     try:
         pids = w.child_pids()
-        w.wait_for_line(r"t = +([3-9]|\d\d+)\.\d s", 120.0, "a progress line after 3 s")
+        w.wait_for_line(r"t = +([6-9]|\d\d+)\.\d s", 120.0, "a progress line after 6 s")
         os.kill(pids["controller"], signal.SIGKILL)
         w.wait_for_line(r"controller died .*respawning it", 60.0, "the respawn")
         code = w.wait(180.0, "the end of the mission")
