@@ -235,7 +235,7 @@ def _fly(request, plan, monitor: Monitor, children: list[Child], interrupted: di
          wall0: float, sim_t0: float) -> None:
     next_progress = time.monotonic() + PROGRESS_PERIOD_S
     next_census = time.monotonic() + CENSUS_PERIOD_S
-    while monitor.sim_time_s() < plan.duration_s - 1e-9:
+    while not monitor.finished(plan.duration_s):
         if interrupted["flag"]:
             raise KeyboardInterrupt
         if (c := _dead(children)) is not None:

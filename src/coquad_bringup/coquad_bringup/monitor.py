@@ -11,21 +11,25 @@ from coquad_bringup.readiness import expected_endpoints
 if TYPE_CHECKING:
     from coquad_bringup.planning import LaunchRequest
 
-#: the state and position reference samples the monitor keeps between two polls: 1 s of a
-#: 1 kHz flood of a foreign writer, which must not push the planned writer's last states out
-#: (the flight ends on the state of the final step)
+#: the odometry samples the monitor keeps between two polls: 1 s of a 1 kHz flood of a
+#: foreign writer, which must not push the sim's last samples out
 RECENT_SAMPLES = 1000
+#: the sim's status on /diagnostics (coquad_sim.core.SimCore.status): its run state, step and
+#: time; "finished" at the final step
+SIM_STATUS = "sim: plant"
+#: the guidance's status: the mission's set-point (goal_ned_m) of the progress line
+GUIDANCE_STATUS = "guidance: mission"
 
 
 class Monitor:
     """The launcher's own rclpy node: graph checks, start, progress, end of mission."""
 
     def __init__(self, args: LaunchRequest, domain_id: int | None):
+        from nav_msgs.msg import Odometry
         import rclpy
         from rclpy.context import Context
         from rclpy.executors import SingleThreadedExecutor
 
-        from coquad_interfaces.msg import PositionReference, SystemState
         from coquad_ros import qos, topics
         from coquad_ros.graph import SERVICES, resolve
         from coquad_ros.writer_gate import WriterGate
@@ -48,35 +52,47 @@ class Monitor:
         # services only of the nodes this launcher starts: a stand-in node need not offer them
         self.services = [resolve(s.name, self.ns) for s in SERVICES
                          if s.server in args.started()]
-        self.last_state = None
+        self.position_ned_m = None      # the sim's newest odometry, world NED [m]
+        self.odometry_time_s = 0.0
+        self.sim_status: dict[str, str] = {}   # the values of the sim's newest status
+        self.plant_time_s = 0.0         # the replacement plant's newest state's time
+        self.final_step: int | None = None    # the sim's final step, once it said finished
         self.first_state_wall = None
         self.last_state_wall = 0.0
         self.setpoint = None
-        # The monitor only needs the newest state: readers it takes from when it polls
-        # (poll()), so it does not wake at every step of the graph: an observer must not cost
-        # the graph CPU per step. The recent samples, not the newest only: the newest may be a
-        # foreign writer's (refused), the planned writer's is then among the others, also
-        # under a 1 kHz flood between two polls (``RECENT_SAMPLES``).
+        # The monitor is no reader of the step's topics (coquad/state, the position
+        # reference): each matched reader of a per-step message costs its writer a delivery a
+        # step. Its progress is the sim's odometry (1 in odometry_decimation steps) and the
+        # sim's and the guidance's statuses (/diagnostics, about 1 s of sim time apart, and at
+        # the final step); it takes them when it polls (poll()). The recent samples, not the
+        # newest only: the newest may be a foreign writer's (refused), the sim's is then among
+        # the others, also under a 1 kHz flood between two polls (``RECENT_SAMPLES``).
         from rclpy.qos import QoSProfile
         recent = QoSProfile(history=qos.POLLED.history, depth=RECENT_SAMPLES,
                             reliability=qos.POLLED.reliability,
                             durability=qos.POLLED.durability)
-        self._own_subscriptions = ("/" + topics.STATE, "/" + topics.POSITION_REFERENCE)
-        # raw: a poll deserialises the newest admitted sample only, not every step's
+        # the coquad sim, here or on another host: its odometry; a plant that replaces it
+        # (--without sim: a stand-in, a bridge) may publish the state only: its state then
+        self.plant_is_sim = "sim" not in args.without
+        self.plant_step = -1            # the replacement plant's newest state's step
         from rclpy.serialization import deserialize_message
-        self._deserialize = deserialize_message
-        self._state_sub = self.node.create_subscription(
-            SystemState, topics.STATE,
-            lambda data: self._on_state(deserialize_message(data, SystemState)), recent,
-            raw=True)
-        self._posref_sub = self.node.create_subscription(
-            PositionReference, topics.POSITION_REFERENCE,
-            lambda data: self._on_posref(deserialize_message(data, PositionReference)), recent,
+        self._deserialize = deserialize_message   # raw: a poll deserialises the newest only
+        if self.plant_is_sim:
+            topic, msg_type, on_msg = topics.ODOMETRY, Odometry, self._on_odometry
+        else:
+            from coquad_interfaces.msg import SystemState
+            topic, msg_type, on_msg = topics.STATE, SystemState, self._on_state
+        self._own_subscriptions = ("/" + topic,)
+        self._plant_sub = self.node.create_subscription(
+            msg_type, topic, lambda data: on_msg(deserialize_message(data, msg_type)), recent,
             raw=True)
         # every status of the sim, taken when polled: failsafe engagements named as they come
         from diagnostic_msgs.msg import DiagnosticArray
         self._diag_sub = self.node.create_subscription(
-            DiagnosticArray, topics.DIAGNOSTICS, lambda _m: None, qos.POLLED)
+            DiagnosticArray, topics.DIAGNOSTICS,
+            self.writers.wrap(topics.DIAGNOSTICS, lambda m: self._on_diagnostics(m, True)),
+            qos.POLLED)
+        self._diag_taken: list = []   # taken by poll(), said by failsafe_changes()
         self._failsafe: dict[str, str] = {}
         self._foreign_said: set[tuple[str, str]] = set()
         self._outcome = "nominal"     # the allocation's, as its status last said
@@ -103,11 +119,38 @@ class Monitor:
         """Seconds since the node was made (how long discovery has run)."""
         return time.monotonic() - self.created
 
-    def _on_state(self, msg) -> None:
+    def _alive(self) -> None:
         self.last_state_wall = time.monotonic()
         if self.first_state_wall is None:
             self.first_state_wall = self.last_state_wall
-        self.last_state = msg
+
+    def _on_odometry(self, msg) -> None:
+        """coquad/odom: ENU pose (coquad_ros.telemetry); the progress line's NED position."""
+        self._alive()
+        p = msg.pose.pose.position
+        self.position_ned_m = (p.y, p.x, -p.z)
+        st = msg.header.stamp
+        self.odometry_time_s = st.sec + 1e-9 * st.nanosec
+
+    def _on_state(self, msg) -> None:
+        """A replacement plant's coquad/state: position, step and time."""
+        self._alive()
+        self.position_ned_m = tuple(msg.position_ned_m)
+        self.plant_step = int(msg.step)
+        st = msg.header.stamp
+        self.plant_time_s = st.sec + 1e-9 * st.nanosec
+
+    def _on_status(self, status) -> None:
+        """The sim's and the guidance's statuses: run state, step, time; the set-point."""
+        if status.name == SIM_STATUS:
+            self._alive()
+            self.sim_status = {kv.key: kv.value for kv in status.values}
+            if self.sim_status.get("state") == "finished":
+                self.final_step = int(self.sim_status["step"])
+        elif status.name == GUIDANCE_STATUS:
+            goal = next((kv.value for kv in status.values if kv.key == "goal_ned_m"), None)
+            if goal is not None:
+                self.setpoint = tuple(float(v) for v in goal.split())
 
     def _on_progress(self, msg) -> None:
         self.recorded_step = max(self.recorded_step, int(msg.step))
@@ -136,26 +179,51 @@ class Monitor:
         return self.recorded_step >= step
 
     def state_step(self) -> int:
-        return int(self.last_state.step) if self.last_state is not None else -1
+        """The last state's step: the sim's final one (else the newest it reported), or the
+        replacement plant's newest state's."""
+        if not self.plant_is_sim:
+            return self.plant_step
+        if self.final_step is not None:
+            return self.final_step
+        return int(self.sim_status.get("step", -1))
 
-    def _on_posref(self, msg) -> None:
-        self.setpoint = msg.setpoint_ned_m
+    def finished(self, duration_s: float) -> bool:
+        """Has the flight reached its end? The sim says so at its final step (and repeats it
+        every diagnostics period: a best-effort sample lost is said again): its odometry may
+        not have that step (1 in odometry_decimation). A replacement plant: its state's time
+        has reached ``duration_s``."""
+        if self.plant_is_sim:
+            return self.final_step is not None
+        return self.plant_time_s >= duration_s - 1e-9
 
     def spin_once(self, timeout_s: float) -> None:
         self.executor.spin_once(timeout_sec=timeout_s)
 
     def poll(self) -> None:
-        """Take the newest state and position reference of their planned writers, and the
-        record's progress, without spinning the executor."""
-        for sub, on_msg in ((self._state_sub, self._on_state),
-                            (self._posref_sub, self._on_posref),
+        """Take the sim's newest odometry, the statuses and the record's progress, without
+        spinning the executor."""
+        for sub, on_msg in ((self._plant_sub, self._plant_sub.callback),
                             (self._progress_sub, self._on_progress)):
             newest = None
             while (taken := sub.handle.take_message(sub.msg_type, sub.raw)) is not None:
                 if self.writers.admit(sub.topic_name, taken[1]):
                     newest = taken[0]
             if newest is not None:
-                on_msg(self._deserialize(newest, sub.msg_type) if sub.raw else newest)
+                on_msg(newest)
+        self._take_diagnostics()
+
+    def _take_diagnostics(self) -> None:
+        """Every status since the last take: kept for failsafe_changes(); the sim's and the
+        guidance's read at once (of their planned writers only)."""
+        sub = self._diag_sub
+        while (taken := sub.handle.take_message(sub.msg_type, sub.raw)) is not None:
+            self._on_diagnostics(taken[0], self.writers.admit(sub.topic_name, taken[1]))
+
+    def _on_diagnostics(self, arr, planned: bool) -> None:
+        self._diag_taken.append(arr)
+        if planned:
+            for status in arr.status:
+                self._on_status(status)
 
     def discover(self, seconds: float) -> list[tuple[str, str]]:
         """Spin ``seconds`` (discovery of what is already there), then list the nodes."""
@@ -178,9 +246,9 @@ class Monitor:
         the foreign writers any node refused (first report of each topic and writer)."""
         from coquad_ros.writers import foreign_findings
         out = []
-        sub = self._diag_sub
-        while (taken := sub.handle.take_message(sub.msg_type, sub.raw)) is not None:
-            arr = taken[0]
+        self._take_diagnostics()
+        taken, self._diag_taken = self._diag_taken, []
+        for arr in taken:
             for status in arr.status:
                 values = {kv.key: kv.value for kv in status.values}
                 t = arr.header.stamp.sec + 1e-9 * arr.header.stamp.nanosec
@@ -252,10 +320,11 @@ class Monitor:
             self.node.destroy_client(client)
 
     def sim_time_s(self) -> float:
-        if self.last_state is None:
-            return 0.0
-        st = self.last_state.header.stamp
-        return st.sec + 1e-9 * st.nanosec
+        """The plant's newest time [s]: the sim's odometry's stamp or its status's, the
+        later; a replacement plant's state's."""
+        if not self.plant_is_sim:
+            return self.plant_time_s
+        return max(self.odometry_time_s, float(self.sim_status.get("sim_time_s", 0.0)))
 
     def close(self) -> None:
         self.node.destroy_node()
@@ -266,15 +335,13 @@ def progress_line(monitor: Monitor, wall0: float, sim_t0: float) -> str:
     t = monitor.sim_time_s()
     wall = time.monotonic() - wall0
     rtf = (t - sim_t0) / wall if wall > 0 else float("nan")
-    s = monitor.last_state
-    if s is None:
-        return f"t = {t:6.1f} s  (no state yet)"
-    pos = s.position_ned_m
+    pos = monitor.position_ned_m
+    if pos is None:
+        return f"t = {t:6.1f} s  (no position yet)"
     line = f"t = {t:6.1f} s  RTF {rtf:5.2f}  pos N {pos[0]:7.2f} E {pos[1]:7.2f} alt " \
            f"{-pos[2]:5.2f} m"
     if monitor.setpoint is not None:
-        sp = monitor.setpoint
-        # with sensing, coquad/state is the estimate: the verdict judges the true position
-        which = "estimated" if getattr(monitor.args, "sensing", "ideal") != "ideal" else "true"
-        line += f"  |error| ({which}) {math.dist(pos, sp):6.2f} m"
+        # the sim's odometry: the true position (with sensing too); the guidance's set-point
+        # as its last status said it
+        line += f"  |error| to the set-point {math.dist(pos, monitor.setpoint):6.2f} m"
     return line

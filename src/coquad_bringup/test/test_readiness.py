@@ -28,20 +28,19 @@ def test_distributed_waits_for_the_recorder_of_another_host():
         1, len(cmd.subscribers))
 
 
-def test_the_progress_line_says_which_error_it_shows():
-    """With sensing, coquad/state is the estimate: the console says so (the verdict is on the
-    true position)."""
+def test_the_progress_line_shows_the_plants_position_against_the_set_point():
+    """The sim's odometry (true position, ENU) against the guidance's set-point (NED)."""
     import argparse
 
     from coquad_bringup.monitor import progress_line
 
-    ns = argparse.Namespace
-    state = ns(step=10, position_ned_m=[3.0, 4.0, -2.0],
-               header=ns(stamp=ns(sec=1, nanosec=0)))
-    for sensing, which in (("outdoor", "estimated"), ("mocap", "estimated"), ("ideal", "true")):
-        mon = argparse.Namespace(args=argparse.Namespace(sensing=sensing), last_state=state,
-                                 setpoint=[0.0, 0.0, -2.0], sim_time_s=lambda: 1.0)
-        assert f"|error| ({which})   5.00 m" in progress_line(mon, 0.0, 0.0)
+    mon = argparse.Namespace(position_ned_m=(3.0, 4.0, -2.0), setpoint=(0.0, 0.0, -2.0),
+                             sim_time_s=lambda: 1.0)
+    line = progress_line(mon, 0.0, 0.0)
+    assert "pos N    3.00 E    4.00 alt  2.00 m" in line, line
+    assert "|error| to the set-point   5.00 m" in line, line
+    mon.position_ned_m = None
+    assert "no position yet" in progress_line(mon, 0.0, 0.0)
 
 
 def test_the_allocator_is_not_waited_for_on_the_state():
