@@ -17,6 +17,7 @@ import time
 from geometry_msgs.msg import PointStamped
 from rcl_interfaces.msg import SetParametersResult
 from rclpy.node import Node
+from visualization_msgs.msg import MarkerArray
 
 from coquad_guidance.checks import GuidanceConfigError
 from coquad_guidance.desk import GuidanceDesk
@@ -24,8 +25,9 @@ from coquad_guidance.guidance import Guidance
 from coquad_guidance.params import GUIDANCE_PARAMETERS, config_from_parameters
 from coquad_interfaces.msg import AttitudeReference, PositionReference, SystemState
 from coquad_interfaces.srv import SetGoal
+from coquad_model import layout as ly
 from coquad_model.rotations import enu_to_ned
-from coquad_ros import qos, topics
+from coquad_ros import qos, telemetry, topics
 from coquad_ros.conversions import position_reference_writer, read_state, reference_writer
 from coquad_ros.diagnostics import DiagnosticsPublisher
 from coquad_ros.node_main import node_main
@@ -54,6 +56,10 @@ class GuidanceNode(Node):
         self._ref_pub = self.create_publisher(AttitudeReference, topics.REFERENCE, qos.CONTROL)
         self._pos_pub = self.create_publisher(PositionReference, topics.POSITION_REFERENCE,
                                               qos.TELEMETRY)
+        #: the reference path for the 3D views (decimated: telemetry)
+        self._path = telemetry.new_reference_markers()
+        self._path_pub = self.create_publisher(MarkerArray, topics.REFERENCE_MARKERS,
+                                               qos.TELEMETRY)
         self._diagnostics = DiagnosticsPublisher(self)
         self.writers = WriterGate(self)     # only the contract's writers are heard
         self.create_subscription(SystemState, topics.STATE,
@@ -79,6 +85,9 @@ class GuidanceNode(Node):
         att, pos = self.guidance.update(state.values, t_s)
         self._ref_pub.publish(self._ref.pack(sec, nsec, k, *att.tolist()))
         self._pos_pub.publish(self._pos.pack(sec, nsec, k, *pos.tolist()))
+        if k % telemetry.REFERENCE_MARKER_EVERY_STEPS == 0:
+            self._path_pub.publish(telemetry.fill_reference_markers(
+                self._path, pos[ly.POSREF_POSITION], pos[ly.POSREF_SETPOINT], sec, nsec))
         if self.desk.state(k, t_s, time.perf_counter_ns() - t0):
             self._diagnostics.publish(with_values(self.desk.status(), self.writers))
 
