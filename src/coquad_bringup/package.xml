@@ -11,6 +11,7 @@
   <exec_depend>ament_index_python</exec_depend>
   <exec_depend>std_srvs</exec_depend>
   <exec_depend>diagnostic_msgs</exec_depend>
+  <exec_depend>nav_msgs</exec_depend>
   <exec_depend>coquad_interfaces</exec_depend>
   <exec_depend>coquad_model</exec_depend>
   <exec_depend>coquad_ros</exec_depend>
