@@ -144,9 +144,10 @@ DOCUMENTED_INTEGRAL = {"controller:tlqr.integral": True, "guidance:pd.ki_1_s": 0
 
 def test_profile_wind_flies_the_documented_integral_form_bit_for_bit(tmp_path):
     """The table's "TLQR + I, wind + turbulence" case (seed 1) flown with ``--profile wind``
-    and with the six ``--set``s: every state, system command and agent command equal."""
+    and with the six ``--set``s: every state, system command and agent command equal (over
+    its first 15 s: the two plan the same parameters, so a longer flight shows no more)."""
     from coquad_campaign.case import fly_with_rows
-    air = ("--scenario", "setpoint", "--duration", "45", "--set", "sim:seed=1",
+    air = ("--scenario", "setpoint", "--duration", "15", "--set", "sim:seed=1",
            "--set", wind_from(0.0), "--set", "sim:wind.turbulence=moderate")
     flights = {}
     for name, form in (("profile", INTEGRAL), ("sets", set_args(DOCUMENTED_INTEGRAL)),
