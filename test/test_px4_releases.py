@@ -79,7 +79,7 @@ def test_v1_16_is_v1_17_on_the_wire():
     layout serializes alike, so the graph's v1.17 flight (test_px4_graph) flies v1.16 too: the
     bridge and the stand-in take from the line nothing but its table (``releases.release``)."""
     px4 = pytest.importorskip("px4_msgs.msg")
-    from rclpy.serialization import serialize_message
+    from rclpy.serialization import deserialize_message, serialize_message
     old, new = RELEASES["v1.16"], RELEASES["v1.17"]
     assert old.topics == new.topics
     for base, topic in new.topics.items():
@@ -88,7 +88,11 @@ def test_v1_16_is_v1_17_on_the_wire():
             topic.name, topic.version, topic.message, topic.layout)
         a, b = getattr(px4, mine.layout), getattr(px4, topic.layout)
         assert a.get_fields_and_field_types() == b.get_fields_and_field_types()
-        assert serialize_message(a()) == serialize_message(b())
+        # the same size, and each reads the other's bytes (not the bytes themselves: Fast CDR
+        # leaves stale bytes in the alignment padding)
+        assert len(serialize_message(a())) == len(serialize_message(b()))
+        assert deserialize_message(serialize_message(b()), a) == a()
+        assert deserialize_message(serialize_message(a()), b) == b()
 
 
 @pytest.mark.parametrize("message", sorted(FIELDS_USED))
