@@ -241,15 +241,18 @@ class SimDriver:
                 missing = self.barrier.time_out()
                 if missing:
                     self._advance(missing)
-            if (self.barrier.complete and self.barrier.lost_agents() and self._held is None
-                    and now >= self._rejoin_until):
+            every_agent_lost = self.barrier.complete and self.barrier.lost_agents()
+            if every_agent_lost and self._held is None and now >= self._rejoin_until:
                 # every agent lost: nobody answers, so step on here, at real time
                 for _ in range(min(self.pacer.steps_due(now, self.core.step),
                                    round(self.core.rate_hz))):
                     if not (self._running and self.barrier.complete) or self._held:
                         break
                     self._advance(self.barrier.lost_agents())
-            else:
+            elif not every_agent_lost or now < self._rejoin_until:
+                # not while a step is held for the recorder: the pace stays anchored at the
+                # loss, the held steps are owed (re-anchored at each hold, a busy recorder
+                # made a death grace of 3 s fly 0.8 s)
                 self.pacer.reset()
             if now - self._published_wall > c.lockstep_timeout_s and self._held is None:
                 missing = self.barrier.time_out()
