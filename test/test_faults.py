@@ -242,5 +242,7 @@ def test_a_dead_command_path_node_is_flown_in_failsafe_for_the_death_grace(
     (f,) = [f for f in verdict["findings"] if f["kind"] == "failsafe" and f["source"] == "sim"]
     print(f"\n{node}: {f['text']}")
     # the grace's 3 s of wall flown at real time (a loaded machine steps a little slower)
-    assert f["duration_s"] > 1.5, (f, w.output[-4000:],
-                                   (out / "logs" / "sim.log").read_text()[-3000:])
+    if f["duration_s"] <= 1.5:
+        print(w.output[-6000:], "\n--- sim.log\n", (out / "logs" / "sim.log").read_text()[-6000:],
+              "\n--- recorder.log\n", (out / "logs" / "recorder.log").read_text()[-3000:])
+    assert f["duration_s"] > 1.5, f

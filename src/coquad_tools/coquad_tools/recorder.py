@@ -324,9 +324,9 @@ def drain(executor, rec: Recorder) -> None:
     """Run what the executor has queued, until a call runs no message (or a timer ran); then
     the record's progress, once for the batch."""
     for _ in range(DRAIN_BATCH_MAX):
-        n = rec.received + rec.writers.refusals
+        n = rec.received + rec.writers.seen
         executor.spin_once(timeout_sec=0.0)
-        if rec.received + rec.writers.refusals == n:
+        if rec.received + rec.writers.seen == n:
             break
     rec.update_progress()
 
