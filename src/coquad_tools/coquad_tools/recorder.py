@@ -64,6 +64,7 @@ from coquad_ros.msgdefs import message_class, message_definition
 from coquad_ros.node_main import make_executor
 from coquad_ros.wire import header_step, stamp_ns
 from coquad_ros.writer_gate import WriterGate
+from coquad_ros.writers import UNKNOWN_NODE
 from coquad_tools.recording import REFUSED_METADATA
 
 # Discovery is periodic: topics that appear later (a node started late) are still recorded.
@@ -227,14 +228,22 @@ class Recorder(Node):
                 if is_state and k > 0:
                     self._step_stamp = (k, stamp_ns(data))
                 self._moved = True
-        elif topic in self._stamped_topics and self._written_by_sim(topic):
+        elif topic in self._stamped_topics:
             # the step from the stamp, not from a count: a subscription that matched after
             # the first messages (or a sample the transport lost for good) would leave a count
             # behind for ever and hold the sim back with it. Only the sim's: a replacement
-            # plant may stamp /clock and the odometry at its own pace.
+            # plant may stamp /clock and the odometry at its own pace. Decided at the messages,
+            # not at the subscription: the topic may be found (its readers) before its writer,
+            # or before the graph names it; a sim's topic left untracked would hold the sim for
+            # ever when the state's writer dies (the estimator of a sensing profile).
+            sim_writer = self._written_by_sim(topic)
+
             def track(data: bytes) -> None:
-                if self._step_stamp is None:
-                    return                      # no state with its step and stamp yet
+                nonlocal sim_writer
+                if sim_writer is None:
+                    sim_writer = self._written_by_sim(topic)
+                if not sim_writer or self._step_stamp is None:
+                    return                      # not the sim's, or no state with its stamp yet
                 k_ref, ns_ref = self._step_stamp
                 reached[topic] = round(stamp_ns(data) * k_ref / ns_ref)
                 heard[topic] = self.last_message_wall
@@ -243,8 +252,12 @@ class Recorder(Node):
             return None
         return track
 
-    def _written_by_sim(self, topic: str) -> bool:
+    def _written_by_sim(self, topic: str) -> bool | None:
+        """Is ``topic``'s one writer this graph's sim? None: not known yet (no writer in the
+        graph, or one it does not name yet)."""
         infos = self.get_publishers_info_by_topic(topic)
+        if not infos or any(i.node_name in ("", UNKNOWN_NODE) for i in infos):
+            return None
         return len(infos) == 1 and infos[0].node_name == "sim" and \
             infos[0].node_namespace == self.get_namespace()
 

@@ -53,3 +53,60 @@ def test_progress_is_the_slowest_topic_reported_once_per_block(ros_context, tmp_
         for p in pubs:
             helper.destroy_publisher(p)
         helper.destroy_node()
+
+
+def test_the_sims_odometry_moves_the_progress_past_a_dead_state_writer(
+        ros_context, tmp_path, monkeypatch):
+    """The odometry's writer is decided at its messages: the recorder may subscribe before
+    the graph names the writer's node. The state's writer (an estimator) then dies: the sim's
+    odometry alone carries the progress on, else the sim would be held for ever."""
+    from types import SimpleNamespace
+    import coquad_tools.recorder as recorder
+    from coquad_ros.writers import UNKNOWN_NODE
+    from nav_msgs.msg import Odometry
+    monkeypatch.setattr(recorder, "BEHIND_SILENT_S", 0.0)
+    odom = "/" + topics.ODOMETRY
+    helper = rclpy.create_node("estimator", context=ros_context)
+    sim = rclpy.create_node("sim", context=ros_context)
+    pubs = [helper.create_publisher(SystemState, topics.STATE, qos.CONTROL),
+            sim.create_publisher(Odometry, topics.ODOMETRY, qos.TELEMETRY)]
+    lagging = [True]
+
+    class LaggingGraph(Recorder):
+        """The graph as it may be at the subscription: the sim's writer not named yet."""
+
+        def get_publishers_info_by_topic(self, topic, **kw):
+            infos = super().get_publishers_info_by_topic(topic, **kw)
+            if lagging[0] and topic == odom:
+                return [SimpleNamespace(node_name=UNKNOWN_NODE, node_namespace="",
+                                        endpoint_gid=i.endpoint_gid, qos_profile=i.qos_profile)
+                        for i in infos]
+            return infos
+    rec = LaggingGraph(tmp_path / "run.mcap", ".*", context=ros_context)
+    graph = helper.get_publishers_info_by_topic
+    try:
+        rec.discover()
+        lagging[0] = False
+        callbacks = {s.topic_name: s.callback for s in rec.subscriptions}
+        assert odom in callbacks
+
+        def info(topic, node):
+            gid, = (bytes(i.endpoint_gid) for i in graph(topic) if i.node_name == node)
+            return {"publisher_gid": {"data": gid}}
+        state_info, odom_info = info("/" + topics.STATE, "estimator"), info(odom, "sim")
+        for k in range(13):                    # the estimate to step 12, then its writer dies
+            msg = SystemState()
+            msg.step, msg.header.stamp.nanosec = k, k * 4_000_000
+            callbacks["/" + topics.STATE](serialize_message(msg), state_info)
+        for k in range(41):                    # the sim flies on (its failsafe)
+            msg = Odometry()
+            msg.header.stamp.nanosec = k * 4_000_000
+            callbacks[odom](serialize_message(msg), odom_info)
+        rec.update_progress()
+        assert rec.recorded_step == 40
+    finally:
+        rec.destroy_node()
+        helper.destroy_publisher(pubs[0])
+        sim.destroy_publisher(pubs[1])
+        helper.destroy_node()
+        sim.destroy_node()
