@@ -52,6 +52,7 @@ class AeroModel:
         self.half_rho_cda = 0.5 * aero.air_density_kg_m3 * np.asarray(aero.frame_drag_area_m2)
         self.k_h = aero.rotor_drag_coeff_n_s_m_rad
         self.hubs_m = rotor_hub_positions(model)
+        self._hub_columns = tuple(np.ascontiguousarray(c) for c in self.hubs_m.T)
 
     def wrench(self, x13, rotor_speeds_rad_s, wind_ned_m_s) -> tuple[np.ndarray, np.ndarray]:
         """``(F_ned [N], M_body [N m])`` for state ``x13`` (plant layout: p, v, q, w),
@@ -62,10 +63,20 @@ class AeroModel:
         f_body = -self.half_rho_cda * np.abs(v_a) * v_a
         m_body = np.zeros(3)
         if self.k_h > 0.0:
-            omega = np.asarray(rotor_speeds_rad_s, float).ravel()
-            v_loc = v_a + np.cross(x[10:13], self.hubs_m)          # (4N, 3)
-            f_k = np.zeros_like(v_loc)
-            f_k[:, :2] = -self.k_h * omega[:, None] * v_loc[:, :2]
+            hx, hy, hz = self._hub_columns
+            n = len(hx)
+            wx, wy, wz = (float(v) for v in x[10:13])
+            kw = -self.k_h * np.asarray(rotor_speeds_rad_s, float).ravel()
+            # w x r_k and r_k x F_k written out: np.cross costs 50 us a call on (8, 3)
+            # arrays; the same products and differences in the same order (bit for bit)
+            f_k = np.empty((n, 3))
+            fx = f_k[:, 0] = kw * (v_a[0] + (wy * hz - wz * hy))
+            fy = f_k[:, 1] = kw * (v_a[1] + (wz * hx - wx * hz))
+            f_k[:, 2] = 0.0
             f_body = f_body + f_k.sum(axis=0)
-            m_body = np.cross(self.hubs_m, f_k).sum(axis=0)
+            m_k = np.empty((n, 3))
+            m_k[:, 0] = hy * 0.0 - hz * fy
+            m_k[:, 1] = hz * fx - hx * 0.0
+            m_k[:, 2] = hx * fy - hy * fx
+            m_body = m_k.sum(axis=0)
         return r @ f_body, m_body
