@@ -3,6 +3,11 @@
 Every ROS test gets its own ROS_DOMAIN_ID (claimed with a lock file, so parallel and repeated
 runs never share one) and localhost-only discovery; ``ros_context`` gives it a fresh rclpy
 Context on that domain.
+
+The suite runs on two pytest-xdist workers (scripts/run_tests.sh): the graph tests are one
+group, flown one after another on one worker (two graphs at once on two cores would time each
+other's real-time steps); the in-process tests, a group per module (a module fixture is set up
+once), fill the other core.
 """
 
 from __future__ import annotations
@@ -84,6 +89,12 @@ def ros_context(ros_domain):
         yield ctx
     finally:
         ctx.try_shutdown()
+
+
+def pytest_collection_modifyitems(config, items):
+    for item in items:
+        group = "graph" if item.get_closest_marker("graph") else item.nodeid.split("::")[0]
+        item.add_marker(pytest.mark.xdist_group(group))
 
 
 @pytest.fixture

@@ -22,6 +22,7 @@ import yaml
 
 from coquad_bringup import schema
 from coquad_bringup.schema import UsageError
+from coquad_model.params import load_yaml
 from coquad_ros.graph import NODE_NAMES
 
 if TYPE_CHECKING:
@@ -95,21 +96,6 @@ class Plan:
                     else b] for k, (a, b) in describe(believed, truth).items()}
 
 
-class _Loader(yaml.SafeLoader):
-    """YAML as ROS 2 reads it (yaml-cpp, YAML 1.2): ``6e-5`` is a float, where PyYAML's YAML
-    1.1 resolver wants a dot (``6.0e-5``) and makes it a string."""
-
-
-_Loader.add_implicit_resolver(
-    "tag:yaml.org,2002:float", re.compile(r"^[-+]?(\.[0-9]+|[0-9]+(\.[0-9]*)?)[eE][-+]?[0-9]+$"),
-    list("-+.0123456789"))
-
-
-def load_yaml(text: str):
-    """YAML text as ROS 2 reads it (``_Loader``); raises ``yaml.YAMLError``."""
-    return yaml.load(text, Loader=_Loader)  # noqa: S506 - a SafeLoader
-
-
 def read_named_yaml(option: str, spec: str, path) -> tuple[str, Any]:
     """A file an option names (``--vehicle``, ``--profile``) read as YAML: ``(where, doc)``,
     ``where`` the option, the name and the file for messages; raises ``UsageError``."""
@@ -164,10 +150,10 @@ def check_item(node: str, name: str, where: str) -> None:
 
 def _load_file(path) -> dict[str, dict[str, Any]]:
     """Each node's parameters from ``--params``; unknown sections or names refused."""
-    from coquad_model.params import flatten, load_node_parameters
+    from coquad_model.params import flatten, node_parameters
     try:
         with open(path, encoding="utf-8") as f:
-            doc = yaml.load(f, Loader=_Loader) or {}  # noqa: S506 - a SafeLoader
+            doc = load_yaml(f) or {}
     except (OSError, yaml.YAMLError) as exc:
         first = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
         raise UsageError(f"--params {path}: {first}") from None
@@ -182,7 +168,7 @@ def _load_file(path) -> dict[str, dict[str, Any]]:
             raise UsageError(f"--params {path}: section {key!r} has no ros__parameters")
         for name in flatten(section["ros__parameters"] or {}):
             schema.check_name("**" if key == "/**" else node, name, f"--params {path}")
-    return {n: load_node_parameters(path, n) for n in NODE_NAMES}
+    return {n: node_parameters(doc, n) for n in NODE_NAMES}
 
 
 def typed_like(value, template):

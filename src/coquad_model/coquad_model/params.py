@@ -11,6 +11,7 @@ calls (``coquad_ros.parameters``); tests and benchmarks use ``load_node_paramete
 from __future__ import annotations
 
 from pathlib import Path
+import re
 from typing import Any
 
 import yaml
@@ -22,7 +23,24 @@ from coquad_model.validation import ConfigError
 
 __all__ = ["ParameterSpec", "check_value", "CONTROL_RATE", "DEFAULT_CONTROL_RATE_HZ",
            "VEHICLE_PARAMETERS", "vehicle_from_parameters", "line_layout_parameters",
-           "flatten", "load_node_parameters"]
+           "flatten", "load_yaml", "node_parameters", "load_node_parameters"]
+
+
+class RosYamlLoader(getattr(yaml, "CSafeLoader", yaml.SafeLoader)):
+    """YAML as ROS 2 reads it (yaml-cpp, YAML 1.2): ``6e-5`` is a float, where PyYAML's YAML
+    1.1 resolver wants a dot (``6.0e-5``) and makes it a string. On libyaml's parser where
+    PyYAML has it (ten times the pure-Python one's speed on config/coquad.yaml)."""
+
+
+RosYamlLoader.add_implicit_resolver(
+    "tag:yaml.org,2002:float", re.compile(r"^[-+]?(\.[0-9]+|[0-9]+(\.[0-9]*)?)[eE][-+]?[0-9]+$"),
+    list("-+.0123456789"))
+
+
+def load_yaml(text):
+    """YAML text (or an open file) as ROS 2 reads it (``RosYamlLoader``); raises
+    ``yaml.YAMLError``."""
+    return yaml.load(text, Loader=RosYamlLoader)  # noqa: S506 - a SafeLoader
 
 
 #: [Hz] the default control rate (config/coquad.yaml sets it for every node)
@@ -123,16 +141,21 @@ def flatten(tree: dict[str, Any], prefix: str = "") -> dict[str, Any]:
     return out
 
 
-def load_node_parameters(path: str | Path, node_name: str) -> dict[str, Any]:
-    """Parameters a node named ``node_name`` gets from a ROS 2 parameters YAML file.
+def node_parameters(doc: dict, node_name: str) -> dict[str, Any]:
+    """Parameters a node named ``node_name`` gets from a parsed ROS 2 parameters file.
 
     Applies the ``/**`` wildcard section first, then the node's own section (``/**/name``,
     ``name`` or ``/name``), as rcl does for a node without namespace.
     """
-    with open(path, encoding="utf-8") as f:
-        doc = yaml.safe_load(f) or {}
     out: dict[str, Any] = {}
     for key in ("/**", f"/**/{node_name}", node_name, f"/{node_name}"):
         section = doc.get(key, {})
         out.update(flatten(section.get("ros__parameters", {})))
     return out
+
+
+def load_node_parameters(path: str | Path, node_name: str) -> dict[str, Any]:
+    """Parameters a node named ``node_name`` gets from the ROS 2 parameters YAML file
+    ``path`` (``node_parameters``)."""
+    with open(path, encoding="utf-8") as f:
+        return node_parameters(load_yaml(f) or {}, node_name)
