@@ -15,7 +15,6 @@ from dataclasses import dataclass, field
 import difflib
 import math
 from pathlib import Path
-import re
 from typing import TYPE_CHECKING, Any
 
 import yaml

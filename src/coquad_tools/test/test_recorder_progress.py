@@ -61,9 +61,11 @@ def test_the_sims_odometry_moves_the_progress_past_a_dead_state_writer(
     the graph names the writer's node. The state's writer (an estimator) then dies: the sim's
     odometry alone carries the progress on, else the sim would be held for ever."""
     from types import SimpleNamespace
-    import coquad_tools.recorder as recorder
-    from coquad_ros.writers import UNKNOWN_NODE
+
     from nav_msgs.msg import Odometry
+
+    from coquad_ros.writers import UNKNOWN_NODE
+    import coquad_tools.recorder as recorder
     monkeypatch.setattr(recorder, "BEHIND_SILENT_S", 0.0)
     odom = "/" + topics.ODOMETRY
     helper = rclpy.create_node("estimator", context=ros_context)
