@@ -7,7 +7,9 @@ Context on that domain.
 The suite runs on two pytest-xdist workers (scripts/run_tests.sh): the graph tests are one
 group, flown one after another on one worker (two graphs at once on two cores would time each
 other's real-time steps); the in-process tests, a group per module (a module fixture is set up
-once), fill the other core.
+once), fill the other core. They run at SCHED_IDLE while a graph test runs at the normal
+policy: they take only the CPU time the graph leaves, so a graph runs as it would alone (its
+recorder at nice 10 is not starved by a test beside it).
 """
 
 from __future__ import annotations
@@ -95,6 +97,15 @@ def pytest_collection_modifyitems(config, items):
     for item in items:
         group = "graph" if item.get_closest_marker("graph") else item.nodeid.split("::")[0]
         item.add_marker(pytest.mark.xdist_group(group))
+
+
+def pytest_runtest_setup(item):
+    if "PYTEST_XDIST_WORKER" in os.environ and hasattr(os, "SCHED_IDLE"):
+        policy = os.SCHED_OTHER if item.get_closest_marker("graph") else os.SCHED_IDLE
+        try:
+            os.sched_setscheduler(0, policy, os.sched_param(0))
+        except OSError:
+            pass                # not allowed back to SCHED_OTHER: the test runs as it is
 
 
 @pytest.fixture

@@ -13,9 +13,8 @@ rclpy's time source drops its ``/clock`` reader (its timers run on the wall cloc
 
 It is part of the step protocol's back-pressure (docs/interfaces.md): it publishes
 ``coquad/record_progress``, the newest step that every per-step topic it has seen has reached
-in the record (``coquad_ros.graph.STEP_TOPICS``, agent commands, and by its stamps
-the odometry), every ``PROGRESS_EVERY_STEPS`` steps and every
-``PROGRESS_PERIOD_S`` when it moved.
+in the record (``coquad_ros.graph.STEP_TOPICS``, agent commands, and by its stamps the
+odometry), every ``PROGRESS_EVERY_STEPS`` steps and every ``PROGRESS_PERIOD_S`` if it moved.
 In lockstep the sim does not run further ahead than ``sim.record_window_steps``, so no
 writer's history (``CONTROL``/``TELEMETRY``: keep last 100) is overwritten before the
 recorder has it, however busy the machine, and a sample the transport dropped is repaired
@@ -232,10 +231,9 @@ class Recorder(Node):
             # the step from the stamp, not from a count: a subscription that matched after
             # the first messages (or a sample the transport lost for good) would leave a count
             # behind for ever and hold the sim back with it. Only the sim's: a replacement
-            # plant may stamp /clock and the odometry at its own pace. Decided at the messages,
-            # not at the subscription: the topic may be found (its readers) before its writer,
-            # or before the graph names it; a sim's topic left untracked would hold the sim for
-            # ever when the state's writer dies (the estimator of a sensing profile).
+            # plant may stamp the odometry at its own pace. Decided at the messages: the graph
+            # may not name the writer yet at the subscription, and a sim's topic left untracked
+            # would hold the sim for ever once the state's writer (an estimator) dies.
             sim_writer = self._written_by_sim(topic)
 
             def track(data: bytes) -> None:
