@@ -21,11 +21,12 @@ def step_messages(r, types: dict) -> Iterator[tuple[str, int, bytes]]:
 
     from coquad_ros import conversions as cv
     from coquad_ros import telemetry
+    from coquad_ros.marker_wire import MarkerWriter
     m = {t: cls() for t, cls in types.items()}
     m.update({rec.STATE: cv.new_state(), rec.REFERENCE: cv.new_reference(),
               rec.POSREF: cv.new_position_reference(), rec.COMMAND: cv.new_system_command(),
               rec.ERROR: cv.new_tracking_error(), rec.ODOM: telemetry.new_odometry(),
-              rec.WIND: telemetry.new_wind(), rec.MARKERS: telemetry.new_markers(r.model),
+              rec.WIND: telemetry.new_wind(), rec.MARKERS: MarkerWriter(r.model),
               rec.REFMARKERS: telemetry.new_reference_markers()})
     if rec.TRUTH in m:
         m[rec.TRUTH] = cv.new_state()
@@ -68,8 +69,7 @@ def step_messages(r, types: dict) -> Iterator[tuple[str, int, bytes]]:
         if odometry:
             yield rec.ODOM, ns, ser(telemetry.fill_odometry(m[rec.ODOM], x, q, sec, nsec))
         if markers:
-            yield rec.MARKERS, ns, ser(telemetry.fill_markers(m[rec.MARKERS], r.model, x, sec,
-                                                               nsec, thrusts))
+            yield rec.MARKERS, ns, m[rec.MARKERS].pack(x, sec, nsec, thrusts)
         if k in r.winds:
             yield rec.WIND, ns, ser(telemetry.fill_wind(m[rec.WIND], r.winds[k][1], sec, nsec))
         while di < len(diags) and (diags[di].header.stamp.sec * 1_000_000_000

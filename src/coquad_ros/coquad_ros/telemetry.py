@@ -1,6 +1,7 @@
 """The sim's telemetry messages: odometry, wind and markers (REP-103 ENU/FLU, for standard
-tools), filled in place so that a node reuses one message per topic; the frame conversions are
-``frames.py``. The sim node and the in-process runner's record both use them."""
+tools), filled in place so that a node reuses one message per topic (the markers: their CDR
+bytes, ``marker_wire.py``); the frame conversions are ``frames.py``. The sim node and the
+in-process runner's record both use them."""
 
 from __future__ import annotations
 
@@ -9,15 +10,12 @@ from nav_msgs.msg import Odometry
 
 from coquad_model import layout as ly
 from coquad_model.model import VehicleModel
-from coquad_model.rotations import quat_from_euler
 from coquad_model.sensor_kinds.odometry import fill_motion
 from coquad_ros import topics
-from coquad_ros.frames import marker_poses, rotor_arrows, rotor_positions_m
 
 #: [m/N] length of a rotor's thrust arrow per newton of its thrust
 THRUST_ARROW_M_PER_N = 0.1
-#: the trail's points: the CG's positions at the newest markers (10 s at the default 10 Hz;
-#: each point costs the sim's marker publication a Python object to convert)
+#: the trail's points: the CG's positions at the newest markers (10 s at the default 10 Hz)
 TRAIL_POINTS = 100
 _SHAPES = ("cube", "cylinder", "line_list", "line_strip")
 #: guidance publishes ``coquad/reference_markers`` at the states of the steps that are a
@@ -71,55 +69,6 @@ def marker_specs(model: VehicleModel) -> list[tuple[str, int, str, tuple, tuple]
     specs += [("thrust", 0, "line_list", (0.03, 0.0, 0.0), (0.9, 0.2, 0.1)),
               ("trail", 0, "line_strip", (0.02, 0.0, 0.0), (0.1, 0.8, 0.3))]
     return specs
-
-
-def new_markers(model: VehicleModel):
-    """The ``MarkerArray`` of ``marker_specs``, in the world ENU frame, ready for
-    ``fill_markers``."""
-    from geometry_msgs.msg import Point
-    from visualization_msgs.msg import Marker, MarkerArray
-    shapes = dict(zip(_SHAPES, (Marker.CUBE, Marker.CYLINDER, Marker.LINE_LIST,
-                                Marker.LINE_STRIP)))
-    markers = MarkerArray()
-    for ns, mid, shape, scale, rgb in marker_specs(model):
-        m = Marker()
-        m.header.frame_id = topics.WORLD_FRAME_ENU
-        m.ns, m.id, m.type, m.action = ns, mid, shapes[shape], Marker.ADD
-        m.scale.x, m.scale.y, m.scale.z = scale
-        m.color.r, m.color.g, m.color.b, m.color.a = (*rgb, 1.0)
-        if shape == "line_list":
-            m.points = [Point() for _ in range(8 * model.n_agents)]
-        markers.markers.append(m)
-    return markers
-
-
-def fill_markers(markers, model: VehicleModel, x, sec: int, nsec: int,
-                 rotor_thrusts_n=None):
-    """Pose every marker of the ``MarkerArray`` (made from ``marker_specs``) from the (15,)
-    state ``x``: the beam and the agents; the thrust segments from ``rotor_thrusts_n`` ((N, 4)
-    [N], left as they were when None); the trail gets the CG's position (ENU), its oldest
-    point dropped beyond ``TRAIL_POINTS``."""
-    from geometry_msgs.msg import Point
-    q = quat_from_euler(x[ly.EULER])
-    n = model.n_agents
-    for m in markers.markers:
-        m.header.stamp.sec, m.header.stamp.nanosec = sec, nsec
-    for m, (pos, quat) in zip(markers.markers, marker_poses(model, x[ly.POSITION], q)):
-        m.pose.position.x, m.pose.position.y, m.pose.position.z = map(float, pos)
-        o = m.pose.orientation
-        o.w, o.x, o.y, o.z = map(float, quat)
-    if rotor_thrusts_n is not None:
-        ends = rotor_arrows(rotor_positions_m(model), x[ly.POSITION], q, rotor_thrusts_n,
-                            THRUST_ARROW_M_PER_N).reshape(-1, 3).tolist()
-        for point, (px, py, pz) in zip(markers.markers[1 + n].points, ends):
-            point.x, point.y, point.z = px, py, pz
-    # in place: the message's list itself (its setter would check every point again)
-    trail = markers.markers[2 + n].points
-    n_, e_, d_ = x[ly.POSITION].tolist()
-    trail.append(Point(x=e_, y=n_, z=-d_))
-    if len(trail) > TRAIL_POINTS:
-        del trail[0]
-    return markers
 
 
 def new_reference_markers():

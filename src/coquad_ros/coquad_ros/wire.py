@@ -49,7 +49,7 @@ def _little_endian(data) -> bool:
     return data[1] == 1
 
 
-def _pad(pos: int, size: int) -> int:
+def cdr_pad(pos: int, size: int) -> int:
     """Bytes that align offset ``pos`` (from the start of the buffer) to ``size``, counted
     from the end of the encapsulation header."""
     return -(pos - _ENCAPSULATION) % size
@@ -73,7 +73,7 @@ def _format(fields: list[tuple[str, str, int]], start: int) -> tuple[str, tuple[
     fmt, pos, padding = "", start, []
     for _name, code, count in fields:
         size = struct.calcsize(code)
-        pad = _pad(pos, size)
+        pad = cdr_pad(pos, size)
         padding += range(pos, pos + pad)
         fmt += "x" * pad + (f"{count}{code}" if count > 1 else code)
         pos += pad + size * count
@@ -154,7 +154,7 @@ def header_step(data) -> int:
     little = _little_endian(data)
     (n,) = (_U32_LE if little else _U32_BE).unpack_from(data, 12)
     pos = 16 + n
-    pos += _pad(pos, 8)
+    pos += cdr_pad(pos, 8)
     return struct.unpack_from("<Q" if little else ">Q", data, pos)[0]
 
 

@@ -1,13 +1,15 @@
-"""The markers of coquad/markers (coquad_ros.telemetry, frames): the rotors' thrust segments
-and the CG's trail, in the world ENU frame."""
+"""The markers of coquad/markers (coquad_ros.telemetry, frames, marker_wire): the rotors'
+thrust segments and the CG's trail, in the world ENU frame, as CDR bytes rclpy reads."""
 
 import numpy as np
 
+from coquad_model import layout as ly
 from coquad_model.model import VehicleModel
 from coquad_model.params import VEHICLE_PARAMETERS, vehicle_from_parameters
 from coquad_model.rotations import quat_from_euler
 from coquad_ros import telemetry, topics
-from coquad_ros.frames import rotor_arrows, rotor_positions_m
+from coquad_ros.frames import marker_poses, rotor_arrows, rotor_positions_m
+from coquad_ros.marker_wire import MarkerWriter
 
 MODEL = VehicleModel.from_description(
     vehicle_from_parameters({p.name: p.default for p in VEHICLE_PARAMETERS}))
@@ -47,20 +49,53 @@ def test_a_thrust_points_up_the_body_and_is_as_long_as_its_newtons():
                                atol=1e-12)
 
 
+def _decoded(data: bytes):
+    from rclpy.serialization import deserialize_message
+    from visualization_msgs.msg import MarkerArray
+    return deserialize_message(data, MarkerArray)
+
+
 def test_the_markers_carry_the_thrusts_and_a_bounded_trail_in_the_world_frame():
-    markers = telemetry.new_markers(MODEL)
-    by_ns = {m.ns: m for m in markers.markers}
-    assert {m.header.frame_id for m in markers.markers} == {topics.WORLD_FRAME_ENU}
-    assert len(by_ns["thrust"].points) == 8 * N and not by_ns["trail"].points
+    writer = MarkerWriter(MODEL)
     x = np.zeros(15)
     thrusts = np.full((N, 4), 3.0)
-    for k in range(telemetry.TRAIL_POINTS + 5):
+    for k in range(telemetry.TRAIL_POINTS * 3 + 5):   # the trail's buffer slides back twice
         x[0] = 0.01 * k                               # north
-        telemetry.fill_markers(markers, MODEL, x, 1, 2,
-                               thrusts if k == 0 else None)
+        data = writer.pack(x, 1, 2, thrusts if k == 0 else None)
+    markers = _decoded(data).markers
+    by_ns = {m.ns: m for m in markers}
+    assert [(m.ns, m.id) for m in markers] == [(ns, i) for ns, i, *_ in
+                                              telemetry.marker_specs(MODEL)]
+    assert {m.header.frame_id for m in markers} == {topics.WORLD_FRAME_ENU}
     trail = by_ns["trail"].points
     assert len(trail) == telemetry.TRAIL_POINTS
-    assert (trail[-1].y, trail[-1].x) == (0.01 * (telemetry.TRAIL_POINTS + 4), 0.0)
+    assert [p.y for p in trail] == [0.01 * k for k in range(2 * telemetry.TRAIL_POINTS + 5,
+                                                            3 * telemetry.TRAIL_POINTS + 5)]
     seg = by_ns["thrust"].points
+    assert len(seg) == 8 * N
     assert seg[1].z - seg[0].z == 3.0 * telemetry.THRUST_ARROW_M_PER_N   # kept from k = 0
-    assert by_ns["payload"].header.stamp.nanosec == 2
+    assert {(m.header.stamp.sec, m.header.stamp.nanosec) for m in markers} == {(1, 2)}
+
+
+def test_the_markers_bytes_are_what_rclpy_reads_and_writes():
+    """Each pack is a MarkerArray rclpy reads, of the poses ``frames`` gives and of the
+    length rclpy serializes it to (the padding's value aside: Fast CDR leaves stale bytes)."""
+    from rclpy.serialization import serialize_message
+    rng = np.random.default_rng(7)
+    writer = MarkerWriter(MODEL)
+    for k in range(telemetry.TRAIL_POINTS + 20):
+        x = rng.normal(size=15)
+        thrusts = rng.uniform(0.0, 9.0, size=(N, 4))
+        data = writer.pack(x, k, 1000 * k, thrusts)
+        msg = _decoded(data)
+        assert len(serialize_message(msg)) == len(data)
+        q = quat_from_euler(x[ly.EULER])
+        for m, (pos, quat) in zip(msg.markers, marker_poses(MODEL, x[ly.POSITION], q)):
+            p, o = m.pose.position, m.pose.orientation
+            assert [p.x, p.y, p.z, o.w, o.x, o.y, o.z] == [*pos, *quat]
+        ends = rotor_arrows(rotor_positions_m(MODEL), x[ly.POSITION], q, thrusts,
+                            telemetry.THRUST_ARROW_M_PER_N).reshape(-1, 3)
+        assert [[p.x, p.y, p.z] for p in msg.markers[1 + N].points] == ends.tolist()
+        n, e, d = x[ly.POSITION]
+        last = msg.markers[-1].points[-1]
+        assert (last.x, last.y, last.z) == (e, n, -d)

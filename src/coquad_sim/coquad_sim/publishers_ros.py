@@ -18,6 +18,7 @@ from visualization_msgs.msg import MarkerArray
 from coquad_interfaces.msg import AgentStatus, SensorStep, SystemState
 from coquad_ros import qos, telemetry, topics
 from coquad_ros.conversions import fill_agent_status, new_agent_status, state_writer
+from coquad_ros.marker_wire import MarkerWriter
 from coquad_ros.sensor_messages import (
     SensorMessageConfig,
     fill_manifest,
@@ -54,7 +55,7 @@ class SimPublishers:
         self.wind_pub = pub(Vector3Stamped, topics.WIND, qos.TELEMETRY)
         self.clock_msg, self.state_wire = Clock(), state_writer()
         self.odom_msg = telemetry.new_odometry()
-        self.markers = telemetry.new_markers(core.model)
+        self.markers = MarkerWriter(core.model)
         self.wind_msg = telemetry.new_wind()
         n = core.n_agents
         self.status_pubs = [pub(AgentStatus, topics.agent_status(j), qos.AGENT_STATUS)
@@ -89,8 +90,8 @@ class SimPublishers:
             self.odom_pub.publish(telemetry.fill_odometry(
                 self.odom_msg, out.state, out.odometry_quaternion, sec, nsec))
         if out.markers:
-            self.marker_pub.publish(telemetry.fill_markers(
-                self.markers, self.core.model, out.state, sec, nsec, out.rotor_thrusts_n))
+            self.marker_pub.publish(self.markers.pack(out.state, sec, nsec,
+                                                      out.rotor_thrusts_n))
         if out.wind_ned_m_s is not None:
             self.wind_pub.publish(telemetry.fill_wind(self.wind_msg, out.wind_ned_m_s,
                                                       sec, nsec))
