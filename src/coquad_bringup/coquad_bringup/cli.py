@@ -157,9 +157,8 @@ def _parser(raising: bool = False) -> _Parser:
                         "overrides it per node")
     p.add_argument("--fifo", type=int, metavar="P", default=None,
                    help="real-time set-up: sim, estimator, controller and allocator on "
-                        "SCHED_FIFO priorities P, P+1, ... in the step's order, all on the "
-                        "first CPU (with the estimator: on every CPU, one is too few for four) "
-                        "(needs CAP_SYS_NICE); "
+                        "SCHED_FIFO priority P, all on the first CPU (with the estimator: on "
+                        "every CPU, one is too few for four) (needs CAP_SYS_NICE); "
                         "--priority and --cpus still override it per node")
     p.add_argument("--cpu-latency", type=int, metavar="US", default=None,
                    help="hold a CPU latency request of US microseconds (/dev/cpu_dma_latency, "

@@ -52,16 +52,9 @@ def parse_placements(priority: list[str], cpus: list[str], nodes,
     if fifo is not None:
         # one CPU for the whole chain: spread over all of them its wake-ups cross CPUs and
         # meet the off-path nodes; not with the estimator: four chain processes need more
-        # than one CPU per period. Each node one priority above the one before it on the
-        # chain: the next one runs the moment it has its input, and what a node does after
-        # its output (telemetry, diagnostics) waits for the end of the step
-        # (docs/decisions/0007-cpu-placement.md)
-        chain = [n for n in STEP_CHAIN if estimator or n != "estimator"]
-        if fifo + len(chain) - 1 > scheduling.FIFO_RANGE[1]:
-            raise ValueError(f"--fifo {fifo}: the chain takes priorities {fifo} to "
-                             f"{fifo + len(chain) - 1}, at most {scheduling.FIFO_RANGE[1]}")
-        for i, node in enumerate(chain):
-            prio[node], cpu[node] = f"fifo:{fifo + i}", "all" if estimator else "first"
+        # than one CPU per period (docs/decisions/0007-cpu-placement.md)
+        for node in STEP_CHAIN:
+            prio[node], cpu[node] = f"fifo:{fifo}", "all" if estimator else "first"
     elif pin_chain:
         # a lockstep step runs one chain node at a time: on one CPU its wake-ups need no
         # cross-CPU IPI; not the default, since several graphs on one host would share that

@@ -34,10 +34,9 @@ class NodeSpec:
     ``command_path``: between the state and the agents' commands (guidance's reference,
     the controller's command, the allocator's agent commands): while one is dead in flight,
     the sim flies its failsafe for every agent instead of waiting for their commands.
-    ``step_chain``: its place on the lockstep step's critical path, state -> (estimate ->)
-    command -> agent commands -> next state, from 1 (0: not on it; guidance has one step of
-    slack: docs/interfaces.md, "The step protocol"); the launcher's real-time set-up places
-    these, a later one at a higher priority. ``sensing``: the
+    ``step_chain``: on the lockstep step's critical path, state -> (estimate ->) command ->
+    agent commands -> next state (guidance has one step of slack: docs/interfaces.md, "The
+    step protocol"); the launcher's real-time set-up places these. ``sensing``: the
     ``--sensing`` profiles the node runs in (None: every one). ``vehicle``: it declares the
     vehicle parameters (``vehicle.*``) and builds its model from them at start. ``start_rank``:
     the launcher starts the nodes in increasing rank (the recorder first: the sim refuses to
@@ -54,7 +53,7 @@ class NodeSpec:
     executable: str
     on_death: str               # one of ON_DEATH
     command_path: bool = False
-    step_chain: int = 0
+    step_chain: bool = False
     sensing: tuple[str, ...] | None = None
     vehicle: bool = False
     start_rank: int = 0
@@ -89,20 +88,20 @@ class ServiceSpec:
 
 
 NODES = (
-    NodeSpec("sim", "coquad_sim", "sim", END_RUN, step_chain=1, vehicle=True,
+    NodeSpec("sim", "coquad_sim", "sim", END_RUN, step_chain=True, vehicle=True,
              start_rank=1, parameters="coquad_sim.config:SIM_NODE_PARAMETERS"),
     # guidance: the controller would fly on to its last reference, unseen by anyone
     NodeSpec("guidance", "coquad_guidance", "guidance", FAILSAFE, command_path=True,
              start_rank=5, parameters="coquad_guidance.params:GUIDANCE_PARAMETERS"),
     NodeSpec("controller", "coquad_control", "controller", FAILSAFE, command_path=True,
-             step_chain=3, vehicle=True, start_rank=4,
+             step_chain=True, vehicle=True, start_rank=4,
              parameters="coquad_control.params:CONTROLLER_NODE_PARAMETERS"),
     NodeSpec("allocator", "coquad_control", "allocator", FAILSAFE, command_path=True,
-             step_chain=4, vehicle=True, start_rank=3,
+             step_chain=True, vehicle=True, start_rank=3,
              parameters="coquad_control.params:ALLOCATOR_NODE_PARAMETERS"),
     NodeSpec("recorder", "coquad_tools", "recorder", FLY_ON, start_rank=0),
     # estimator: the state source (coquad/state) is gone
-    NodeSpec("estimator", "coquad_estimation", "estimator", FAILSAFE, step_chain=2,
+    NodeSpec("estimator", "coquad_estimation", "estimator", FAILSAFE, step_chain=True,
              sensing=ESTIMATED_PROFILES, vehicle=True, start_rank=2,
              parameters="coquad_estimation.params:ESTIMATOR_NODE_PARAMETERS"),
     # viz: the live view (Foxglove WebSocket); the vehicle parameters say how many agents
@@ -113,8 +112,8 @@ NODE_NAMES = tuple(n.name for n in NODES)
 ROLES = {n.name: n for n in NODES}
 #: the nodes between the state and the agents' commands (``NodeSpec.command_path``)
 COMMAND_PATH = tuple(n.name for n in NODES if n.command_path)
-#: the lockstep step's critical path, in the order a step runs it (``NodeSpec.step_chain``)
-STEP_CHAIN = tuple(n.name for n in sorted(NODES, key=lambda n: n.step_chain) if n.step_chain)
+#: the lockstep step's critical path (``NodeSpec.step_chain``)
+STEP_CHAIN = tuple(n.name for n in NODES if n.step_chain)
 #: every node in the order the launcher starts them (``NodeSpec.start_rank``)
 START_ORDER = tuple(n.name for n in sorted(NODES, key=lambda n: n.start_rank))
 #: the nodes that only watch (``NodeSpec.observer``)
