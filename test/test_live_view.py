@@ -164,3 +164,29 @@ def test_live_view_serves_the_record_and_changes_nothing(ros_domain, tmp_path):
     assert len(offered) == 2 and offered[0] > 100, last
     print(f"\nview status: {views[-1].message}; offered per client {offered}, "
           f"outbox full reports {last['outbox_full_reports']}, lost {last['lost']}")
+
+
+def test_the_view_killed_in_flight_leaves_the_flight_and_its_record_whole(ros_domain,
+                                                                          tmp_path):
+    """kill -9 of the viz node in flight: the launcher says so once and flies on to the end;
+    the record is complete (the launcher's verdict finds nothing lost, no node died)."""
+    import os
+    import signal
+
+    from coquad_testing.launch_watch import WatchedLauncher
+    out = tmp_path / "run"
+    w = WatchedLauncher(start_launcher(
+        out, ros_domain, "--set", "guidance:setpoint_xy_ned_m=[2.0,1.0]", "--duration", "6",
+        "--no-report", "--foxglove", str(free_port()), quiet=False), "launcher --foxglove")
+    try:
+        pids = w.child_pids()
+        w.wait_for_line(r"t = +([1-9]|\d\d+)\.\d s", 150.0, "a progress line after 1 s")
+        os.kill(pids["viz"], signal.SIGKILL)
+        code = w.wait(120.0, "the end of the flight without the view")
+    finally:
+        w.stop()
+    assert_flown(code, out, w.output)
+    assert w.output.count("viz died (exit code -9): the flight flies on without it") == 1, \
+        w.output
+    run = json.loads((out / "run.json").read_text())
+    assert run["exit"]["reason"] == "mission flown", run["exit"]
