@@ -12,7 +12,10 @@ it the messages' numbers and the launcher's events, and it answers through ``Sim
     driver.tick()                             # real time: the step timer
 
 Lockstep has no step timer: the command that completes step k's barrier integrates and
-publishes k+1 (docs/interfaces.md, "The step protocol"). ``wall`` is the wall clock [s]
+publishes k+1 (docs/interfaces.md, "The step protocol"). In real time a step's telemetry and
+its periodic status go out at the next tick, after its arrivals are counted: published with
+the state, they ran before the controller on its CPU (the real-time set-up puts the chain on
+one CPU at one priority) and made the chain late. ``wall`` is the wall clock [s]
 (monotonic) of the timeouts, the pacing, the step rate and, in real time, the watchdog.
 """
 
@@ -30,7 +33,8 @@ from coquad_sim.lockstep import Arrival, LostPacer, RealtimeArrivals, RecordGate
 class SimOutput(Protocol):
     """What the driver asks of the node."""
 
-    def publish(self, out: SimStep) -> None: ...            # the messages of one step
+    def publish(self, out: SimStep) -> None: ...    # one step's messages, up to its state
+    def telemetry(self, out: SimStep) -> None: ...  # its odometry, markers and wind
     def diagnostics(self, status: Status, stamp_ns: int) -> None: ...
     def log(self, event: Event) -> None: ...   # keys "rejected", "timeout": throttled
     def ticking(self, on: bool) -> None: ...   # real time: the step timer runs or stops
@@ -71,6 +75,8 @@ class SimDriver:
         self._ignored_dead = 0             # commands not applied while one is dead
         self._rejoin_until = 0.0           # [s] wall: after a respawn, wait for the answers
         self._conflicts: list[str] = []
+        self._deferred: SimStep | None = None    # real time: telemetry due at the next tick
+        self._status_due = False                 # real time: the periodic status, likewise
 
     @property
     def running(self) -> bool:
@@ -110,6 +116,7 @@ class SimDriver:
             self.output.ticking(True)
 
     def _finish(self) -> None:
+        self._publish_deferred()
         self._running, self._finished = False, True
         self.output.ticking(False)
         self.output.log(Event("finished", "info",
@@ -148,7 +155,16 @@ class SimDriver:
         """Real time: the step timer."""
         if self._running:
             self.arrivals.tick(self.core.step)
+            self._publish_deferred()
             self._advance(())
+
+    def _publish_deferred(self) -> None:
+        out, self._deferred = self._deferred, None
+        if out is not None:
+            self.output.telemetry(out)
+        if self._status_due:
+            self._status_due = False
+            self.publish_diagnostics()
 
     def _advance(self, force_failsafe: tuple[int, ...]) -> None:
         core = self.core
@@ -165,12 +181,20 @@ class SimDriver:
 
     def _emit(self, out: SimStep) -> None:
         self.output.publish(out)
+        defer = not self.lockstep and not out.final
+        if defer:
+            self._deferred = out
+        else:
+            self.output.telemetry(out)
         for f in out.faults_started:
             self.output.log(Event("fault", "warning", f"plant fault at step {out.step} "
                                   f"(t = {out.step * self.core.period_s:g} s): {f.what}"))
         if out.faults_started or out.step - self._diag_step >= self._diag_steps:
-            # a fault at once: the record has the exact step it acted at
-            self.publish_diagnostics()
+            # the status of the step (a fault's: the record has the exact step it acted at)
+            if defer:
+                self._status_due = True
+            else:
+                self.publish_diagnostics()
         if out.final:
             self._finish()
         elif self.lockstep:

@@ -67,8 +67,8 @@ class SimPublishers:
         self._ack_timeout = Duration(seconds=STATUS_ACK_TIMEOUT_S)
 
     def publish(self, out: SimStep, wait_acks: bool = True) -> None:
-        """Publish the messages of step ``out.step`` (/clock first, the state after the
-        sensors: a reader of the state has the step's sensor messages before it).
+        """Publish the messages of step ``out.step`` up to its state (/clock first, the state
+        after the sensors: a reader of the state has the step's sensor messages before it).
         ``wait_acks``: in lockstep, wait for the acknowledgement of a changed report (not
         while a node is dead: a dead reader stays matched until its lease ends, and the sim
         then steps on in real time)."""
@@ -86,6 +86,10 @@ class SimPublishers:
             self.manifest_pub.publish(fill_manifest(self.manifest, k, ns, sensed))
         # its bytes (coquad_ros.wire): the message rclpy would write, without its conversion
         self.state_pub.publish(self.state_wire.pack(sec, nsec, k, *out.state.tolist()))
+
+    def telemetry(self, out: SimStep) -> None:
+        """Publish the odometry, markers and wind of step ``out.step`` (those it has)."""
+        sec, nsec = divmod(out.stamp_ns, 1_000_000_000)
         if out.odometry_quaternion is not None:
             self.odom_pub.publish(telemetry.fill_odometry(
                 self.odom_msg, out.state, out.odometry_quaternion, sec, nsec))

@@ -143,6 +143,9 @@ class SimNode(Node):
     def publish(self, out: SimStep) -> None:
         self.messages.publish(out, wait_acks=not self.driver.dead_nodes)
 
+    def telemetry(self, out: SimStep) -> None:
+        self.messages.telemetry(out)
+
     def diagnostics(self, status: Status, stamp_ns: int) -> None:
         self._diagnostics.publish(status, stamp_ns)
 

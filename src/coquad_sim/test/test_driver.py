@@ -32,12 +32,18 @@ class Graph:
 class Output:
     def __init__(self) -> None:
         self.steps, self.statuses, self.events, self.ticking_calls = [], [], [], []
+        self.order: list[tuple[str, int]] = []
 
     def publish(self, out) -> None:
         self.steps.append(out.step)
+        self.order.append(("state", out.step))
+
+    def telemetry(self, out) -> None:
+        self.order.append(("telemetry", out.step))
 
     def diagnostics(self, status, stamp_ns: int) -> None:
         self.statuses.append(dict(status.values)["state"])
+        self.order.append(("status", dict(status.values)["step"]))
 
     def log(self, event) -> None:
         self.events.append(event.key)
@@ -99,3 +105,24 @@ def test_a_dead_command_path_node_stops_the_commands_and_engages_the_failsafe():
     _answer(d, 1)
     assert out.steps == [0, 1] and "failsafe 0" in out.events
     assert d.node_event("controller", "respawned", True)[0] and d.dead_nodes == ()
+
+
+def test_real_time_telemetry_and_status_wait_for_the_next_tick():
+    """With the state they would run before the controller on its CPU: in real time a step's
+    telemetry and periodic status go out at the next tick, after its arrivals are counted;
+    in lockstep, and at the last step, with the state."""
+    d, _, out = _driver(mode="realtime", duration_s=0.02, diagnostics_period_s=0.01)
+    assert d.request_start()[0]
+    assert out.order == [("state", 0)]
+    d.tick()
+    assert out.order == [("state", 0), ("telemetry", 0), ("state", 1)]
+    while d.running:
+        d.tick()
+    steps = [k for kind, k in out.order if kind == "state"]
+    assert steps == list(range(6))
+    statuses = [i for i, (kind, _) in enumerate(out.order) if kind == "status"]
+    assert statuses and all(out.order[i - 1][0] == "telemetry" for i in statuses[:-1])
+    assert out.order[-3:-1] == [("state", 5), ("telemetry", 5)]   # the last: at once
+    d, _, out = _driver(duration_s=0.02)
+    d.request_start()
+    assert out.order == [("state", 0), ("telemetry", 0)]

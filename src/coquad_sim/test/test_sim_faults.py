@@ -167,6 +167,9 @@ class _Output:
     def publish(self, out):
         pass
 
+    def telemetry(self, out):
+        pass
+
     def diagnostics(self, status, stamp_ns):
         pass
 
