@@ -29,19 +29,33 @@ _LOCK_DIR = Path(os.environ.get("COQUAD_DOMAIN_LOCK_DIR", "/tmp/coquad-domains")
 _DOMAIN_RANGE = range(1, 101)
 
 
+def _least_recently_claimed() -> list[int]:
+    """The domains, the one claimed longest ago first (a lock file's mtime: its last claim)."""
+    def last_claim(domain: int) -> float:
+        try:
+            return (_LOCK_DIR / f"{domain}.lock").stat().st_mtime
+        except FileNotFoundError:
+            return 0.0
+    return sorted(_DOMAIN_RANGE, key=last_claim)
+
+
 @contextlib.contextmanager
 def _claimed_domain():
-    """A ROS_DOMAIN_ID no other holder of a lock in ``_LOCK_DIR`` has, held until the exit."""
+    """A ROS_DOMAIN_ID no other holder of a lock in ``_LOCK_DIR`` has, held until the exit:
+    the one claimed longest ago. Fast DDS names its shared-memory ports after the domain's
+    port numbers, and a process killed by a test (kill -9) leaves its ports behind: a graph
+    of the next test on the same domain reused them, and one of its writers' messages never
+    reached the recorder."""
     _LOCK_DIR.mkdir(parents=True, exist_ok=True)
-    start = os.getpid() % len(_DOMAIN_RANGE)
-    for i in range(len(_DOMAIN_RANGE)):
-        domain = _DOMAIN_RANGE[(start + i) % len(_DOMAIN_RANGE)]
-        fd = os.open(_LOCK_DIR / f"{domain}.lock", os.O_CREAT | os.O_RDWR, 0o666)
+    for domain in _least_recently_claimed():
+        path = _LOCK_DIR / f"{domain}.lock"
+        fd = os.open(path, os.O_CREAT | os.O_RDWR, 0o666)
         try:
             fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
         except BlockingIOError:
             os.close(fd)
             continue
+        os.utime(path)
         try:
             yield domain
         finally:
