@@ -24,13 +24,9 @@ import math
 
 import numpy as np
 
-
-def _linalg():
-    """``scipy.linalg``, imported at its first use: ~0.3-0.5 s of CPU at every node's start
-    otherwise (the allocator and the sim import this module through the laws, a PD controller
-    never designs), paid beside every other node's start-up on a loaded host."""
-    import scipy.linalg
-    return scipy.linalg
+# scipy.linalg is imported where it is used: ~0.3-0.5 s of CPU at every node's start otherwise
+# (the allocator and the sim import this module through the laws, a PD controller
+# never designs).
 
 #: Eq. 35-36: attitude weights.
 ATTITUDE_Q_DIAG = (1.0, 1.0, 1.0, 1.0, 1.0, 1.0)
@@ -67,10 +63,11 @@ def altitude_model(mass_kg: float) -> tuple[np.ndarray, np.ndarray]:
 
 def zoh(a: np.ndarray, b: np.ndarray, dt_s: float) -> tuple[np.ndarray, np.ndarray]:
     """Zero-order-hold discretisation ``(Ad, Bd)`` via the block matrix exponential."""
+    import scipy.linalg
     n, m = b.shape
     blk = np.zeros((n + m, n + m))
     blk[:n, :n], blk[:n, n:] = a, b
-    e = _linalg().expm(blk * dt_s)
+    e = scipy.linalg.expm(blk * dt_s)
     return e[:n, :n], e[:n, n:]
 
 
@@ -104,7 +101,8 @@ def lqr(a: np.ndarray, b: np.ndarray, q: np.ndarray, r: np.ndarray
         ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Eq. 30-31: ``P`` the stabilising solution of ``A^T P + P A - P B R^-1 B^T P + Q = 0``,
     ``K = R^-1 B^T P``; returns ``(K, P, eig(A - B K))``."""
-    p = _linalg().solve_continuous_are(a, b, q, r)
+    import scipy.linalg
+    p = scipy.linalg.solve_continuous_are(a, b, q, r)
     k = np.linalg.solve(r, b.T @ p)
     return k, p, np.linalg.eigvals(a - b @ k)
 
@@ -114,7 +112,8 @@ def dlqr(ad: np.ndarray, bd: np.ndarray, q: np.ndarray, r: np.ndarray
     """The discrete counterpart (errata 17; Franklin, Powell and Workman, "Digital Control of
     Dynamic Systems", 3rd ed., sec. 9.2): ``P`` the stabilising solution of the discrete
     Riccati equation, ``K = (R + Bd^T P Bd)^-1 Bd^T P Ad``; returns ``(K, P, eig(Ad - Bd K))``."""
-    p = _linalg().solve_discrete_are(ad, bd, q, r)
+    import scipy.linalg
+    p = scipy.linalg.solve_discrete_are(ad, bd, q, r)
     k = np.linalg.solve(r + bd.T @ p @ bd, bd.T @ p @ ad)
     return k, p, np.linalg.eigvals(ad - bd @ k)
 

@@ -35,13 +35,8 @@ import math
 
 import numpy as np
 
-
-def _linalg():
-    """``scipy.linalg``, imported at its first use: ~0.3-0.5 s of CPU at every node's start
-    otherwise (a flight without turbulence builds no filter), paid beside every other node's
-    start-up on a loaded host."""
-    import scipy.linalg
-    return scipy.linalg
+# scipy.linalg is imported where it is used: ~0.3-0.5 s of CPU at every node's start otherwise
+# (a flight without turbulence builds no filter).
 
 FT_M = 0.3048
 KT_M_S = 1852.0 / 3600.0
@@ -84,17 +79,19 @@ def second_order(sigma: float, length_m: float, airspeed_m_s: float
 
 def discretize(a: np.ndarray, b: np.ndarray, dt_s: float) -> tuple[np.ndarray, np.ndarray]:
     """Van Loan: ``(Ad, Qd)`` with ``Qd = int_0^dt exp(A s) B B^T exp(A^T s) ds``."""
+    import scipy.linalg
     n = a.shape[0]
     m = np.zeros((2 * n, 2 * n))
     m[:n, :n], m[:n, n:], m[n:, n:] = -a, b @ b.T, a.T
-    e = _linalg().expm(m * dt_s)
+    e = scipy.linalg.expm(m * dt_s)
     ad = e[n:, n:].T
     return ad, ad @ e[:n, n:]
 
 
 def stationary_covariance(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     """``P`` with ``A P + P A^T + B B^T = 0``."""
-    return _linalg().solve_continuous_lyapunov(a, -b @ b.T)
+    import scipy.linalg
+    return scipy.linalg.solve_continuous_lyapunov(a, -b @ b.T)
 
 
 class DrydenTurbulence:
@@ -102,6 +99,7 @@ class DrydenTurbulence:
 
     def __init__(self, level: str, altitude_m: float, airspeed_m_s: float,
                  mean_wind_ned_m_s, dt_s: float, seed: int) -> None:
+        import scipy.linalg
         self.scales_m, self.sigmas_m_s = low_altitude_scales(altitude_m, level)
         self.airspeed_m_s = float(airspeed_m_s)
         self._seed = seed
@@ -109,9 +107,9 @@ class DrydenTurbulence:
                    second_order(self.sigmas_m_s[1], self.scales_m[1], airspeed_m_s),
                    second_order(self.sigmas_m_s[2], self.scales_m[2], airspeed_m_s)]
         self.filters = filters
-        a = _linalg().block_diag(*(f[0] for f in filters))
-        b = _linalg().block_diag(*(f[1] for f in filters))
-        self._c = _linalg().block_diag(*(f[2] for f in filters))     # (3, 5)
+        a = scipy.linalg.block_diag(*(f[0] for f in filters))
+        b = scipy.linalg.block_diag(*(f[1] for f in filters))
+        self._c = scipy.linalg.block_diag(*(f[2] for f in filters))     # (3, 5)
         self._ad, qd = discretize(a, b, dt_s)
         self._lq = np.linalg.cholesky(qd + 1e-300 * np.eye(5))
         self._lp = np.linalg.cholesky(stationary_covariance(a, b))
