@@ -212,18 +212,14 @@ def test_bad_parameter_refused_at_start(ros_domain, tmp_path, node, name, value)
         n.stderr
 
 
-# One rerun: in 3 of 4 full-suite runs, one of these cases (a different one each time) saw
-# the sim stop stepping, or its statuses stop reaching the record, tenths of a second into
-# the grace; never outside the full suite (20 runs of one case, 4 of all four). Not
-# understood yet: a rerun that fails again is a failure.
-@pytest.mark.flaky(reruns=1)
 @pytest.mark.parametrize("node, sensing", [("guidance", "ideal"), ("controller", "ideal"),
                                            ("allocator", "ideal"), ("estimator", "mocap")])
 def test_a_dead_command_path_node_is_flown_in_failsafe_for_the_death_grace(
         ros_domain, tmp_path, node, sensing):
     """kill -9 of a node whose death is the failsafe (coquad_ros.graph NODES on_death): the
     launcher names it, the sim flies every agent's failsafe at real time for the launcher's
-    whole death grace (3 s), no freeze, no commands of the broken path applied; exit 3 with the
+    whole death grace (3 s of the plant's time, even when a send to the dead node held the
+    sim: coquad_bringup.flight.Grace), no commands of the broken path applied; exit 3 with the
     failsafe in the verdict, and no node left behind."""
     from coquad_ros.graph import FAILSAFE, on_death
     assert on_death(node) == FAILSAFE
@@ -246,8 +242,8 @@ def test_a_dead_command_path_node_is_flown_in_failsafe_for_the_death_grace(
     assert verdict["status"] == "node_died", verdict
     (f,) = [f for f in verdict["findings"] if f["kind"] == "failsafe" and f["source"] == "sim"]
     print(f"\n{node}: {f['text']}")
-    # the grace's 3 s of wall flown at real time (a loaded machine steps a little slower)
-    if f["duration_s"] <= 1.5:
+    # the grace's 3 s flown by the plant (the record's failsafe starts at the step it acted)
+    if f["duration_s"] <= 2.5:
         print(w.output[-6000:], "\n--- sim.log\n", (out / "logs" / "sim.log").read_text()[-6000:],
               "\n--- recorder.log\n", (out / "logs" / "recorder.log").read_text()[-3000:])
-    assert f["duration_s"] > 1.5, f
+    assert f["duration_s"] > 2.5, f

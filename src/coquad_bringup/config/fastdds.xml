@@ -10,6 +10,15 @@
   (docs/decisions/0005-fast-dds-profile.md). Only the timing of discovery changes:
   a participant without this profile (a driver, another host) discovers and is discovered.
 
+  Every other writer (the per-step topics, telemetry, services) acknowledges in batches
+  (docs/decisions/0017-writer-acknowledgements.md): no heartbeat rides on each sample (Fast
+  DDS adds one to every sample once a writer's history is full, its 100 samples after 100
+  steps, and every reader answers it with an acknowledgement), a heartbeat every 20 ms
+  while a sample is unacknowledged instead (Fast DDS: 3 s), and a sample sent is not resent
+  on a request for 10 ms (Fast DDS: 0, a wake-up of the writer's event thread per sample and
+  reader). A lost sample (UDP across hosts) is repaired within about 30 ms, where a lockstep
+  step waited for the 3 s heartbeat before.
+
   And the agents' report writers (/agent_j/status, j = 1..16, the graph without a namespace)
   send a heartbeat every 1 ms while a report is unacknowledged (Fast DDS: 3 s): their readers
   then acknowledge a report within a few ms, which the sim waits for in lockstep before the
@@ -29,6 +38,13 @@
         </builtin>
       </rtps>
     </participant>
+    <data_writer profile_name="coquad_writer" is_default_profile="true">
+      <qos><disable_heartbeat_piggyback>true</disable_heartbeat_piggyback></qos>
+      <times>
+        <heartbeat_period><sec>0</sec><nanosec>20000000</nanosec></heartbeat_period>
+        <nack_supression_duration><sec>0</sec><nanosec>10000000</nanosec></nack_supression_duration>
+      </times>
+    </data_writer>
     <data_writer profile_name="/agent_1/status"><times><heartbeat_period><sec>0</sec><nanosec>1000000</nanosec></heartbeat_period></times></data_writer>
     <data_writer profile_name="/agent_2/status"><times><heartbeat_period><sec>0</sec><nanosec>1000000</nanosec></heartbeat_period></times></data_writer>
     <data_writer profile_name="/agent_3/status"><times><heartbeat_period><sec>0</sec><nanosec>1000000</nanosec></heartbeat_period></times></data_writer>

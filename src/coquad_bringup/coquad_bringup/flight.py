@@ -39,6 +39,31 @@ CENSUS_PERIOD_S = 1.0               # in flight: look for a second graph this of
 RECORD_WAIT_S = 30.0                # at the end: for the recorder to write the last state
 
 
+#: [s wall] after the death grace, how long the launcher waits at most for the plant to have
+#: flown it: a node killed while its Fast DDS shared-memory listener held its port's
+#: interprocess mutex leaves it locked, and each send to that port then blocks the sender 1 s
+#: (Fast DDS's boost lock timeout) until the port is given up, 1-3 s: the sim's executor
+#: is held in its publish, then its real-time pace (LostPacer, anchored at the loss) catches
+#: the steps up
+GRACE_CATCH_UP_MAX_S = 10.0
+
+
+class Grace:
+    """The death grace: ``grace_s`` of wall from ``wall0``, and as much sim time flown after
+    the plant's ``sim0`` (the sim flies the failsafe at real time; a sim held in a send to the
+    dead node's transport catches up), at most ``GRACE_CATCH_UP_MAX_S`` longer."""
+
+    def __init__(self, wall0: float, sim0: float, grace_s: float) -> None:
+        self.wall_end = wall0 + grace_s
+        self.sim_end = sim0 + grace_s
+        self.cap = self.wall_end + GRACE_CATCH_UP_MAX_S
+
+    def over(self, now: float, sim_t: float, finished: bool = False) -> bool:
+        if now < self.wall_end:
+            return False
+        return finished or sim_t >= self.sim_end - 1e-9 or now >= self.cap
+
+
 class LaunchAbortedError(Exception):
     def __init__(self, code: int, reason: str):
         super().__init__(reason)
@@ -139,17 +164,7 @@ def fly(request: LaunchRequest) -> int:
         say(f"{reason}; its log: {c.log_path}\n{c.tail()}")
         if died.in_flight and request.death_grace_s > 0 and on_death(c.name) != END_RUN:
             # stopping everything at once would hide what the failsafes do
-            say(f"keeping the other nodes {request.death_grace_s:g} s for their failsafes")
-            grace_end = time.monotonic() + request.death_grace_s
-            while time.monotonic() < grace_end and not interrupted["flag"] and any(
-                    x.poll() is None for x in children):
-                _say_failsafes(monitor)
-                for answer in monitor.event_answers():
-                    say(f"sim: {answer}")
-                monitor.spin_once(0.1)
-            if (left := grace_end - time.monotonic()) > 0.0:
-                why = "interrupted" if interrupted["flag"] else "every other node is gone"
-                say(f"the grace ended {left:.1f} s early: {why}")
+            _keep_for_grace(request, plan, monitor, children, interrupted)
     except KeyboardInterrupt:
         code, reason = EXIT_INTERRUPTED, "interrupted"
         say("interrupted: stopping the graph")
@@ -184,6 +199,29 @@ def fly(request: LaunchRequest) -> int:
         return code
     verdict_code = rundir.report(out, figures=request.figures, say=say)
     return code if code != EXIT_OK else verdict_code
+
+
+def _keep_for_grace(request, plan, monitor: Monitor, children: list[Child],
+                    interrupted: dict) -> None:
+    """After a node's death in flight: keep the others for the death grace (``Grace``), so
+    that the record has what their failsafes do."""
+    say(f"keeping the other nodes {request.death_grace_s:g} s for their failsafes")
+    grace = Grace(time.monotonic(), monitor.sim_time_s(), request.death_grace_s)
+    while not interrupted["flag"] and any(x.poll() is None for x in children) \
+            and not grace.over(time.monotonic(), monitor.sim_time_s(),
+                               monitor.finished(plan.duration_s)):
+        _say_failsafes(monitor)
+        for answer in monitor.event_answers():
+            say(f"sim: {answer}")
+        monitor.spin_once(0.1)
+    now = time.monotonic()
+    if (left := grace.wall_end - now) > 0.0:
+        why = "interrupted" if interrupted["flag"] else "every other node is gone"
+        say(f"the grace ended {left:.1f} s early: {why}")
+    elif (late := now - grace.wall_end) > 0.5:
+        behind = grace.sim_end - monitor.sim_time_s()
+        say(f"the grace waited {late:.1f} s more for the plant to fly it"
+            + (f"; it stopped {behind:.1f} s of sim time short" if behind > 0.0 else ""))
 
 
 def _connect(request, monitor: Monitor, children: list[Child], interrupted: dict,

@@ -10,7 +10,7 @@ from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
 
 from coquad_model.vehicle import VehicleConfigError
-from coquad_ros.executors import make_executor
+from coquad_ros.executors import make_executor, spin
 
 # make_executor: kept here for existing importers
 __all__ = ["configure_or_destroy", "log_events", "make_executor", "node_main", "run_node"]
@@ -21,7 +21,7 @@ def run_node(make_node: Callable[[], Node], args: list[str] | None = None) -> in
 
     A configuration error (invalid parameter) is reported in one line naming the parameter
     and exits with code 2 instead of a traceback. Spins ``coquad_ros.executors.make_executor()``
-    (the EventsExecutor) in a ``spin_once`` loop.
+    (the EventsExecutor) with ``coquad_ros.executors.spin``.
     """
     rclpy.init(args=args if args is not None else sys.argv)
     node = None
@@ -30,8 +30,7 @@ def run_node(make_node: Callable[[], Node], args: list[str] | None = None) -> in
         node = make_node()
         executor = make_executor()
         executor.add_node(node)
-        while node.context.ok():
-            executor.spin_once(timeout_sec=0.5)
+        spin(executor, node.context.ok)
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
     except (VehicleConfigError, ValueError) as exc:
