@@ -63,6 +63,8 @@ class Sampler:
         self.cpu: dict[str, float] = {}
         self.rss: dict[str, float] = {}
         self.marks: dict[str, dict[str, float]] = {}
+        #: (sim time [s], CPU times) at each of the launcher's progress lines
+        self.progress: list[tuple[float, dict[str, float]]] = []
         self._stop = threading.Event()
         self._thread = threading.Thread(target=self._run, daemon=True)
 
@@ -78,6 +80,22 @@ class Sampler:
     def cpu_ms_per_step(self, steps: int) -> dict[str, float]:
         """CPU per step [ms] of each process between the marks ``start`` and ``end``."""
         return cpu_ms_per_step(self.marks.get("start", {}), self.marks.get("end", {}), steps)
+
+    def progress_mark(self, sim_t_s: float) -> None:
+        """Snapshot CPU times at a progress line of the launcher (sim time ``sim_t_s``)."""
+        self.sample()
+        self.progress.append((sim_t_s, dict(self.cpu)))
+
+    def steady_cpu_ms_per_step(self, duration_s: float,
+                               rate_hz: float = RATE_HZ) -> dict[str, float]:
+        """CPU per step [ms] of each process between the first and the last progress line in
+        flight (sim time past 0, short of ``duration_s``): the flight's steady state, without
+        the connection, the start and the end ({} with fewer than two such lines)."""
+        inside = [(t, c) for t, c in self.progress if 0.0 < t < duration_s - 0.05]
+        if len(inside) < 2 or inside[-1][0] <= inside[0][0]:
+            return {}
+        (t0, c0), (t1, c1) = inside[0], inside[-1]
+        return cpu_ms_per_step(c0, c1, round((t1 - t0) * rate_hz))
 
     def sample(self) -> None:
         for name, pid in list(self.pids.items()):
@@ -117,6 +135,8 @@ def say(text: str) -> None:
 
 
 _PID_RE = re.compile(r"(\w+) \(pid (\d+)\)")
+#: the launcher's progress line (every 2 s of wall): its sim time
+_PROGRESS_RE = re.compile(r"\] t = +([\d.]+) s  RTF")
 
 
 def run_launcher(argv: list[str], sampler: Sampler | None = None, env=None,
@@ -125,7 +145,8 @@ def run_launcher(argv: list[str], sampler: Sampler | None = None, env=None,
     to ``sampler``.
 
     Marks ``start`` when the launcher reports the graph connected and ``end`` when it reports
-    the mission flown (before it stops the nodes), so CPU times cover the flight only.
+    the mission flown (before it stops the nodes), so CPU times cover the flight only; and the
+    CPU times at each progress line (not with ``--quiet``): the steady state.
     """
     proc = subprocess.Popen([sys.executable, "-m", "coquad_bringup", *argv],
                             stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, env=env)
@@ -144,6 +165,8 @@ def run_launcher(argv: list[str], sampler: Sampler | None = None, env=None,
                 sampler.mark("start")
             elif "simulated in" in line:
                 sampler.mark("end")
+            elif (m := _PROGRESS_RE.search(line)) is not None:
+                sampler.progress_mark(float(m.group(1)))
         if time.monotonic() > deadline:
             proc.kill()
             break
@@ -152,9 +175,10 @@ def run_launcher(argv: list[str], sampler: Sampler | None = None, env=None,
 
 def fly(n: int, duration_s: float, out: Path, domain_id: int, extra=(),
         sampler: Sampler | None = None) -> tuple[int, str]:
-    """The set-point mission through the launcher, quiet and without the report."""
+    """The set-point mission through the launcher, without the report (its progress lines
+    mark the steady state: ``Sampler.steady_cpu_ms_per_step``)."""
     return run_launcher(["--duration", str(duration_s), "--agents", str(n), "--out", str(out),
-                         "--domain-id", str(domain_id), "--quiet", "--no-report", *extra],
+                         "--domain-id", str(domain_id), "--no-report", *extra],
                         sampler)
 
 

@@ -38,7 +38,9 @@ def run_graph(n: int, duration_s: float, domain_id: int, out: Path, extra=()) ->
     steps = common.steps_of(duration_s)
     ok, why = common.lossless(counts, steps, n)
     return {"rc": rc, "rtf": run["real_time_factor"], "lossless": ok, "loss": why,
-            "cpu_ms_per_step": s.cpu_ms_per_step(steps), "rss_mib": dict(s.rss)}
+            "cpu_ms_per_step": s.cpu_ms_per_step(steps),
+            "steady_cpu_ms_per_step": s.steady_cpu_ms_per_step(duration_s),
+            "rss_mib": dict(s.rss)}
 
 
 def main() -> None:
@@ -74,6 +76,7 @@ def main() -> None:
     results = {}
     for n in a.agents:
         fl, gr, ratios, cpus, loss, dr, dcpus, dloss = [], [], [], [], [], [], [], []
+        steady = []
         rings, ring_ratios = [], []
         for r in range(a.repeat):
             ring = floor.run_floor(n, steps, common.RATE_HZ, a.domain_id + 3,
@@ -88,6 +91,7 @@ def main() -> None:
             rings.append(ring)
             ring_ratios.append(g["rtf"] / ring)
             cpus.append(g["cpu_ms_per_step"])
+            steady.append(g["steady_cpu_ms_per_step"])
             loss.append(g["loss"])
             line = (f"  N={n} run {r + 1}: {ring_shape} RTF {ring:.2f}  floor RTF {fl[-1]:.2f}  "
                     f"graph RTF {gr[-1]:.2f}  graph/{ring_shape} {ring_ratios[-1]:.2f}  "
@@ -102,6 +106,9 @@ def main() -> None:
                 line += f"  | no monitor: RTF {d['rtf']:.2f} ratio {dr[-1]:.2f} record {why}"
             print(line, flush=True)
         cpu = {k: statistics.median(c[k] for c in cpus) for k in cpus[0]}
+        steady = [c for c in steady if c]
+        steady_cpu = {k: statistics.median(c[k] for c in steady) for k in steady[0]} \
+            if steady else {}
         results[n] = {"ring_shape": ring_shape, "ring_rtf": statistics.median(rings),
                       "ring_runs": rings,
                       "median_paired_ring_ratio": statistics.median(ring_ratios),
@@ -109,6 +116,7 @@ def main() -> None:
                       "ratio_of_medians": statistics.median(gr) / statistics.median(fl),
                       "median_paired_ratio": statistics.median(ratios),
                       "floor_runs": fl, "graph_runs": gr, "cpu_ms_per_step": cpu,
+                      "steady_cpu_ms_per_step": steady_cpu, "steady_runs": len(steady),
                       "lossless": all(x == "ok" for x in loss), "loss": loss}
         if a.direct:
             results[n]["direct_median_paired_ratio"] = statistics.median(dr)
@@ -132,11 +140,19 @@ def main() -> None:
         print(f"\nRTF({hi} agents) / RTF({lo} agents) = "
               f"{results[hi]['graph_rtf'] / results[lo]['graph_rtf']:.2f} (graph), "
               f"{results[hi]['floor_rtf'] / results[lo]['floor_rtf']:.2f} (floor)")
-    print("\nCPU per step, ms (median), during the flight")
+    print("\nCPU per step, ms (median), from the graph connected to the mission flown")
     names = list(next(iter(results.values()))["cpu_ms_per_step"])
     common.table(["agents", *names, "total"],
                  [[str(n), *common.totalled(r["cpu_ms_per_step"], names, ".3f")]
                   for n, r in results.items()])
+    steady_rows = [[str(n), *common.totalled(r["steady_cpu_ms_per_step"], names, ".3f")]
+                   for n, r in results.items() if r["steady_cpu_ms_per_step"]]
+    print("\nCPU per step, ms (median), steady state: between the first and the last progress "
+          "line in flight (a flight of at least 3 progress lines, 2 s of wall apart)")
+    if steady_rows:
+        common.table(["agents", *names, "total"], steady_rows)
+    else:
+        print("(no flight long enough: raise --duration)")
     if a.json:
         a.json.write_text(json.dumps(results, indent=1))
 

@@ -1,9 +1,10 @@
 """The messages of a runner's ``Record``, filled as the nodes fill them, serialized (CDR).
 
 One reused message per topic, as each node keeps one: the sim's agent reports, state,
-odometry and markers (``coquad_ros.telemetry``), the guidance's references, the controller's
-command and tracking error, the allocator's agent commands, the sim's statuses; with sensing
-the sim's sensor messages and manifests as it filled them, its truth and the estimator's state.
+odometry and markers (their writers, ``coquad_ros.odometry_wire`` and ``marker_wire``), the
+guidance's references, the controller's command and tracking error, the allocator's agent
+commands, the sim's statuses; with sensing the sim's sensor messages and manifests as it
+filled them, its truth and the estimator's state.
 """
 
 from __future__ import annotations
@@ -22,10 +23,11 @@ def step_messages(r, types: dict) -> Iterator[tuple[str, int, bytes]]:
     from coquad_ros import conversions as cv
     from coquad_ros import telemetry
     from coquad_ros.marker_wire import MarkerWriter
+    from coquad_ros.odometry_wire import OdometryWriter
     m = {t: cls() for t, cls in types.items()}
     m.update({rec.STATE: cv.new_state(), rec.REFERENCE: cv.new_reference(),
               rec.POSREF: cv.new_position_reference(), rec.COMMAND: cv.new_system_command(),
-              rec.ERROR: cv.new_tracking_error(), rec.ODOM: telemetry.new_odometry(),
+              rec.ERROR: cv.new_tracking_error(), rec.ODOM: OdometryWriter(),
               rec.WIND: telemetry.new_wind(), rec.MARKERS: MarkerWriter(r.model),
               rec.REFMARKERS: telemetry.new_reference_markers()})
     if rec.TRUTH in m:
@@ -67,7 +69,7 @@ def step_messages(r, types: dict) -> Iterator[tuple[str, int, bytes]]:
         s.header.stamp.sec, s.header.stamp.nanosec, s.step = sec, nsec, k
         yield rec.STATE, ns, ser(cv.fill_state(s, est))
         if odometry:
-            yield rec.ODOM, ns, ser(telemetry.fill_odometry(m[rec.ODOM], x, q, sec, nsec))
+            yield rec.ODOM, ns, m[rec.ODOM].pack(x, q, sec, nsec)
         if markers:
             yield rec.MARKERS, ns, m[rec.MARKERS].pack(x, sec, nsec, thrusts)
         if k in r.winds:

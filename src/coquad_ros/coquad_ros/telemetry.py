@@ -1,16 +1,13 @@
-"""The sim's telemetry messages: odometry, wind and markers (REP-103 ENU/FLU, for standard
-tools), filled in place so that a node reuses one message per topic (the markers: their CDR
-bytes, ``marker_wire.py``); the frame conversions are ``frames.py``. The sim node and the
-in-process runner's record both use them."""
+"""The sim's telemetry messages: wind and markers (REP-103 ENU/FLU, for standard tools), filled
+in place so that a node reuses one message per topic (the markers and the odometry: their CDR
+bytes, ``marker_wire.py``, ``odometry_wire.py``); the frame conversions are ``frames.py``.
+The sim node and the in-process runner's record both use them."""
 
 from __future__ import annotations
 
 from geometry_msgs.msg import Vector3Stamped
-from nav_msgs.msg import Odometry
 
-from coquad_model import layout as ly
 from coquad_model.model import VehicleModel
-from coquad_model.sensor_kinds.odometry import fill_motion
 from coquad_ros import topics
 
 #: [m/N] length of a rotor's thrust arrow per newton of its thrust
@@ -23,26 +20,11 @@ _SHAPES = ("cube", "cylinder", "line_list", "line_strip")
 REFERENCE_MARKER_EVERY_STEPS = 25
 
 
-def new_odometry() -> Odometry:
-    """``coquad/odom``: pose in the world ENU frame, twist in the payload's FLU body frame."""
-    o = Odometry()
-    o.header.frame_id, o.child_frame_id = topics.WORLD_FRAME_ENU, topics.BODY_FRAME_FLU
-    return o
-
-
 def new_wind() -> Vector3Stamped:
     """``coquad/wind``: world ENU."""
     w = Vector3Stamped()
     w.header.frame_id = topics.WORLD_FRAME_ENU
     return w
-
-
-def fill_odometry(o, x, q, sec: int, nsec: int):
-    """Write the (15,) state ``x`` with attitude quaternion ``q`` (FRD -> NED) into the
-    ``nav_msgs/Odometry`` ``o`` as the odometry sensor kind writes an agent's
-    (``coquad_model.sensor_kinds.odometry.fill_motion``: ENU position, FLU twist)."""
-    o.header.stamp.sec, o.header.stamp.nanosec = sec, nsec
-    return fill_motion(o, x[ly.POSITION], q, x[ly.VELOCITY].tolist(), x[ly.BODY_RATE].tolist())
 
 
 def fill_wind(w, wind_ned_m_s, sec: int, nsec: int):

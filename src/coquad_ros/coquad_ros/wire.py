@@ -41,6 +41,7 @@ PRIMITIVES = {"double": "d", "float": "f", "int64": "q", "uint64": "Q", "int32":
 HEADER = "std_msgs/Header"
 
 _TIME_LE, _TIME_BE = struct.Struct("<iI"), struct.Struct(">iI")
+_CLOCK = struct.Struct("<4siI")
 _U32_LE, _U32_BE = struct.Struct("<I"), struct.Struct(">I")
 
 
@@ -145,6 +146,12 @@ class HeaderedWriter:
         """The message with stamp ``sec``, ``nanosec`` and the fields after the header, flat
         (``HeaderedLayout.names`` order, arrays expanded)."""
         return self._struct.pack(CDR_LE, sec, nanosec, self._length, self._frame, *values)
+
+
+def clock_message(sec: int, nanosec: int) -> bytes:
+    """The bytes of a ``rosgraph_msgs/Clock`` at ``sec``, ``nanosec`` (its one field, a
+    ``builtin_interfaces/Time``)."""
+    return _CLOCK.pack(CDR_LE, sec, nanosec)
 
 
 def header_step(data) -> int:

@@ -9,7 +9,7 @@ from rclpy.serialization import deserialize_message, serialize_message
 
 from coquad_interfaces import msg as coquad_msg
 from coquad_interfaces.msg import AgentCommand, SystemCommand
-from coquad_ros.wire import HeaderedLayout, header_step, stamp_ns
+from coquad_ros.wire import HeaderedLayout, clock_message, header_step, stamp_ns
 
 #: the per-step messages with a header and a step (every one with a fixed layout)
 TYPES = tuple(getattr(coquad_msg, name) for name in (
@@ -124,3 +124,14 @@ def test_refuses_a_frame_id_cdr_cannot_hold():
     layout = HeaderedLayout(SystemCommand.get_fields_and_field_types())
     with pytest.raises(ValueError, match="NUL"):
         layout.writer("a\x00b")
+
+
+def test_writes_rclpys_clock():
+    from rosgraph_msgs.msg import Clock
+    rng = random.Random(3)
+    for sec, nsec in [(0, 0), (2**31 - 1, 999_999_999), (-2**31, 2**32 - 1)] + [
+            (rng.randrange(-2**31, 2**31), rng.randrange(2**32)) for _ in range(100)]:
+        m = Clock()
+        m.clock.sec, m.clock.nanosec = sec, nsec
+        assert clock_message(sec, nsec) == serialize_message(m)
+        assert stamp_ns(clock_message(sec, nsec)) == sec * 1_000_000_000 + nsec

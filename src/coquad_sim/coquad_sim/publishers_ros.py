@@ -19,6 +19,7 @@ from coquad_interfaces.msg import AgentStatus, SensorStep, SystemState
 from coquad_ros import qos, telemetry, topics
 from coquad_ros.conversions import fill_agent_status, new_agent_status, state_writer
 from coquad_ros.marker_wire import MarkerWriter
+from coquad_ros.odometry_wire import OdometryWriter
 from coquad_ros.sensor_messages import (
     SensorMessageConfig,
     fill_manifest,
@@ -26,6 +27,7 @@ from coquad_ros.sensor_messages import (
     sample_messages,
     sensor_topics,
 )
+from coquad_ros.wire import clock_message
 from coquad_sim.core import SimCore, SimStep
 
 #: [s] wall time the sim waits for its readers' acknowledgement of a changed agent report
@@ -53,8 +55,8 @@ class SimPublishers:
         self.odom_pub = pub(Odometry, topics.ODOMETRY, qos.TELEMETRY)
         self.marker_pub = pub(MarkerArray, topics.MARKERS, qos.TELEMETRY)
         self.wind_pub = pub(Vector3Stamped, topics.WIND, qos.TELEMETRY)
-        self.clock_msg, self.state_wire = Clock(), state_writer()
-        self.odom_msg = telemetry.new_odometry()
+        self.state_wire = state_writer()
+        self.odom = OdometryWriter()
         self.markers = MarkerWriter(core.model)
         self.wind_msg = telemetry.new_wind()
         n = core.n_agents
@@ -74,9 +76,7 @@ class SimPublishers:
         then steps on in real time)."""
         k, ns = out.step, out.stamp_ns
         sec, nsec = divmod(ns, 1_000_000_000)
-        clock = self.clock_msg.clock
-        clock.sec, clock.nanosec = sec, nsec
-        self.clock_pub.publish(self.clock_msg)
+        self.clock_pub.publish(clock_message(sec, nsec))
         if out.agent_reports:
             self._publish_reports(out, sec, nsec, wait_acks)
         if self.core.suite is not None:
@@ -91,8 +91,7 @@ class SimPublishers:
         """Publish the odometry, markers and wind of step ``out.step`` (those it has)."""
         sec, nsec = divmod(out.stamp_ns, 1_000_000_000)
         if out.odometry_quaternion is not None:
-            self.odom_pub.publish(telemetry.fill_odometry(
-                self.odom_msg, out.state, out.odometry_quaternion, sec, nsec))
+            self.odom_pub.publish(self.odom.pack(out.state, out.odometry_quaternion, sec, nsec))
         if out.markers:
             self.marker_pub.publish(self.markers.pack(out.state, sec, nsec,
                                                       out.rotor_thrusts_n))
