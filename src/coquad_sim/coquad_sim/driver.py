@@ -13,9 +13,10 @@ it the messages' numbers and the launcher's events, and it answers through ``Sim
 
 Lockstep has no step timer: the command that completes step k's barrier integrates and
 publishes k+1 (docs/interfaces.md, "The step protocol"). In real time a step's telemetry and
-its periodic status go out at the next tick, after its arrivals are counted: published with
-the state, they ran before the controller on its CPU (the real-time set-up puts the chain on
-one CPU at one priority) and made the chain late. ``wall`` is the wall clock [s]
+its periodic status go out once every agent has answered the step, when the chain is idle
+until the next tick (at the next tick, before its state, if an agent has not): published
+with the state, they ran before the controller on its CPU (the real-time set-up puts the
+chain on one CPU at one priority) and made the chain late. ``wall`` is the wall clock [s]
 (monotonic) of the timeouts, the pacing, the step rate and, in real time, the watchdog.
 """
 
@@ -148,8 +149,11 @@ class SimDriver:
             reason, count = self.core.rejection(j)
             self.output.log(Event("rejected", "warning", f"agent_{j + 1}: command of step "
                                   f"{step} rejected ({reason}); {count} so far"))
-        if self.lockstep and self.barrier.complete:
-            self._advance(self.barrier.lost_agents())
+        if self.lockstep:
+            if self.barrier.complete:
+                self._advance(self.barrier.lost_agents())
+        elif self.arrivals.answered(self.core.step):
+            self._publish_deferred()       # the chain is idle until the next tick
 
     def tick(self) -> None:
         """Real time: the step timer."""

@@ -111,6 +111,10 @@ class RealtimeArrivals:
             return False
         return True
 
+    def answered(self, published_step: int) -> bool:
+        """Has every agent answered ``published_step`` (or a newer step)?"""
+        return min(self.last_step) >= published_step
+
     def tick(self, published_step: int) -> None:
         """Called before integrating from ``published_step``: count agents that did not answer."""
         for j in range(self.n_agents):

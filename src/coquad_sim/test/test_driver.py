@@ -109,8 +109,8 @@ def test_a_dead_command_path_node_stops_the_commands_and_engages_the_failsafe():
 
 def test_real_time_telemetry_and_status_wait_for_the_next_tick():
     """With the state they would run before the controller on its CPU: in real time a step's
-    telemetry and periodic status go out at the next tick, after its arrivals are counted;
-    in lockstep, and at the last step, with the state."""
+    telemetry and periodic status go out at the next tick, before its state, when an agent
+    has not answered the step; in lockstep, and at the last step, with the state."""
     d, _, out = _driver(mode="realtime", duration_s=0.02, diagnostics_period_s=0.01)
     assert d.request_start()[0]
     assert out.order == [("state", 0)]
@@ -126,3 +126,21 @@ def test_real_time_telemetry_and_status_wait_for_the_next_tick():
     d, _, out = _driver(duration_s=0.02)
     d.request_start()
     assert out.order == [("state", 0), ("telemetry", 0)]
+
+
+def test_real_time_telemetry_goes_out_when_every_agent_has_answered():
+    """The chain is idle from the last agent's answer to the next tick: the step's telemetry
+    and status go out then, not in front of the next state."""
+    d, _, out = _driver(mode="realtime", duration_s=0.04, diagnostics_period_s=0.01)
+    assert d.request_start()[0]
+    for k in range(3):
+        d.command(0, k, 6.0, 0.0, 0.0, 0.0)
+        assert out.order[-1] == ("state", k)          # agent_2 has not answered yet
+        d.command(1, k, 6.0, 0.0, 0.0, 0.0)
+        assert out.order[-1][0] in ("telemetry", "status") and ("telemetry", k) in out.order
+        n = len(out.order)
+        d.command(1, k, 6.0, 0.0, 0.0, 0.0)           # a duplicate: nothing more
+        assert len(out.order) == n
+        d.tick()
+        assert out.order[-1] == ("state", k + 1)       # the tick: the state alone
+    assert any(kind == "status" for kind, _ in out.order[1:])
