@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from collections.abc import Callable
+import gc
 import sys
 
 import rclpy
@@ -13,7 +14,8 @@ from coquad_model.vehicle import VehicleConfigError
 from coquad_ros.executors import make_executor, spin
 
 # make_executor: kept here for existing importers
-__all__ = ["configure_or_destroy", "log_events", "make_executor", "node_main", "run_node"]
+__all__ = ["configure_or_destroy", "log_events", "make_executor", "node_main", "run_node",
+           "settle_garbage_collector"]
 
 
 def run_node(make_node: Callable[[], Node], args: list[str] | None = None) -> int:
@@ -21,7 +23,8 @@ def run_node(make_node: Callable[[], Node], args: list[str] | None = None) -> in
 
     A configuration error (invalid parameter) is reported in one line naming the parameter
     and exits with code 2 instead of a traceback. Spins ``coquad_ros.executors.make_executor()``
-    (the EventsExecutor) with ``coquad_ros.executors.spin``.
+    (the EventsExecutor) with ``coquad_ros.executors.spin``, the start-up's objects frozen
+    out of the garbage collector's reach (``settle_garbage_collector``).
     """
     rclpy.init(args=args if args is not None else sys.argv)
     node = None
@@ -30,6 +33,7 @@ def run_node(make_node: Callable[[], Node], args: list[str] | None = None) -> in
         node = make_node()
         executor = make_executor()
         executor.add_node(node)
+        settle_garbage_collector()
         spin(executor, node.context.ok)
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
@@ -41,6 +45,16 @@ def run_node(make_node: Callable[[], Node], args: list[str] | None = None) -> in
             node.destroy_node()
         rclpy.try_shutdown()
     return code
+
+
+def settle_garbage_collector() -> None:
+    """Collect, then freeze what the start-up made (modules, the node, its cores): Python's
+    full collections then look only at what the flight allocates. Unfrozen, the sim node's
+    ~46 000 objects make each full collection 17 to 22 ms here (after the freeze: 0.01 ms),
+    eight to eleven control periods at 500 Hz (Python's ``gc.freeze``: "move them to a
+    permanent generation and ignore them in all the future collections")."""
+    gc.collect()
+    gc.freeze()
 
 
 def node_main(make_node: Callable[[], Node]) -> Callable[[list[str] | None], int]:
