@@ -8,10 +8,9 @@ switches per message (the DDS event thread ``dds.ev``, the shared-memory listene
   batches, docs/decisions/0017-writer-acknowledgements.md) against the same profile without
   its default writer (Fast DDS's writer defaults: a heartbeat on every sample once the
   history is full, no nack suppression);
-- ``loop``: the readers' executor run by ``coquad_ros.executors.spin`` against a
-  ``spin_once`` per message;
-- ``reader``: how the reader takes: the EventsExecutor (``spin``), a 10 ms poll of
-  ``take_message`` without an executor, or no take at all (the DDS receive alone).
+- ``reader``: how the reader takes: the EventsExecutor as the nodes spin it (``spin_once``),
+  a 10 ms poll of ``take_message`` without an executor, or no take at all (the DDS receive
+  alone).
 
     python bench/delivery.py --arm profile --readers 2 --rate 1000 --seconds 6 --rounds 3
 """
@@ -33,8 +32,7 @@ import xml.etree.ElementTree as ET
 
 import common
 
-ARMS = {"profile": ("batched", "fast_dds_defaults"), "loop": ("spin", "spin_once"),
-        "reader": ("spin", "poll", "none")}
+ARMS = {"profile": ("batched", "fast_dds_defaults"), "reader": ("spin_once", "poll", "none")}
 
 
 def thread_switches(pid: int) -> dict[str, int]:
@@ -77,7 +75,7 @@ def reader(how: str, seconds: float) -> None:
 
     from coquad_interfaces.msg import SystemState
     from coquad_ros import qos
-    from coquad_ros.executors import make_executor, spin
+    from coquad_ros.executors import make_executor
     rclpy.init()
     node = Node("delivery_reader")
     taken = [0]
@@ -85,14 +83,11 @@ def reader(how: str, seconds: float) -> None:
                                    lambda data: taken.__setitem__(0, taken[0] + 1),
                                    qos.CONTROL, raw=True)
     end = time.monotonic() + seconds
-    if how in ("spin", "spin_once"):
+    if how == "spin_once":
         ex = make_executor()
         ex.add_node(node)
-        if how == "spin":
-            spin(ex, lambda: time.monotonic() < end, slice_s=0.1)
-        else:
-            while time.monotonic() < end:
-                ex.spin_once(timeout_sec=0.1)
+        while time.monotonic() < end:
+            ex.spin_once(timeout_sec=0.1)
     elif how == "poll":
         while time.monotonic() < end:
             time.sleep(0.01)
@@ -123,7 +118,7 @@ def run(arm: str, readers: int, rate_hz: float, seconds: float, warm_s: float = 
     from coquad_bringup import config
     env = dict(os.environ, FASTDDS_DEFAULT_PROFILES_FILE=str(
         defaults_profile() if arm == "fast_dds_defaults" else config.fastdds_profile_file()))
-    how = arm if arm in ARMS["loop"] + ARMS["reader"] else "spin"
+    how = arm if arm in ARMS["reader"] else "spin_once"
     me = [sys.executable, __file__]
     rs = [subprocess.Popen(me + ["--role", "reader", "--how", how,
                                  "--seconds", str(seconds + warm_s + 4)],
@@ -149,7 +144,7 @@ def run(arm: str, readers: int, rate_hz: float, seconds: float, warm_s: float = 
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--role", choices=("writer", "reader"), help=argparse.SUPPRESS)
-    ap.add_argument("--how", default="spin", help=argparse.SUPPRESS)
+    ap.add_argument("--how", default="spin_once", help=argparse.SUPPRESS)
     ap.add_argument("--arm", choices=tuple(ARMS), default="profile")
     ap.add_argument("--readers", type=int, default=2)
     ap.add_argument("--rate", type=float, default=1000.0, help="messages per second [Hz]")

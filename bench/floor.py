@@ -3,7 +3,7 @@
 
 Same processes (sim, guidance, controller, allocator, recorder), same message types (so the
 same sizes), same topics, hops, QoS profiles (coquad_ros.qos) and executor pattern
-(EventsExecutor run by ``coquad_ros.executors.spin``) per step as the coquad lockstep graph:
+(EventsExecutor in a ``spin_once`` loop) per step as the coquad lockstep graph:
 
     sim        /clock, /coquad/state (+ odometry every odometry_decimation steps, markers every
                25) -> wait for N cmds
@@ -55,10 +55,10 @@ def _executor():
 
 
 def _spin(node, stop=lambda: False) -> None:
-    from coquad_ros.executors import spin
     ex = _executor()
     ex.add_node(node)
-    spin(ex, lambda: node.context.ok() and not stop())
+    while node.context.ok() and not stop():
+        ex.spin_once(timeout_sec=0.5)
 
 
 def role_main(role: str, n: int, steps: int, rate_hz: float, out: Path | None,
@@ -251,8 +251,10 @@ def _sim(node, n: int, steps: int, rate_hz: float, out: Path | None, shape: str)
     time.sleep(1.0)           # let discovery of every reader settle (recorder, reliable)
     st["t0"] = time.perf_counter()
     publish(0)
-    from coquad_ros.executors import spin
-    spin(ex, lambda: not st["done"] and time.perf_counter() - st["t0"] <= 600)
+    while not st["done"]:
+        ex.spin_once(timeout_sec=0.5)
+        if time.perf_counter() - st["t0"] > 600:
+            break
     wall = st["t1"] - st["t0"]
     res = {"agents": n, "steps": steps, "rate_hz": rate_hz, "wall_s": wall,
            "real_time_factor": steps / rate_hz / wall if wall > 0 else None}

@@ -11,7 +11,7 @@ from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
 
 from coquad_model.vehicle import VehicleConfigError
-from coquad_ros.executors import make_executor, spin
+from coquad_ros.executors import make_executor
 
 # make_executor: kept here for existing importers
 __all__ = ["configure_or_destroy", "log_events", "make_executor", "node_main", "run_node",
@@ -23,8 +23,8 @@ def run_node(make_node: Callable[[], Node], args: list[str] | None = None) -> in
 
     A configuration error (invalid parameter) is reported in one line naming the parameter
     and exits with code 2 instead of a traceback. Spins ``coquad_ros.executors.make_executor()``
-    (the EventsExecutor) with ``coquad_ros.executors.spin``, the start-up's objects frozen
-    out of the garbage collector's reach (``settle_garbage_collector``).
+    (the EventsExecutor) in a ``spin_once`` loop, the start-up's objects frozen out of the
+    garbage collector's reach (``settle_garbage_collector``).
     """
     rclpy.init(args=args if args is not None else sys.argv)
     node = None
@@ -34,7 +34,8 @@ def run_node(make_node: Callable[[], Node], args: list[str] | None = None) -> in
         executor = make_executor()
         executor.add_node(node)
         settle_garbage_collector()
-        spin(executor, node.context.ok)
+        while node.context.ok():
+            executor.spin_once(timeout_sec=0.5)
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
     except (VehicleConfigError, ValueError) as exc:
