@@ -4,9 +4,8 @@ A node killed with SIGKILL while its Fast DDS shared-memory listener held its po
 interprocess mutex leaves that mutex locked: each send of the sim to the dead node's port
 then blocks 1 s (Fast DDS's boost lock timeout) until the port is given up, and the sim's
 executor is held in its publish for 1-3 s. Its real-time pace (``LostPacer``, anchored at the
-loss) catches the steps up afterwards; a grace of wall time only stopped the graph before
-it had, and the record had a fraction of the grace in failsafe (test_faults.py's death-grace
-cases, about one full-suite run in six).
+loss) catches the steps up afterwards; a grace of wall time alone stopped the graph before
+it had, and the record had a fraction of the grace in failsafe.
 """
 
 from __future__ import annotations
@@ -29,7 +28,7 @@ class Clock:
 class FrozenThenCatchingUpSim:
     """The launcher's view of a sim held ``frozen_s`` of wall in a send after the death, then
     catching the held steps up (the pacer owes them) at ``catch_up`` times real time, as the
-    sim does (the guidance case: 61 steps in 0.17 s, the record window's pace)."""
+    sim does (61 steps in 0.17 s were seen: the record window's pace)."""
 
     def __init__(self, clock: Clock, frozen_s: float, sim_t: float = 3.5,
                  catch_up: float = 1.4) -> None:
@@ -78,12 +77,12 @@ def grace_flown(clock: Clock, frozen_s: float, grace_s: float = 3.0) -> float:
 
 
 def test_a_sim_held_2_s_in_a_send_still_flies_the_whole_grace(clock):
-    # the guidance case of the full suite: the death notice handled 2 s late, 0.24 s flown
+    # two sends blocked 1 s each: the death notice handled 2 s late
     assert grace_flown(clock, frozen_s=2.0) >= 3.0
 
 
 def test_a_sim_held_for_the_whole_grace_flies_it_afterwards(clock):
-    # the estimator case: one step after the notice, then nothing until the grace ended
+    # held past the grace's wall time: one step after the notice, then nothing for 3.5 s
     assert grace_flown(clock, frozen_s=3.5) >= 3.0
 
 
