@@ -175,8 +175,9 @@ def test_the_view_killed_in_flight_leaves_the_flight_and_its_record_whole(ros_do
 
     from coquad_testing.launch_watch import WatchedLauncher
     out = tmp_path / "run"
+    # long enough for a progress line (every 2 s of wall) in flight at lockstep RTF 5
     w = WatchedLauncher(start_launcher(
-        out, ros_domain, "--set", "guidance:setpoint_xy_ned_m=[2.0,1.0]", "--duration", "6",
+        out, ros_domain, "--set", "guidance:setpoint_xy_ned_m=[2.0,1.0]", "--duration", "20",
         "--no-report", "--foxglove", str(free_port()), quiet=False), "launcher --foxglove")
     try:
         pids = w.child_pids()

@@ -22,14 +22,14 @@ def step_messages(r, types: dict) -> Iterator[tuple[str, int, bytes]]:
 
     from coquad_ros import conversions as cv
     from coquad_ros import telemetry
-    from coquad_ros.marker_wire import MarkerWriter
+    from coquad_ros.marker_wire import MarkerWriter, ReferenceMarkerWriter
     from coquad_ros.odometry_wire import OdometryWriter
     m = {t: cls() for t, cls in types.items()}
     m.update({rec.STATE: cv.new_state(), rec.REFERENCE: cv.new_reference(),
               rec.POSREF: cv.new_position_reference(), rec.COMMAND: cv.new_system_command(),
               rec.ERROR: cv.new_tracking_error(), rec.ODOM: OdometryWriter(),
               rec.WIND: telemetry.new_wind(), rec.MARKERS: MarkerWriter(r.model),
-              rec.REFMARKERS: telemetry.new_reference_markers()})
+              rec.REFMARKERS: ReferenceMarkerWriter()})
     if rec.TRUTH in m:
         m[rec.TRUTH] = cv.new_state()
     agent_topics = ["/" + topics.agent_command(j + 1) for j in range(r.n_agents)]
@@ -92,8 +92,8 @@ def step_messages(r, types: dict) -> Iterator[tuple[str, int, bytes]]:
         yield rec.POSREF, ns, ser(cv.fill_position_reference(msg, np.array(
             [*pos[2], *pos[3], *pos[4], *pos[5], pos[6]])))
         if k % telemetry.REFERENCE_MARKER_EVERY_STEPS == 0:
-            yield rec.REFMARKERS, ns, ser(telemetry.fill_reference_markers(
-                m[rec.REFMARKERS], msg.position_ned_m, msg.setpoint_ned_m, sec, nsec))
+            yield rec.REFMARKERS, ns, m[rec.REFMARKERS].pack(msg.position_ned_m,
+                                                             msg.setpoint_ned_m, sec, nsec)
         msg = m[rec.COMMAND]
         msg.header.stamp.sec, msg.header.stamp.nanosec, msg.step = sec, nsec, k
         yield rec.COMMAND, ns, ser(cv.fill_system_command(msg, [cmd[2], *cmd[3]]))

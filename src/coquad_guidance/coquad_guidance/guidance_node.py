@@ -30,6 +30,7 @@ from coquad_model.rotations import enu_to_ned
 from coquad_ros import qos, telemetry, topics
 from coquad_ros.conversions import position_reference_writer, read_state, reference_writer
 from coquad_ros.diagnostics import DiagnosticsPublisher
+from coquad_ros.marker_wire import ReferenceMarkerWriter
 from coquad_ros.node_main import node_main
 from coquad_ros.parameters import declare_specs, dynamic_changes
 from coquad_ros.step_clock import StepClock
@@ -56,8 +57,8 @@ class GuidanceNode(Node):
         self._ref_pub = self.create_publisher(AttitudeReference, topics.REFERENCE, qos.CONTROL)
         self._pos_pub = self.create_publisher(PositionReference, topics.POSITION_REFERENCE,
                                               qos.TELEMETRY)
-        #: the reference path for the 3D views (decimated: telemetry)
-        self._path = telemetry.new_reference_markers()
+        #: the reference path for the 3D views (decimated: telemetry), as bytes
+        self._path = ReferenceMarkerWriter()
         self._path_pub = self.create_publisher(MarkerArray, topics.REFERENCE_MARKERS,
                                                qos.TELEMETRY)
         self._diagnostics = DiagnosticsPublisher(self)
@@ -86,8 +87,8 @@ class GuidanceNode(Node):
         self._ref_pub.publish(self._ref.pack(sec, nsec, k, *att.tolist()))
         self._pos_pub.publish(self._pos.pack(sec, nsec, k, *pos.tolist()))
         if k % telemetry.REFERENCE_MARKER_EVERY_STEPS == 0:
-            self._path_pub.publish(telemetry.fill_reference_markers(
-                self._path, pos[ly.POSREF_POSITION], pos[ly.POSREF_SETPOINT], sec, nsec))
+            self._path_pub.publish(self._path.pack(pos[ly.POSREF_POSITION],
+                                                   pos[ly.POSREF_SETPOINT], sec, nsec))
         if self.desk.state(k, t_s, time.perf_counter_ns() - t0):
             self._diagnostics.publish(with_values(self.desk.status(), self.writers))
 

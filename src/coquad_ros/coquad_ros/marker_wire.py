@@ -27,7 +27,7 @@ from coquad_ros.telemetry import THRUST_ARROW_M_PER_N, TRAIL_POINTS, marker_spec
 from coquad_ros.wire import CDR_LE, cdr_pad
 
 #: visualization_msgs/Marker constants (type, action)
-MARKER_TYPES = {"cube": 1, "cylinder": 3, "line_list": 5, "line_strip": 4}
+MARKER_TYPES = {"cube": 1, "sphere": 2, "cylinder": 3, "line_list": 5, "line_strip": 4}
 ADD = 0
 
 _TIME, _U32, _POSE = struct.Struct("<iI"), struct.Struct("<I"), struct.Struct("<7d")
@@ -82,10 +82,7 @@ class MarkerWriter:
     def __init__(self, model: VehicleModel) -> None:
         self.model = model
         self._rotors_m = rotor_positions_m(model)
-        # the trail's points, ENU, the newest TRAIL_POINTS in a window of a buffer twice as
-        # long: slid back to its start once it reaches the end
-        self._trail = np.zeros((2 * TRAIL_POINTS, 3), dtype="<f8")
-        self._trail_start = self._trail_len = 0
+        self._trail = _Trail()
         specs = marker_specs(model)
         b = _Cdr()
         b.pack(_U32, len(specs), align=4)
@@ -94,15 +91,9 @@ class MarkerWriter:
         n_segments = 8 * model.n_agents
         for i, (ns, mid, shape, scale, rgb) in enumerate(specs):
             last = i == len(specs) - 1
-            self._stamps.append(b.pack(_TIME, 0, 0, align=4))
-            b.string(topics.WORLD_FRAME_ENU)
-            b.string(ns)
-            b.pack("<3i", mid, MARKER_TYPES[shape], ADD, align=4)
-            self._poses.append(b.pack(_POSE, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0, align=8))
-            b.pack("<3d", *scale, align=8)
-            b.pack("<4f", *rgb, 1.0, align=4)
-            b.pack(_TIME, 0, 0, align=4)    # lifetime
-            b.buf += b"\x00"                # frame_locked
+            stamp, pose = _marker_head(b, ns, shape, scale, rgb, mid)
+            self._stamps.append(stamp)
+            self._poses.append(pose)
             if last:
                 break                       # the trail: its points and tail at each pack
             if shape == "line_list":
@@ -137,23 +128,86 @@ class MarkerWriter:
                                                 ).ravel().tolist()
         self._segment_struct.pack_into(buf, self._segments, *self._segment_values)
         buf += bytes(self._points_at - len(buf))
-        buf += _U32.pack(self._add_to_trail(x[ly.POSITION]))
-        buf += bytes(cdr_pad(len(buf), 8))
-        buf += self._trail[self._trail_start:self._trail_start + self._trail_len].tobytes()
+        self._trail.append_to(buf, x[ly.POSITION])
         buf += self._after
         return bytes(buf)
 
-    def _add_to_trail(self, position_ned_m) -> int:
-        """Add the CG's position (NED) to the trail in ENU; the trail's length."""
-        s, n = self._trail_start, self._trail_len
-        if s + n == len(self._trail):
-            self._trail[:n] = self._trail[s:]
+
+class _Trail:
+    """The newest ``TRAIL_POINTS`` positions, ENU, in a window of a buffer twice as long (slid
+    back to its start once it reaches the end)."""
+
+    def __init__(self) -> None:
+        self._points = np.zeros((2 * TRAIL_POINTS, 3), dtype="<f8")
+        self._start = self._len = 0
+
+    def append_to(self, buf: bytearray, position_ned_m) -> None:
+        """Add a position (NED) to the trail, then write the trail's points to ``buf`` as a
+        CDR sequence of ``geometry_msgs/Point``: its count, the padding to 8, the points."""
+        s, n = self._start, self._len
+        if s + n == len(self._points):
+            self._points[:n] = self._points[s:]
             s = 0
         north, east, down = position_ned_m
-        self._trail[s + n] = (east, north, -down)
+        self._points[s + n] = (east, north, -down)
         if n == TRAIL_POINTS:
             s += 1
         else:
             n += 1
-        self._trail_start, self._trail_len = s, n
-        return n
+        self._start, self._len = s, n
+        buf += _U32.pack(n)
+        buf += bytes(cdr_pad(len(buf), 8))
+        buf += self._points[s:s + n].tobytes()
+
+
+def _marker_head(b: _Cdr, ns: str, shape: str, scale, rgb, mid: int = 0) -> tuple[int, int]:
+    """A marker up to its points (added, in the world ENU frame): the offsets of its stamp
+    and its pose."""
+    stamp = b.pack(_TIME, 0, 0, align=4)
+    b.string(topics.WORLD_FRAME_ENU)
+    b.string(ns)
+    b.pack("<3i", mid, MARKER_TYPES[shape], ADD, align=4)
+    pose = b.pack(_POSE, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0, align=8)
+    b.pack("<3d", *scale, align=8)
+    b.pack("<4f", *rgb, 1.0, align=4)
+    b.pack(_TIME, 0, 0, align=4)        # lifetime
+    b.buf += b"\x00"                    # frame_locked
+    return stamp, pose
+
+
+class ReferenceMarkerWriter:
+    """Guidance's ``coquad/reference_markers`` as CDR bytes: the reference path (a line strip
+    of the position reference at the newest ``TRAIL_POINTS`` publications) and the mission's
+    set-point (a sphere), in the world ENU frame. The path's points are the only part of
+    variable length, each 24 bytes: what follows them (the path's tail, the set-point's
+    marker) is a template with its stamp and position packed in place."""
+
+    def __init__(self) -> None:
+        self._trail = _Trail()
+        b = _Cdr()
+        b.pack(_U32, 2, align=4)
+        self._stamp, _pose = _marker_head(b, "reference", "line_strip", (0.02, 0.0, 0.0),
+                                          (1.0, 1.0, 1.0))
+        self._head = bytes(b.buf)
+        self._points_at = len(b.buf) + cdr_pad(len(b.buf), 4)
+        after = _Cdr(b"", base=self._points_at + 4 + cdr_pad(self._points_at + 4, 8))
+        _tail(after)
+        self._sp_stamp, self._sp_pose = _marker_head(after, "setpoint", "sphere",
+                                                     (0.15, 0.15, 0.15), (1.0, 0.9, 0.0))
+        after.empty_sequence()
+        _tail(after)
+        self._after = bytes(after.buf)
+
+    def pack(self, position_ned_m, setpoint_ned_m, sec: int, nsec: int) -> bytes:
+        """The markers at stamp ``sec``, ``nsec``: the position reference (NED [m]) added to
+        the path, the set-point (NED [m]) placed."""
+        buf = bytearray(self._head)
+        _TIME.pack_into(buf, self._stamp, sec, nsec)
+        buf += bytes(self._points_at - len(buf))
+        self._trail.append_to(buf, [float(v) for v in position_ned_m])
+        at = len(buf)
+        buf += self._after
+        north, east, down = (float(v) for v in setpoint_ned_m)
+        _TIME.pack_into(buf, at + self._sp_stamp, sec, nsec)
+        _POSE.pack_into(buf, at + self._sp_pose, east, north, -down, 0.0, 0.0, 0.0, 1.0)
+        return bytes(buf)

@@ -51,39 +51,3 @@ def marker_specs(model: VehicleModel) -> list[tuple[str, int, str, tuple, tuple]
     specs += [("thrust", 0, "line_list", (0.03, 0.0, 0.0), (0.9, 0.2, 0.1)),
               ("trail", 0, "line_strip", (0.02, 0.0, 0.0), (0.1, 0.8, 0.3))]
     return specs
-
-
-def new_reference_markers():
-    """``coquad/reference_markers`` (guidance's), world ENU: the reference path (the
-    position reference at the newest ``TRAIL_POINTS`` publications, a ``LINE_STRIP``) and the
-    mission's set-point (a ``SPHERE``)."""
-    from visualization_msgs.msg import Marker, MarkerArray
-    markers = MarkerArray()
-    for ns, kind, scale, rgb in (("reference", Marker.LINE_STRIP, (0.02, 0.0, 0.0),
-                                  (1.0, 1.0, 1.0)),
-                                 ("setpoint", Marker.SPHERE, (0.15, 0.15, 0.15),
-                                  (1.0, 0.9, 0.0))):
-        m = Marker()
-        m.header.frame_id = topics.WORLD_FRAME_ENU
-        m.ns, m.id, m.type, m.action = ns, 0, kind, Marker.ADD
-        m.scale.x, m.scale.y, m.scale.z = scale
-        m.color.r, m.color.g, m.color.b, m.color.a = (*rgb, 1.0)
-        markers.markers.append(m)
-    return markers
-
-
-def fill_reference_markers(markers, position_ned_m, setpoint_ned_m, sec: int, nsec: int):
-    """Add the position reference (NED [m]) to the path of ``new_reference_markers``' array
-    (its oldest point dropped beyond ``TRAIL_POINTS``) and place the set-point (NED [m])."""
-    from geometry_msgs.msg import Point
-    path, setpoint = markers.markers
-    for m in markers.markers:
-        m.header.stamp.sec, m.header.stamp.nanosec = sec, nsec
-    n, e, d = (float(v) for v in position_ned_m)
-    points = path.points       # in place, as the trail
-    points.append(Point(x=e, y=n, z=-d))
-    if len(points) > TRAIL_POINTS:
-        del points[0]
-    n, e, d = (float(v) for v in setpoint_ned_m)
-    setpoint.pose.position.x, setpoint.pose.position.y, setpoint.pose.position.z = e, n, -d
-    return markers

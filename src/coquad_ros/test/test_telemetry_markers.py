@@ -99,3 +99,48 @@ def test_the_markers_bytes_are_what_rclpy_reads_and_writes():
         n, e, d = x[ly.POSITION]
         last = msg.markers[-1].points[-1]
         assert (last.x, last.y, last.z) == (e, n, -d)
+
+
+def _reference_markers_object():
+    """Guidance's reference markers as rclpy message objects, the form the bytes replace: the
+    path (a line strip, the newest TRAIL_POINTS position references) and the set-point (a
+    sphere), world ENU."""
+    from visualization_msgs.msg import Marker, MarkerArray
+    markers = MarkerArray()
+    for ns, kind, scale, rgb in (("reference", Marker.LINE_STRIP, (0.02, 0.0, 0.0),
+                                  (1.0, 1.0, 1.0)),
+                                 ("setpoint", Marker.SPHERE, (0.15, 0.15, 0.15),
+                                  (1.0, 0.9, 0.0))):
+        m = Marker()
+        m.header.frame_id = topics.WORLD_FRAME_ENU
+        m.ns, m.id, m.type, m.action = ns, 0, kind, Marker.ADD
+        m.scale.x, m.scale.y, m.scale.z = scale
+        m.color.r, m.color.g, m.color.b, m.color.a = (*rgb, 1.0)
+        markers.markers.append(m)
+    return markers
+
+
+def test_reference_markers_are_the_path_and_the_set_point_rclpy_reads():
+    from geometry_msgs.msg import Point
+    from rclpy.serialization import deserialize_message, serialize_message
+    from visualization_msgs.msg import MarkerArray
+
+    from coquad_ros.marker_wire import ReferenceMarkerWriter
+    writer, expected = ReferenceMarkerWriter(), _reference_markers_object()
+    path, setpoint = expected.markers
+    rng = np.random.default_rng(11)
+    for _ in range(2 * telemetry.TRAIL_POINTS + 30):     # past a slide of the window
+        pos, sp = rng.normal(size=3) * 20.0, rng.normal(size=3) * 20.0
+        sec, nsec = int(rng.integers(0, 2**31)), int(rng.integers(0, 10**9))
+        mine = writer.pack(pos, sp, sec, nsec)
+        for m in expected.markers:
+            m.header.stamp.sec, m.header.stamp.nanosec = sec, nsec
+        path.points.append(Point(x=float(pos[1]), y=float(pos[0]), z=float(-pos[2])))
+        del path.points[:-telemetry.TRAIL_POINTS]
+        setpoint.pose.position.x, setpoint.pose.position.y = float(sp[1]), float(sp[0])
+        setpoint.pose.position.z = float(-sp[2])
+        theirs = serialize_message(expected)
+        assert len(mine) == len(theirs)
+        assert deserialize_message(mine, MarkerArray) == deserialize_message(theirs,
+                                                                             MarkerArray)
+    assert len(path.points) == telemetry.TRAIL_POINTS
