@@ -101,23 +101,24 @@ def reader(how: str, seconds: float) -> None:
     print(json.dumps({"taken": taken[0]}), flush=True)
 
 
-def defaults_profile() -> Path:
-    """The graph's profile without its default writer (Fast DDS's writer defaults)."""
+def defaults_profile(directory: Path) -> Path:
+    """The graph's profile without its default writer (Fast DDS's writer defaults), written
+    into ``directory``."""
     from coquad_bringup import config
     tree = ET.parse(config.fastdds_profile_file())
     profiles = tree.getroot().find("{http://www.eprosima.com}profiles")
     for w in list(profiles):
         if w.get("is_default_profile") == "true" and w.tag.endswith("data_writer"):
             profiles.remove(w)
-    path = Path(tempfile.mkdtemp()) / "fastdds_writer_defaults.xml"
+    path = directory / "fastdds_writer_defaults.xml"
     tree.write(path)
     return path
 
 
-def run(arm: str, readers: int, rate_hz: float, seconds: float, warm_s: float = 3.0) -> dict:
-    from coquad_bringup import config
-    env = dict(os.environ, FASTDDS_DEFAULT_PROFILES_FILE=str(
-        defaults_profile() if arm == "fast_dds_defaults" else config.fastdds_profile_file()))
+def run(arm: str, readers: int, rate_hz: float, seconds: float, profile: Path,
+        warm_s: float = 3.0) -> dict:
+    """One run of ``arm`` with the Fast DDS profile file ``profile``."""
+    env = dict(os.environ, FASTDDS_DEFAULT_PROFILES_FILE=str(profile))
     how = arm if arm in ARMS["reader"] else "spin_once"
     me = [sys.executable, __file__]
     rs = [subprocess.Popen(me + ["--role", "reader", "--how", how,
@@ -152,16 +153,22 @@ def main() -> None:
     ap.add_argument("--rounds", type=int, default=3)
     ap.add_argument("--domain-id", type=int, default=118)
     a = ap.parse_args()
+    if a.readers < 1 or a.rounds < 1 or a.rate <= 0.0 or a.seconds <= 0.0:
+        ap.error("--readers and --rounds must be at least 1, --rate and --seconds positive")
     if a.role == "writer":
         return writer(a.rate, a.seconds)
     if a.role == "reader":
         return reader(a.how, a.seconds)
     os.environ["ROS_DOMAIN_ID"] = str(a.domain_id)
     os.environ.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
+    from coquad_bringup import config
+    scratch = tempfile.TemporaryDirectory()
+    defaults = defaults_profile(Path(scratch.name))
     results: dict[str, list[dict]] = {arm: [] for arm in ARMS[a.arm]}
     for r in range(a.rounds):
         for arm in (ARMS[a.arm] if r % 2 == 0 else ARMS[a.arm][::-1]):
-            res = run(arm, a.readers, a.rate, a.seconds)
+            profile = defaults if arm == "fast_dds_defaults" else config.fastdds_profile_file()
+            res = run(arm, a.readers, a.rate, a.seconds, profile)
             results[arm].append(res)
             print(f"  round {r + 1} {arm}: writer {res['us'][0]:.1f} us, readers "
                   + ", ".join(f"{u:.1f}" for u in res["us"][1:]) + " us a message", flush=True)

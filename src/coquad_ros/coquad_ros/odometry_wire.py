@@ -30,6 +30,9 @@ class OdometryWriter:
 
     def __init__(self, frame_id: str = topics.WORLD_FRAME_ENU,
                  child_frame_id: str = topics.BODY_FRAME_FLU) -> None:
+        for name in (frame_id, child_frame_id):
+            if "\x00" in name:
+                raise ValueError(f"frame id {name!r}: a CDR string holds no NUL")
         frame, child = frame_id.encode() + b"\x00", child_frame_id.encode() + b"\x00"
         pos = 16 + len(frame)
         pad_child = cdr_pad(pos, 4)

@@ -53,3 +53,10 @@ def test_other_frame_ids_move_the_padding():
         back = deserialize_message(w.pack(x, q, 1, 2), Odometry)
         assert (back.header.frame_id, back.child_frame_id) == (frame, child)
         assert back.pose == _object(x, q, 1, 2).pose and back.twist == _object(x, q, 1, 2).twist
+
+
+def test_refuses_a_frame_id_cdr_cannot_hold():
+    import pytest
+    for frame, child in (("ma\x00p", "base_link"), ("map", "\x00")):
+        with pytest.raises(ValueError, match="NUL"):
+            OdometryWriter(frame, child)
