@@ -287,12 +287,14 @@ class StandInController(Node):
             self._answer(state, self.refs.get(state.step - 1, msg))
 
     def _on_state(self, msg: SystemState) -> None:
-        if msg.step == 0 or not self.refs:
-            self._answer(msg, None)        # before the first reference: zero thrust
-        elif msg.step - 1 in self.refs or max(self.refs) >= msg.step - 1:
+        if msg.step == 0:
+            self._answer(msg, None)        # no state before it, no reference: zero thrust
+        elif self.refs and max(self.refs) >= msg.step - 1:
             self._answer(msg, self.refs.get(msg.step - 1, self.refs[max(self.refs)]))
         else:
-            self.pending = msg             # reference k-1 still on its way
+            # reference k-1 still on its way (the first ones too: guidance's writer may match
+            # this reader after the sim started), as the contract's controller waits
+            self.pending = msg
 
     def _answer(self, s: SystemState, ref: AttitudeReference | None) -> None:
         cmd = SystemCommand()
