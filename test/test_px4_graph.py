@@ -71,15 +71,16 @@ def _share(pkg: str) -> Path:
     return Path(get_package_share_directory(pkg))
 
 
-def _bridge(n: int, arm_file: Path) -> subprocess.Popen:
+def _bridge(n: int, arm_file: Path, log: Path) -> subprocess.Popen:
     """One bridge as a user starts it; ``arm_file`` last (a node's own section of a params
-    file has precedence over a bare ``-p``, so ``arm: true`` comes in a file)."""
+    file has precedence over a bare ``-p``, so ``arm: true`` comes in a file). Its output
+    goes to the file ``log``: a pipe no one reads would block the bridge once full."""
     params = [str(_share("coquad_bringup") / "config" / "coquad.yaml"),
               str(_share("coquad_px4") / "config" / "px4_bridge.yaml"), str(arm_file)]
     cmd = [sys.executable, "-m", "coquad_px4.bridge_node", "--ros-args", "-r",
            f"__ns:=/px4_{n}", *[a for p in params for a in ("--params-file", p)]]
-    return subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
-                            env=dict(os.environ))
+    with log.open("w") as out:
+        return subprocess.Popen(cmd, stdout=out, stderr=subprocess.STDOUT, env=dict(os.environ))
 
 
 def _archived(line: str) -> bool:
@@ -96,6 +97,19 @@ def _in_own_process(line: str, test_id: str) -> None:
                        text=True, timeout=TIMEOUT_S + 120.0)
     print(r.stdout[-1500:])
     assert r.returncode == 0, f"PX4 {line} flight (own process):\n{r.stdout[-6000:]}"
+
+
+def _vehicles_side(plant: Px4StandInPlant, logs: list[Path]) -> str:
+    """What the stand-in PX4s and the bridges saw, for a failure's message."""
+    lines = [f"stand-in at step {plant.step}, {plant.lockstep_timeouts} lockstep time-outs"]
+    for v in plant.vehicles:
+        c = v.cmdr
+        lines.append(f"px4_{v.n}: nav_state {c.nav_state}, arming {c.arming_state}, "
+                     f"offboard losses {c.offboard_losses}, land commands {c.land_commands}, "
+                     f"late ticks {c.late_ticks}")
+    for log in logs:
+        lines += [f"--- {log.name}:", *log.read_text(errors="replace").splitlines()[-15:]]
+    return "\n".join(lines)
 
 
 @pytest.mark.parametrize("px4_release", FLOWN_LINES)
@@ -131,7 +145,8 @@ def test_two_agents_fly_the_setpoint_mission_through_px4_bridges(px4_release, re
     arm_file = tmp_path / "arm.yaml"
     arm_file.write_text("/**/px4_bridge:\n  ros__parameters:\n    arm: true\n"
                         f"    use_sim_time: true\n    px4_release: \"{px4_release}\"\n")
-    bridges = [_bridge(1, arm_file), _bridge(2, arm_file)]
+    logs = [tmp_path / f"px4_bridge_{n}.log" for n in (1, 2)]
+    bridges = [_bridge(n, arm_file, log) for n, log in zip((1, 2), logs)]
     launcher = WatchedLauncher(start_launcher(
         tmp_path / "run", ros_domain, "--without", "sim", "--duration", str(duration_s),
         "--no-report", "--sensing", "odometry", "--set", "estimator:step_source=odometry",
@@ -144,7 +159,7 @@ def test_two_agents_fly_the_setpoint_mission_through_px4_bridges(px4_release, re
             f"\n{launcher.output}")
         code = launcher.wait(TIMEOUT_S, "end of the mission flown through the PX4 bridges")
         assert code in ((0,) if full else (0, EXIT_OUT_OF_TOLERANCE)), (
-            f"launcher exit {code}:\n{launcher.output}")
+            f"launcher exit {code}:\n{launcher.output}\n{_vehicles_side(plant, logs)}")
         assert plant.finished.is_set(), f"plant at step {plant.step} of {plant.final_step}"
         x = plant.last_state
         horizontal = math.dist(x[0:2], GOAL_XY_NED_M)

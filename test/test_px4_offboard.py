@@ -140,6 +140,22 @@ def test_stop_heartbeat_action_leaves_it_to_px4_failsafe():
     assert loop.px4.offboard_losses == 1 and loop.px4.nav_state == ob.NAV_STATE_AUTO_LAND
 
 
+def test_a_stalled_standin_reads_its_queued_heartbeats_before_it_judges_a_loss():
+    """The stand-in's own stall is not a heartbeat loss; the bridge's silence still is."""
+    px4 = StandInCommander(2)
+    px4.nav_state, px4.arming_state = ob.NAV_STATE_OFFBOARD, ob.ARMING_STATE_ARMED
+    px4.on_heartbeat(0.0, True)
+    px4.tick(0.05)
+    px4.tick(1.3)                      # its own loop ran nothing for 1.25 s: no judgement
+    assert px4.nav_state == ob.NAV_STATE_OFFBOARD and px4.late_ticks == 1
+    px4.on_heartbeat(1.3, True)        # the heartbeats queued meanwhile, read
+    px4.tick(1.35)
+    assert px4.offboard_losses == 0
+    for t in (1.4, 1.6, 1.8, 2.0, 2.2, 2.4):     # on time, the bridge silent: lost past 1 s
+        px4.tick(t)
+    assert px4.offboard_losses == 1 and px4.nav_state == ob.NAV_STATE_AUTO_LAND
+
+
 def test_land_and_disarm_on_request():
     loop = Loop()
     loop.seq.request_engage()

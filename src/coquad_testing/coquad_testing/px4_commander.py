@@ -14,6 +14,10 @@ VehicleCommand / VehicleCommandAck / VehicleStatus message definitions):
   once landed (COM_DISARM_LAND);
 * in offboard and armed it applies the *last* setpoint while the heartbeat flows; after
   COM_OF_LOSS_T without heartbeat it leaves offboard for its failsafe, modelled as Land.
+  A tick that comes more than ``TICK_STALL_S`` after the previous one judges no loss: the
+  stand-in itself stalled (it lives in the test's process: its GIL, a garbage collection of
+  all the test holds), and the heartbeats that came meanwhile still wait to be read. PX4 has
+  its own CPU and would have read them; the next tick, on time, judges.
 
 Simplifications, on purpose: no pre-arm checks, no estimator, Land mode is a constant
 ``land_thrust_n`` with zero torque (PX4 would fly its own attitude and descent controllers).
@@ -41,6 +45,8 @@ NAV_STATE_AUTO_LOITER = 4
 OFFBOARD_PROOF_S = 0.5
 #: [s] COM_OF_LOSS_T default: offboard signal lost after this long without heartbeat.
 COM_OF_LOSS_T_S = 1.0
+#: [s] a ``tick`` later than this after the previous one judges no offboard loss.
+TICK_STALL_S = 0.25
 
 
 class StandInCommander:
@@ -59,6 +65,8 @@ class StandInCommander:
         self.offboard_refusals = 0
         self.ignored_commands = 0
         self.offboard_losses = 0
+        self.late_ticks = 0
+        self._last_tick_s: float | None = None
         self.land_commands = 0
 
     @property
@@ -118,7 +126,12 @@ class StandInCommander:
         return RESULT_UNSUPPORTED
 
     def tick(self, now_s: float) -> None:
-        """Offboard loss (COM_OF_LOSS_T) -> Land; landed in Land -> disarm."""
+        """Offboard loss (COM_OF_LOSS_T) -> Land, judged on a tick on time (module docstring)."""
+        late = self._last_tick_s is not None and now_s - self._last_tick_s > TICK_STALL_S
+        self._last_tick_s = now_s
+        if late:
+            self.late_ticks += 1
+            return
         if self.nav_state == NAV_STATE_OFFBOARD and not self.heartbeat_fresh(
                 now_s, COM_OF_LOSS_T_S):
             self.offboard_losses += 1
