@@ -46,6 +46,8 @@ class Probe:
         self.t_state: dict[int, float] = {}
         self.count: dict[int, int] = {}
         self.latency_s: list[float] = []
+        self.over_steps: list[int] = []          # steps answered later than ``period_s``
+        self.period_s = float("inf")
         self.sim_diag: dict[str, str] = {}
         self.node.create_subscription(SystemState, topics.STATE, self._on_state, qos.CONTROL)
         for j in range(n_agents):
@@ -78,7 +80,10 @@ class Probe:
             return
         self.count[k] += 1
         if self.count[k] == self.n:
-            self.latency_s.append(time.monotonic() - self.t_state[k])
+            latency = time.monotonic() - self.t_state[k]
+            self.latency_s.append(latency)
+            if latency > self.period_s:
+                self.over_steps.append(k)
 
     def _on_diag(self, msg) -> None:
         for s in msg.status:
@@ -98,9 +103,24 @@ def pct(xs: list[float], p: float) -> float:
     return s[min(len(s) - 1, int(round(p / 100.0 * (len(s) - 1))))]
 
 
+def where(steps: list[int], rate_hz: float) -> dict[str, int]:
+    """Where the steps answered later than a period fall: the first 0.1 s, the steps of the
+    25-step telemetry (k = 0, 1 mod 25), each second's first steps (k = 0..2 mod rate), the
+    rest."""
+    start = round(0.1 * rate_hz)
+    second = round(rate_hz)
+    out = {"start": 0, "k%25<2": 0, "k%rate<3": 0, "other": 0}
+    for k in steps:
+        key = ("start" if k < start else "k%rate<3" if k % second < 3
+               else "k%25<2" if k % 25 < 2 else "other")
+        out[key] += 1
+    return out
+
+
 def run(rate_hz: float, duration_s: float, domain_id: int, out: Path, n: int,
         extra=()) -> dict:
     probe = Probe(n, domain_id)
+    probe.period_s = 1.0 / rate_hz
     try:
         rc, log = common.fly(n, duration_s, out, domain_id,
                              ["--mode", "realtime", "--set", f"**:control_rate_hz={rate_hz}",
@@ -126,6 +146,8 @@ def run(rate_hz: float, duration_s: float, domain_id: int, out: Path, n: int,
             "mean_ms": statistics.fmean(lat) * 1e3 if lat else None,
             "missed_pct_sim": 100.0 * max(missing) / steps, "missing": missing, "late": late,
             "over_period_pct_probe": 100.0 * over / max(1, len(lat)),
+            "over_where": where(probe.over_steps, rate_hz),
+            "ticks": {k: d.get(k) for k in ("ticks_late", "ticks_skipped", "tick_late_max_ms")},
             "rate_in_logs": rate_seen}
 
 
@@ -168,7 +190,8 @@ def main() -> None:
                    f"{r['over_period_pct_probe']:.3f} %"] for r in res])
     for r in res:
         print(f"  {r['rate_hz']:g} Hz: sim missing per agent {r['missing']}, late {r['late']}, "
-              f"rate in node logs {r['rate_in_logs']}")
+              f"rate in node logs {r['rate_in_logs']}; over a period (probe): {r['over_where']}; "
+              f"sim step timer {r['ticks']}")
     if a.json:
         a.json.write_text(json.dumps(res, indent=1))
 

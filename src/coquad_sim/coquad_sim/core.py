@@ -94,6 +94,7 @@ class SimFacts:
     waiting_for: str = "the start"
     writers: tuple[tuple[str, int], ...] = ()
     status_ack_timeouts: int = 0
+    ticks: object = None             # real time: the step timer's ``TickTiming``
 
 
 class SimCore:
@@ -272,6 +273,9 @@ class SimCore:
             ("status_ack_timeouts", facts.status_ack_timeouts),
             *facts.writers,
         ]
+        if facts.ticks is not None:
+            values += [("ticks_late", facts.ticks.late), ("ticks_skipped", facts.ticks.skipped),
+                       ("tick_late_max_ms", round(facts.ticks.late_max_s * 1e3, 3))]
         br, ar = facts.barrier, facts.arrivals
         for j in range(n):
             a = f"agent_{j + 1}."

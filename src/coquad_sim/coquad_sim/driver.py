@@ -17,7 +17,8 @@ its periodic status go out once every agent has answered the step, when the chai
 until the next tick (at the next tick, before its state, if an agent has not): published
 with the state, they ran before the controller on its CPU (the real-time set-up puts the
 chain on one CPU at one priority) and made the chain late. ``wall`` is the wall clock [s]
-(monotonic) of the timeouts, the pacing, the step rate and, in real time, the watchdog.
+(monotonic) of the timeouts, the pacing, the step rate and, in real time, the watchdog and
+the step timer's schedule (``TickTiming``: the timer runs on the same monotonic clock).
 """
 
 from __future__ import annotations
@@ -28,7 +29,14 @@ from typing import Protocol
 
 from coquad_model.status import Event, Status
 from coquad_sim.core import SimCore, SimFacts, SimStep
-from coquad_sim.lockstep import Arrival, LostPacer, RealtimeArrivals, RecordGate, StepBarrier
+from coquad_sim.lockstep import (
+    Arrival,
+    LostPacer,
+    RealtimeArrivals,
+    RecordGate,
+    StepBarrier,
+    TickTiming,
+)
 
 
 class SimOutput(Protocol):
@@ -66,6 +74,7 @@ class SimDriver:
         self.ack_timeouts = ack_timeouts     # changed reports not acknowledged in time
         self.lockstep = c.mode == "lockstep"
         self.barrier, self.arrivals = StepBarrier(n), RealtimeArrivals(n)
+        self.ticks = TickTiming(core.period_s)
         self.gate, self.pacer = RecordGate(c.record_window_steps), LostPacer(core.rate_hz)
         self._diag_steps = max(1, round(c.diagnostics_period_s * core.rate_hz))
         self._running = self._finished = False
@@ -115,6 +124,7 @@ class SimDriver:
         self._emit(self.core.start(0.0 if self.lockstep else self.wall()))
         if self._running and not self.lockstep:
             self.output.ticking(True)
+            self.ticks.begin(self.wall())
 
     def _finish(self) -> None:
         self._publish_deferred()
@@ -158,6 +168,7 @@ class SimDriver:
     def tick(self) -> None:
         """Real time: the step timer."""
         if self._running:
+            self.ticks.tick(self.wall())
             self.arrivals.tick(self.core.step)
             self._publish_deferred()
             self._advance(())
@@ -308,5 +319,6 @@ class SimDriver:
             "finished" if self._finished else "running" if self._running else "idle", rate,
             self._ignored_idle, self._ignored_dead, self.gate.waits, self.gate.recorded,
             tuple(self._dead), tuple(self._conflicts), self.barrier, self.arrivals,
-            self.waiting_for, self.writer_values(), self.ack_timeouts())
+            self.waiting_for, self.writer_values(), self.ack_timeouts(),
+            None if self.lockstep else self.ticks)
         self.output.diagnostics(self.core.status(facts), self.core.stamp_ns(step))

@@ -1,4 +1,4 @@
-"""Bookkeeping of command arrivals: the lockstep barrier and real-time lateness counters.
+"""Bookkeeping of command arrivals and ticks: the lockstep barrier, real-time lateness counters.
 
 Pure and clock-free (docs/interfaces.md, "The step protocol"). Agent indices are 0-based here;
 the node names agents 1-based (``agent_j``).
@@ -120,6 +120,45 @@ class RealtimeArrivals:
         for j in range(self.n_agents):
             if self.last_step[j] < published_step:
                 self.missing[j] += 1
+
+
+class TickTiming:
+    """Real time: the step timer's ticks against their schedule ``t0 + n period_s`` (the timer
+    and the times given here on one monotonic clock).
+
+    rcl calls a timer once however late it is and skips the periods already past
+    (``rcl_timer_call``): ``skipped`` counts those (the sim fell behind the wall clock by as
+    many steps); ``late`` the ticks that came more than half a period after their time (the
+    state went out with less than half a period left for its commands); ``late_max_s`` the
+    latest.
+    """
+
+    def __init__(self, period_s: float) -> None:
+        self.period_s = period_s
+        self.late = 0
+        self.skipped = 0
+        self.late_max_s = 0.0
+        self._t0_s: float | None = None
+        self._n = 0
+
+    def begin(self, t0_s: float) -> None:
+        """The timer was created at ``t0_s``: its first tick is due a period later."""
+        self._t0_s, self._n = t0_s, 0
+
+    def tick(self, now_s: float) -> float:
+        """A tick at ``now_s``; returns how late it came [s] against the newest period due."""
+        if self._t0_s is None:
+            return 0.0
+        self._n += 1
+        behind = now_s - (self._t0_s + self._n * self.period_s)
+        if behind >= self.period_s:
+            missed = int(behind // self.period_s)
+            self.skipped += missed
+            self._n += missed
+            behind -= missed * self.period_s
+        self.late_max_s = max(self.late_max_s, behind)
+        self.late += behind > 0.5 * self.period_s
+        return behind
 
 
 class RecordGate:

@@ -12,6 +12,7 @@ from __future__ import annotations
 from functools import partial
 
 from rcl_interfaces.msg import SetParametersResult
+from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
 from std_srvs.srv import Trigger
 
@@ -160,7 +161,9 @@ class SimNode(Node):
 
     def ticking(self, on: bool) -> None:
         if on:
-            self._step_timer = self.create_timer(self.core.period_s, self.driver.tick)
+            # steady: the driver's monotonic clock, which ``TickTiming`` measures the ticks on
+            self._step_timer = self.create_timer(self.core.period_s, self.driver.tick,
+                                                 clock=Clock(clock_type=ClockType.STEADY_TIME))
         elif self._step_timer is not None:
             self._step_timer.cancel()
 

@@ -43,6 +43,7 @@ class Output:
 
     def diagnostics(self, status, stamp_ns: int) -> None:
         self.statuses.append(dict(status.values)["state"])
+        self.values = dict(status.values)
         self.order.append(("status", dict(status.values)["step"]))
 
     def log(self, event) -> None:
@@ -52,12 +53,12 @@ class Output:
         self.ticking_calls.append(on)
 
 
-def _driver(**values) -> tuple[SimDriver, Graph, Output]:
+def _driver(wall=lambda: 0.0, **values) -> tuple[SimDriver, Graph, Output]:
     v = {s.name: s.default for s in SIM_NODE_PARAMETERS}
     v.update(values)
     core = SimCore(v)
     graph, out = Graph(), Output()
-    return SimDriver(core, graph, out, wall=lambda: 0.0), graph, out
+    return SimDriver(core, graph, out, wall=wall), graph, out
 
 
 def _answer(d: SimDriver, step: int) -> None:
@@ -144,3 +145,25 @@ def test_real_time_telemetry_goes_out_when_every_agent_has_answered():
         d.tick()
         assert out.order[-1] == ("state", k + 1)       # the tick: the state alone
     assert any(kind == "status" for kind, _ in out.order[1:])
+
+
+def test_real_time_status_counts_the_late_and_skipped_ticks():
+    """The step timer's ticks against t0 + n period: one 0.6-period late (late), one 2.3
+    periods late (rcl skipped two periods: skipped, and late by 0.3 of the newest), on time
+    again after it; lockstep has no such values."""
+    clock = [10.0]
+    d, _, out = _driver(wall=lambda: clock[0], mode="realtime", duration_s=1.0,
+                        diagnostics_period_s=10.0)
+    period = d.core.period_s
+    d.request_start()
+    for n, behind in ((1, 0.0), (2, 0.6), (3, 0.1), (6, 0.3), (7, 0.0)):
+        clock[0] = 10.0 + (n + behind) * period
+        d.tick()
+    d.publish_diagnostics()
+    v = out.values
+    assert (v["ticks_late"], v["ticks_skipped"]) == (1, 2)
+    assert v["tick_late_max_ms"] == round(0.6 * period * 1e3, 3)
+    d, _, out = _driver(duration_s=1.0)
+    d.request_start()
+    d.publish_diagnostics()
+    assert "ticks_late" not in out.values

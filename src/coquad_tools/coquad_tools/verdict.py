@@ -26,7 +26,8 @@ Findings, each from the record or from how the launcher ended the run (run.json 
 - ``out_of_tolerance``: a mission metric outside its tolerance (``Tolerances``, at least the
   sensing profile's position accuracy: ``for_sensing``);
 - ``realtime`` (a note, no status of its own): the late and missing commands of a real-time
-  run, which the sim replaced by the previous command;
+  run, which the sim replaced by the previous command, and the periods its step timer
+  skipped;
 - ``writers`` (a note): messages refused from a writer the graph did not name yet, or of a
   step another writer had already given;
 - ``goals`` (a note): the set-point the mission was judged against is not the goal of
@@ -217,17 +218,24 @@ def _failsafe_findings(f: Flight, intervals, counts, excused: dict[str, int]) ->
 
 
 def _realtime_notes(f: Flight, m: dict) -> list[dict]:
-    """Real time drops what comes late: the sim's late and missing commands, counted."""
+    """Real time drops what comes late: the sim's late and missing commands, and the periods
+    its step timer skipped (the plant fell behind the wall clock), counted."""
     if m["run"].get("mode") != "realtime" or not f.sim_status_history:
         return []
     last = f.sim_status_history[-1][1]
     late = sum(v for k, v in last.items() if k.endswith(".late") and isinstance(v, int))
     missing = sum(v for k, v in last.items() if k.endswith(".missing") and isinstance(v, int))
-    if not late and not missing:
+    skipped = last.get("ticks_skipped")
+    skipped = skipped if isinstance(skipped, int) else 0
+    if not late and not missing and not skipped:
         return []
-    return [{"kind": "realtime", "late": late, "missing": missing,
-             "text": f"real time: {late} late and {missing} missing agent commands (the sim "
-                     "held the previous command)"}]
+    text = (f"real time: {late} late and {missing} missing agent commands (the sim held the "
+            "previous command)")
+    if skipped:
+        text += (f"; the step timer skipped {skipped} periods (the plant fell that many steps "
+                 "behind the wall clock)")
+    return [{"kind": "realtime", "late": late, "missing": missing, "ticks_skipped": skipped,
+             "text": text}]
 
 
 def _writer_findings(f: Flight) -> list[dict]:
