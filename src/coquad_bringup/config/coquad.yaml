@@ -70,6 +70,11 @@
     # agent's failsafe: long, since a slow node is not a dead one (the launcher reports the deaths
     # it sees at once, coquad/node_event) ([0.001, 3600]; may change in flight)
     lockstep_timeout_s: 10.0
+    # [steps] realtime: the first steps are paced by the agents' answers, as in lockstep, before
+    # the step timer starts (the chain's first steps cost two to seven times a steady one, more
+    # than a 500 Hz period); the timer also starts when an answer takes lockstep_timeout_s; 0: the
+    # timer from step 0 ([0, 100000])
+    realtime_warmup_steps: 10
     # [steps] lockstep: run at most this far ahead of the recorder's coquad/record_progress (back-
     # pressure, so the record loses nothing); must stay below the writers' history (CONTROL,
     # TELEMETRY: 100); 0: off ([0, 90])

@@ -16,7 +16,10 @@ publishes k+1 (docs/interfaces.md, "The step protocol"). In real time a step's t
 its periodic status go out once every agent has answered the step, when the chain is idle
 until the next tick (at the next tick, before its state, if an agent has not): published
 with the state, they ran before the controller on its CPU (the real-time set-up puts the
-chain on one CPU at one priority) and made the chain late. ``wall`` is the wall clock [s]
+chain on one CPU at one priority) and made the chain late. A real-time run's first
+``realtime_warmup_steps`` are paced by the answers, as in lockstep, and the step timer starts
+at the last of them: the chain's first steps run its first-time paths, two to seven times a
+steady step. ``wall`` is the wall clock [s]
 (monotonic) of the timeouts, the pacing, the step rate and, in real time, the watchdog and
 the step timer's schedule (``TickTiming``: the timer runs on the same monotonic clock).
 """
@@ -86,6 +89,7 @@ class SimDriver:
         self._rejoin_until = 0.0           # [s] wall: after a respawn, wait for the answers
         self._conflicts: list[str] = []
         self._deferred: SimStep | None = None    # real time: telemetry due at the next tick
+        self._warming = False      # real time: the first steps, paced by the answers
         self._status_due = False                 # real time: the periodic status, likewise
 
     @property
@@ -120,11 +124,16 @@ class SimDriver:
     def start(self) -> None:
         self._running = True
         self._diag_step, self._diag_wall = 0, self.wall()
+        self._warming = not self.lockstep and self.core.config.realtime_warmup_steps > 0
         self.output.log(Event("start", "info", f"start: {self.core.config.mode}, t = 0"))
         self._emit(self.core.start(0.0 if self.lockstep else self.wall()))
-        if self._running and not self.lockstep:
-            self.output.ticking(True)
-            self.ticks.begin(self.wall())
+        if self._running and not self.lockstep and not self._warming:
+            self._start_ticking()
+
+    def _start_ticking(self) -> None:
+        self._warming = False
+        self.output.ticking(True)
+        self.ticks.begin(self.wall())
 
     def _finish(self) -> None:
         self._publish_deferred()
@@ -153,6 +162,8 @@ class SimDriver:
                 return
             now = self.core.sim_time_s
         else:
+            if self._warming and self.barrier.offer(j, step) is not Arrival.ACCEPTED:
+                return
             self.arrivals.offer(j, step, self.core.step)
             now = self.wall()
         if not self.core.offer(j, thrust_n, mx, my, mz, now):
@@ -164,6 +175,10 @@ class SimDriver:
                 self._advance(self.barrier.lost_agents())
         elif self.arrivals.answered(self.core.step):
             self._publish_deferred()       # the chain is idle until the next tick
+            if self._warming:
+                self._advance(())
+                if self._running and self.core.step >= self.core.config.realtime_warmup_steps:
+                    self._start_ticking()
 
     def tick(self) -> None:
         """Real time: the step timer."""
@@ -212,7 +227,7 @@ class SimDriver:
                 self.publish_diagnostics()
         if out.final:
             self._finish()
-        elif self.lockstep:
+        elif self.lockstep or self._warming:
             self.barrier.begin(out.step)
             self._published_wall = self.wall()
 
@@ -267,6 +282,12 @@ class SimDriver:
         """The slow timer: the recorder gone, foreign writers, dead or lost agents (paced at
         real time), the lockstep timeout; idle: autostart and the idle status."""
         now, c = self.wall(), self.core.config
+        if self._warming and (self._dead or now - self._published_wall > c.lockstep_timeout_s):
+            why = (f"{', '.join(sorted(self._dead))} dead" if self._dead else
+                   f"no answer in lockstep_timeout_s = {c.lockstep_timeout_s:g} s")
+            self.output.log(Event("warmup", "warning", f"step {self.core.step}: the warm-up "
+                                  f"ends early ({why}); the step timer starts"))
+            self._start_ticking()
         if self._running and self.lockstep:
             self._release_held()                 # the recorder may have gone away
             conflicts = self.graph.conflicts()

@@ -112,7 +112,8 @@ def test_real_time_telemetry_and_status_wait_for_the_next_tick():
     """With the state they would run before the controller on its CPU: in real time a step's
     telemetry and periodic status go out at the next tick, before its state, when an agent
     has not answered the step; in lockstep, and at the last step, with the state."""
-    d, _, out = _driver(mode="realtime", duration_s=0.02, diagnostics_period_s=0.01)
+    d, _, out = _driver(mode="realtime", duration_s=0.02, diagnostics_period_s=0.01,
+                        realtime_warmup_steps=0)
     assert d.request_start()[0]
     assert out.order == [("state", 0)]
     d.tick()
@@ -132,7 +133,8 @@ def test_real_time_telemetry_and_status_wait_for_the_next_tick():
 def test_real_time_telemetry_goes_out_when_every_agent_has_answered():
     """The chain is idle from the last agent's answer to the next tick: the step's telemetry
     and status go out then, not in front of the next state."""
-    d, _, out = _driver(mode="realtime", duration_s=0.04, diagnostics_period_s=0.01)
+    d, _, out = _driver(mode="realtime", duration_s=0.04, diagnostics_period_s=0.01,
+                        realtime_warmup_steps=0)
     assert d.request_start()[0]
     for k in range(3):
         d.command(0, k, 6.0, 0.0, 0.0, 0.0)
@@ -153,7 +155,7 @@ def test_real_time_status_counts_the_late_and_skipped_ticks():
     again after it; lockstep has no such values."""
     clock = [10.0]
     d, _, out = _driver(wall=lambda: clock[0], mode="realtime", duration_s=1.0,
-                        diagnostics_period_s=10.0)
+                        diagnostics_period_s=10.0, realtime_warmup_steps=0)
     period = d.core.period_s
     d.request_start()
     for n, behind in ((1, 0.0), (2, 0.6), (3, 0.1), (6, 0.3), (7, 0.0)):
@@ -167,3 +169,46 @@ def test_real_time_status_counts_the_late_and_skipped_ticks():
     d.request_start()
     d.publish_diagnostics()
     assert "ticks_late" not in out.values
+
+
+def test_real_time_steps_on_the_answers_through_the_warm_up_then_on_the_timer():
+    """The first realtime_warmup_steps are paced by the answers (no tick yet, a duplicate or
+    a future step does not advance); the timer starts with the last of them, and from then a
+    step waits for its tick whatever the answers."""
+    clock = [0.0]
+    d, _, out = _driver(wall=lambda: clock[0], mode="realtime", duration_s=1.0,
+                        realtime_warmup_steps=3)
+    d.request_start()
+    assert out.steps == [0] and out.ticking_calls == []
+    d.command(0, 0, 6.0, 0.0, 0.0, 0.0)
+    d.command(0, 0, 6.0, 0.0, 0.0, 0.0)           # a duplicate
+    d.command(1, 1, 6.0, 0.0, 0.0, 0.0)           # a future step
+    assert out.steps == [0]
+    for k in range(3):
+        _answer(d, k)
+    assert out.steps == [0, 1, 2, 3] and out.ticking_calls == [True]
+    _answer(d, 3)
+    assert out.steps == [0, 1, 2, 3]              # on the timer now
+    clock[0] += d.core.period_s
+    d.tick()
+    assert out.steps == [0, 1, 2, 3, 4]
+    d.publish_diagnostics()
+    assert out.values["agent_1.missing"] == 0 and out.values["ticks_late"] == 0
+
+
+def test_the_warm_up_ends_when_an_answer_takes_the_lockstep_timeout_or_a_node_dies():
+    clock = [0.0]
+    d, _, out = _driver(wall=lambda: clock[0], mode="realtime", duration_s=1.0,
+                        realtime_warmup_steps=10, lockstep_timeout_s=2.0)
+    d.request_start()
+    _answer(d, 0)
+    clock[0] = 1.9
+    d.check()
+    assert out.ticking_calls == []
+    clock[0] = 2.1
+    d.check()
+    assert out.ticking_calls == [True] and "warmup" in out.events and out.steps == [0, 1]
+    d, _, out = _driver(mode="realtime", duration_s=1.0, realtime_warmup_steps=10)
+    d.request_start()
+    d.node_event("controller", "died", True)
+    assert out.ticking_calls == [True]
