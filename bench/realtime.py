@@ -1,16 +1,24 @@
 #!/usr/bin/env python3
 """Real-time mode: state-to-last-command latency and missed control periods, 250 and 500 Hz.
 
-Flies the set-point mission with ``--mode realtime`` for ``--duration`` seconds per rate. A
-probe node in this process (same domain, CONTROL QoS) stamps, on its own monotonic clock, the
-arrival of ``coquad/state`` step k and of the last ``agent_j/cmd`` answering step k; the
-latency is the difference (both legs cross one hop to the probe, so its own delivery delay
-largely cancels). The sim's own counters on ``/diagnostics`` give the periods it missed: at a
-tick, an agent is *missing* when no command answering the state just integrated from has
-arrived (``agent_j.missing``), *late* when it answers an older step.
+Flies the set-point mission with ``--mode realtime`` for ``--duration`` seconds per rate and
+reads the sim's own counters on ``/diagnostics`` (its last status): the latency from each
+state's publish to the moment every agent had answered it (``answer_p50_ms``,
+``answer_p99_ms``, ``answer_max_ms``, on the sim's monotonic clock); the periods it missed: at
+a tick, an agent is *missing* when no command answering the state just integrated from has
+arrived (``agent_j.missing``), *late* when it answers an older step; and its step timer's
+ticks that never came (``ticks_skipped``: the sim itself stalled past a period, the plant fell
+behind the wall clock by as many steps), as a share of the wall clock's periods (steps +
+skipped).
+
+``--probe`` adds a node in this process (same domain, CONTROL QoS) that stamps, on its own
+clock, the arrival of ``coquad/state`` step k and of the last ``agent_j/cmd`` answering step
+k, a cross-check of the sim's latency from outside, and says where the steps answered later
+than a period fall; it adds a reader to each of those topics (one delivery more for the sim
+and the allocator a step, on the chain).
 
     python bench/realtime.py --rates 250 500 --duration 60 --domain-id 127
-    python bench/realtime.py --rates 250 500 --duration 60 --domain-id 127 --fifo 50
+    python bench/realtime.py --rates 500 --duration 15 --domain-id 127 --fifo 50 --cpu-latency 0
 """
 
 from __future__ import annotations
@@ -31,7 +39,7 @@ class Probe:
     """A node in this process on rclpy's default context (this process has no other), spun
     in a thread on the executor every coquad node spins."""
 
-    def __init__(self, n_agents: int, domain_id: int) -> None:
+    def __init__(self, n_agents: int, domain_id: int, chain: bool) -> None:
         from diagnostic_msgs.msg import DiagnosticArray
         import rclpy
 
@@ -49,10 +57,12 @@ class Probe:
         self.over_steps: list[int] = []          # steps answered later than ``period_s``
         self.period_s = float("inf")
         self.sim_diag: dict[str, str] = {}
-        self.node.create_subscription(SystemState, topics.STATE, self._on_state, qos.CONTROL)
-        for j in range(n_agents):
-            self.node.create_subscription(AgentCommand, topics.agent_command(j + 1),
-                                          self._on_cmd, qos.CONTROL)
+        if chain:
+            self.node.create_subscription(SystemState, topics.STATE, self._on_state,
+                                          qos.CONTROL)
+            for j in range(n_agents):
+                self.node.create_subscription(AgentCommand, topics.agent_command(j + 1),
+                                              self._on_cmd, qos.CONTROL)
         self.node.create_subscription(DiagnosticArray, topics.DIAGNOSTICS, self._on_diag,
                                       qos.TELEMETRY)
         self.ex = make_executor()
@@ -118,8 +128,8 @@ def where(steps: list[int], rate_hz: float) -> dict[str, int]:
 
 
 def run(rate_hz: float, duration_s: float, domain_id: int, out: Path, n: int,
-        extra=()) -> dict:
-    probe = Probe(n, domain_id)
+        extra=(), probe_chain: bool = False) -> dict:
+    probe = Probe(n, domain_id, probe_chain)
     probe.period_s = 1.0 / rate_hz
     try:
         rc, log = common.fly(n, duration_s, out, domain_id,
@@ -128,27 +138,31 @@ def run(rate_hz: float, duration_s: float, domain_id: int, out: Path, n: int,
         time.sleep(0.2)
     finally:
         probe.close()
-    lat = probe.latency_s
     d = probe.sim_diag
     steps = int(d.get("step", 0)) or 1
     missing = [int(d.get(f"agent_{j + 1}.missing", 0)) for j in range(n)]
     late = [int(d.get(f"agent_{j + 1}.late", 0)) for j in range(n)]
-    period = 1.0 / rate_hz
-    over = sum(1 for x in lat if x > period)
+    skipped = int(d.get("ticks_skipped", 0))
     # the rate must have reached every node: the logs name it
     logs = {p.stem: p.read_text(errors="replace") for p in (out / "logs").glob("*.log")}
     rate_seen = {k: (f"{rate_hz:g} Hz" in v) for k, v in logs.items()
                  if k in ("sim", "controller")}
-    return {"rate_hz": rate_hz, "rc": rc, "samples": len(lat), "steps": steps,
-            "p50_ms": pct(lat, 50) * 1e3 if lat else None,
-            "p99_ms": pct(lat, 99) * 1e3 if lat else None,
-            "max_ms": max(lat) * 1e3 if lat else None,
-            "mean_ms": statistics.fmean(lat) * 1e3 if lat else None,
-            "missed_pct_sim": 100.0 * max(missing) / steps, "missing": missing, "late": late,
-            "over_period_pct_probe": 100.0 * over / max(1, len(lat)),
-            "over_where": where(probe.over_steps, rate_hz),
-            "ticks": {k: d.get(k) for k in ("ticks_late", "ticks_skipped", "tick_late_max_ms")},
-            "rate_in_logs": rate_seen}
+    res = {"rate_hz": rate_hz, "rc": rc, "steps": steps,
+           "answered": int(d.get("answered_steps", 0)),
+           **{f"{k}_ms": float(d.get(f"answer_{k}_ms", "nan")) for k in ("p50", "p99", "max")},
+           "missed_pct_sim": 100.0 * max(missing) / steps, "missing": missing, "late": late,
+           "skipped_pct_sim": 100.0 * skipped / (steps + skipped),
+           "ticks": {k: d.get(k) for k in ("ticks_late", "ticks_skipped", "tick_late_max_ms")},
+           "rate_in_logs": rate_seen}
+    lat = probe.latency_s
+    if probe_chain and lat:
+        period = 1.0 / rate_hz
+        res["probe"] = {"samples": len(lat), "p50_ms": pct(lat, 50) * 1e3,
+                        "p99_ms": pct(lat, 99) * 1e3, "max_ms": max(lat) * 1e3,
+                        "mean_ms": statistics.fmean(lat) * 1e3,
+                        "over_period_pct": 100.0 * sum(x > period for x in lat) / len(lat),
+                        "over_where": where(probe.over_steps, rate_hz)}
+    return res
 
 
 def main() -> None:
@@ -169,6 +183,9 @@ def main() -> None:
                     help="passed to the launcher: the critical path on SCHED_FIFO P, one CPU")
     ap.add_argument("--cpu-latency", type=int, metavar="US", default=None,
                     help="passed to the launcher: CPU latency request (/dev/cpu_dma_latency)")
+    ap.add_argument("--probe", action="store_true",
+                    help="also stamp the state and the commands on a probe node (a reader more "
+                    "on each: the chain's cost rises)")
     a = ap.parse_args()
     from coquad_ros.graph import NODE_NAMES
     placement = placements.parse_placements(a.priority, a.cpus, NODE_NAMES, a.fifo)
@@ -179,19 +196,23 @@ def main() -> None:
     extra += ["--fifo", str(a.fifo)] if a.fifo is not None else []
     extra += ["--cpu-latency", str(a.cpu_latency)] if a.cpu_latency is not None else []
     extra += common.forward("--set", a.set)
-    res = [run(r, a.duration, a.domain_id, a.out / f"{r:g}", a.agents, extra)
+    res = [run(r, a.duration, a.domain_id, a.out / f"{r:g}", a.agents, extra, a.probe)
            for r in a.rates]
     print(f"\nreal-time mode, set-point mission, {a.duration:g} s, {a.agents} agents; latency = "
-          "state k published -> last agent_j/cmd of step k (probe clock)")
-    common.table(["control rate", "samples", "p50 [ms]", "p99 [ms]", "max [ms]",
-                  "missed periods (sim)", "latency > period (probe)"],
-                 [[f"{r['rate_hz']:g} Hz", str(r["samples"]), f"{r['p50_ms']:.2f}",
-                   f"{r['p99_ms']:.2f}", f"{r['max_ms']:.2f}", f"{r['missed_pct_sim']:.3f} %",
-                   f"{r['over_period_pct_probe']:.3f} %"] for r in res])
+          "state k published -> every agent has answered step k (the sim's clock)")
+    common.table(["control rate", "answered steps", "p50 [ms]", "p99 [ms]", "max [ms]",
+                  "missed periods", "skipped periods"],
+                 [[f"{r['rate_hz']:g} Hz", str(r["answered"]), f"{r['p50_ms']:.3f}",
+                   f"{r['p99_ms']:.3f}", f"{r['max_ms']:.2f}", f"{r['missed_pct_sim']:.3f} %",
+                   f"{r['skipped_pct_sim']:.3f} %"] for r in res])
     for r in res:
-        print(f"  {r['rate_hz']:g} Hz: sim missing per agent {r['missing']}, late {r['late']}, "
-              f"rate in node logs {r['rate_in_logs']}; over a period (probe): {r['over_where']}; "
-              f"sim step timer {r['ticks']}")
+        print(f"  {r['rate_hz']:g} Hz: missing per agent {r['missing']}, late {r['late']}, "
+              f"step timer {r['ticks']}, rate in node logs {r['rate_in_logs']}")
+        q = r.get("probe")
+        if q:
+            print(f"  probe: {q['samples']} samples, p50 {q['p50_ms']:.2f} ms, p99 "
+                  f"{q['p99_ms']:.2f} ms, max {q['max_ms']:.2f} ms, over a period "
+                  f"{q['over_period_pct']:.3f} % ({q['over_where']})")
     if a.json:
         a.json.write_text(json.dumps(res, indent=1))
 

@@ -95,6 +95,7 @@ class SimFacts:
     writers: tuple[tuple[str, int], ...] = ()
     status_ack_timeouts: int = 0
     ticks: object = None             # real time: the step timer's ``TickTiming``
+    answers: object = None           # real time: the steps' ``AnswerLatency``
 
 
 class SimCore:
@@ -276,6 +277,11 @@ class SimCore:
         if facts.ticks is not None:
             values += [("ticks_late", facts.ticks.late), ("ticks_skipped", facts.ticks.skipped),
                        ("tick_late_max_ms", round(facts.ticks.late_max_s * 1e3, 3))]
+        if facts.answers is not None:
+            a = facts.answers
+            values += [("answered_steps", a.count),
+                       *((f"answer_p{p}_ms", round(a.percentile_s(p) * 1e3, 3)) for p in (50, 99)),
+                       ("answer_max_ms", round(a.max_s * 1e3, 3))]
         br, ar = facts.barrier, facts.arrivals
         for j in range(n):
             a = f"agent_{j + 1}."

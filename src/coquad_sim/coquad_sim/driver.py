@@ -33,6 +33,7 @@ from typing import Protocol
 from coquad_model.status import Event, Status
 from coquad_sim.core import SimCore, SimFacts, SimStep
 from coquad_sim.lockstep import (
+    AnswerLatency,
     Arrival,
     LostPacer,
     RealtimeArrivals,
@@ -77,7 +78,7 @@ class SimDriver:
         self.ack_timeouts = ack_timeouts     # changed reports not acknowledged in time
         self.lockstep = c.mode == "lockstep"
         self.barrier, self.arrivals = StepBarrier(n), RealtimeArrivals(n)
-        self.ticks = TickTiming(core.period_s)
+        self.ticks, self.answers = TickTiming(core.period_s), AnswerLatency()
         self.gate, self.pacer = RecordGate(c.record_window_steps), LostPacer(core.rate_hz)
         self._diag_steps = max(1, round(c.diagnostics_period_s * core.rate_hz))
         self._running = self._finished = False
@@ -166,6 +167,7 @@ class SimDriver:
                 return
             self.arrivals.offer(j, step, self.core.step)
             now = self.wall()
+            self.answers.answered(self.arrivals.answered_step, now)
         if not self.core.offer(j, thrust_n, mx, my, mz, now):
             reason, count = self.core.rejection(j)
             self.output.log(Event("rejected", "warning", f"agent_{j + 1}: command of step "
@@ -211,6 +213,8 @@ class SimDriver:
 
     def _emit(self, out: SimStep) -> None:
         self.output.publish(out)
+        if not self.lockstep:
+            self.answers.sent(out.step, self.wall())
         defer = not self.lockstep and not out.final
         if defer:
             self._deferred = out
@@ -341,5 +345,5 @@ class SimDriver:
             self._ignored_idle, self._ignored_dead, self.gate.waits, self.gate.recorded,
             tuple(self._dead), tuple(self._conflicts), self.barrier, self.arrivals,
             self.waiting_for, self.writer_values(), self.ack_timeouts(),
-            None if self.lockstep else self.ticks)
+            None if self.lockstep else self.ticks, None if self.lockstep else self.answers)
         self.output.diagnostics(self.core.status(facts), self.core.stamp_ns(step))

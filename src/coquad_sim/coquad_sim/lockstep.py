@@ -6,7 +6,10 @@ the node names agents 1-based (``agent_j``).
 
 from __future__ import annotations
 
+from bisect import bisect_left
+from collections import deque
 from enum import Enum
+from itertools import accumulate
 
 
 class Arrival(Enum):
@@ -111,6 +114,11 @@ class RealtimeArrivals:
             return False
         return True
 
+    @property
+    def answered_step(self) -> int:
+        """The newest step every agent has answered (or a newer one); -1 before."""
+        return min(self.last_step)
+
     def answered(self, published_step: int) -> bool:
         """Has every agent answered ``published_step`` (or a newer step)?"""
         return min(self.last_step) >= published_step
@@ -159,6 +167,50 @@ class TickTiming:
         self.late_max_s = max(self.late_max_s, behind)
         self.late += behind > 0.5 * self.period_s
         return behind
+
+
+class AnswerLatency:
+    """Real time: how long each step took to be answered, from its state's publish to the
+    moment every agent had a command for that step or a newer one (one monotonic clock), the
+    state-to-command latency of the control loop measured at its two ends.
+
+    Kept as a histogram of ``BIN_S`` bins up to ``MAX_S`` (slower ones in the last bin, their
+    maximum exact): a constant cost per step, however long the run. A percentile is the upper
+    edge of its bin. Only the newest ``PENDING`` steps wait for their answers: a step still
+    unanswered after them (an agent lost) has no latency, its agent counts as missing
+    (``RealtimeArrivals``).
+    """
+
+    BIN_S = 25e-6
+    MAX_S = 0.1
+    PENDING = 64
+
+    def __init__(self) -> None:
+        self.count = 0
+        self.max_s = 0.0
+        self._bins = [0] * (round(self.MAX_S / self.BIN_S) + 1)
+        self._pending: deque[tuple[int, float]] = deque(maxlen=self.PENDING)
+
+    def sent(self, step: int, now_s: float) -> None:
+        """State ``step`` went out at ``now_s``."""
+        self._pending.append((step, now_s))
+
+    def answered(self, step: int, now_s: float) -> None:
+        """Every agent has answered ``step`` or a newer one, at ``now_s``."""
+        pending = self._pending
+        while pending and pending[0][0] <= step:
+            latency = now_s - pending.popleft()[1]
+            self.count += 1
+            self.max_s = max(self.max_s, latency)
+            self._bins[min(int(latency / self.BIN_S), len(self._bins) - 1)] += 1
+
+    def percentile_s(self, p: float) -> float:
+        """The ``p``-th percentile (0 < p <= 100) [s]: its bin's upper edge (the maximum if
+        it is in the last bin); 0 before the first answer."""
+        if not self.count:
+            return 0.0
+        i = bisect_left(list(accumulate(self._bins)), p / 100.0 * self.count)
+        return self.max_s if i == len(self._bins) - 1 else min(self.max_s, (i + 1) * self.BIN_S)
 
 
 class RecordGate:

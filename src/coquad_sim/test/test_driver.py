@@ -8,6 +8,7 @@ from __future__ import annotations
 from coquad_sim.config import SIM_NODE_PARAMETERS
 from coquad_sim.core import SimCore
 from coquad_sim.driver import SimDriver
+from coquad_sim.lockstep import AnswerLatency
 
 
 class Graph:
@@ -169,6 +170,40 @@ def test_real_time_status_counts_the_late_and_skipped_ticks():
     d.request_start()
     d.publish_diagnostics()
     assert "ticks_late" not in out.values
+
+
+def test_real_time_status_gives_the_latency_from_each_state_to_its_last_command():
+    """States out at each tick, answered 0.3 ms (agent 1) and 0.4 ms (agent 2) later, one
+    step answered only after the next tick (at 1.05 periods): the latency is the last
+    agent's, the late one in the maximum; lockstep has no such values."""
+    clock = [0.0]
+    d, _, out = _driver(wall=lambda: clock[0], mode="realtime", duration_s=1.0,
+                        diagnostics_period_s=10.0, realtime_warmup_steps=0)
+    period, hover = d.core.period_s, d.core.model.weight_n / 2
+    d.request_start()
+    for k in range(10):
+        t0 = k * period
+        clock[0] = t0 + 0.3e-3
+        d.command(0, k, hover, 0.0, 0.0, 0.0)
+        if k != 5:
+            clock[0] = t0 + 0.4e-3
+            d.command(1, k, hover, 0.0, 0.0, 0.0)
+        clock[0] = t0 + period
+        if k == 5:
+            d.tick()
+            clock[0] = t0 + 1.05 * period
+            d.command(1, k, hover, 0.0, 0.0, 0.0)       # late: state 6 is out
+        else:
+            d.tick()
+    d.publish_diagnostics()
+    v = out.values
+    assert v["answered_steps"] == 10 and v["agent_2.late"] == 1
+    assert 0.4 <= v["answer_p50_ms"] <= 0.4 + 1e3 * AnswerLatency.BIN_S
+    assert v["answer_max_ms"] == round(1.05 * period * 1e3, 3) == v["answer_p99_ms"]
+    d, _, out = _driver(duration_s=1.0)
+    d.request_start()
+    d.publish_diagnostics()
+    assert "answer_p99_ms" not in out.values
 
 
 def test_real_time_steps_on_the_answers_through_the_warm_up_then_on_the_timer():

@@ -1,7 +1,10 @@
-"""Lockstep back-pressure (RecordGate) and real-time pacing while every agent is lost
-(LostPacer): the pure bookkeeping of coquad_sim.lockstep."""
+"""Lockstep back-pressure (RecordGate), real-time pacing while every agent is lost
+(LostPacer) and the real-time answers' latency (AnswerLatency): the pure bookkeeping of
+coquad_sim.lockstep."""
 
-from coquad_sim.lockstep import LostPacer, RecordGate
+import numpy as np
+
+from coquad_sim.lockstep import AnswerLatency, LostPacer, RecordGate
 
 
 def test_the_sim_runs_at_most_the_window_ahead_of_the_recorder():
@@ -44,3 +47,37 @@ def test_a_lost_agent_answering_the_previous_state_is_awaited_for_the_current_on
     assert b.offer(0, 5) is Arrival.ACCEPTED and not b.complete
     assert b.offer(1, 5) is Arrival.ACCEPTED and b.complete
     assert b.duplicate == [0, 0]
+
+
+def test_the_answer_latency_percentiles_are_within_a_bin_of_the_exact_ones():
+    """2000 steps answered after lognormal latencies (some past MAX_S): p50 and p99 within one
+    bin above numpy's exact percentiles (the rank's sample, never below it), the maximum
+    exact; a step answered by a newer step's commands is answered then."""
+    rng = np.random.default_rng(7)
+    lat = rng.lognormal(np.log(0.5e-3), 0.8, 2000)
+    lat[::400] = 0.15                                  # beyond the last bin's edge
+    a = AnswerLatency()
+    assert a.percentile_s(99) == 0.0 and a.count == 0
+    for k, dt in enumerate(lat):
+        a.sent(k, float(k))
+        a.answered(k - 1, k + dt / 2)                   # an older step: not this one
+        a.answered(k, k + dt)
+    lat = np.array([(k + dt) - k for k, dt in enumerate(lat)])   # as the clock rounds them
+    assert a.count == 2000 and a.max_s == lat.max()
+    for p in (50, 99):
+        exact = np.sort(lat)[int(np.ceil(p / 100 * len(lat))) - 1]
+        assert exact <= a.percentile_s(p) <= exact + AnswerLatency.BIN_S
+    assert a.percentile_s(100) == lat.max()
+    b = AnswerLatency()
+    b.sent(0, 0.0)
+    b.sent(1, 0.002)
+    b.answered(1, 0.0025)                              # commands of step 1 answer step 0 too
+    assert b.count == 2 and b.max_s == 0.0025
+
+
+def test_a_step_never_answered_leaves_the_pending_window_without_a_latency():
+    a = AnswerLatency()
+    for k in range(AnswerLatency.PENDING + 10):
+        a.sent(k, float(k))
+    a.answered(AnswerLatency.PENDING + 9, 100.0)
+    assert a.count == AnswerLatency.PENDING            # the 10 oldest were dropped unanswered
