@@ -41,23 +41,35 @@ def loop(cpu: int, seconds: float, conn) -> None:
     conn.close()
 
 
-def main() -> None:
+def measure(seconds: float, cpus: list[int]) -> list[list[int]]:
+    """The gaps [ns] of one busy loop per CPU of ``cpus``, all at once (the graph's processes
+    share the CPUs at once), for ``seconds``."""
     import multiprocessing as mp
 
-    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    ap.add_argument("--seconds", type=float, default=10.0)
-    ap.add_argument("--cpus", type=int, nargs="+", default=sorted(os.sched_getaffinity(0)))
-    a = ap.parse_args()
     pipes, procs = [], []
-    for cpu in a.cpus:          # all at once: the graph's processes share the CPUs at once
+    for cpu in cpus:
         parent, child = mp.Pipe(duplex=False)
-        p = mp.Process(target=loop, args=(cpu, a.seconds, child))
+        p = mp.Process(target=loop, args=(cpu, seconds, child))
         p.start()
         pipes.append(parent)
         procs.append(p)
     results = [pipe.recv() for pipe in pipes]
     for p in procs:
         p.join()
+    return results
+
+
+def lost_pct(gaps: list[int], seconds: float) -> float:
+    """The share of wall time [%] the loop did not run."""
+    return 100.0 * sum(gaps) / (seconds * 1e9)
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("--seconds", type=float, default=10.0)
+    ap.add_argument("--cpus", type=int, nargs="+", default=sorted(os.sched_getaffinity(0)))
+    a = ap.parse_args()
+    results = measure(a.seconds, a.cpus)
     print(f"gaps in a pinned busy loop, {a.seconds:g} s per CPU, all CPUs at once "
           f"(load average {os.getloadavg()[0]:.2f} after); per second of wall time")
     header = ["CPU", f"> {GAP_US} us", *(f"> {b / 1000:g} ms" for b in BOUNDS_US),
@@ -68,7 +80,7 @@ def main() -> None:
                                            for b in BOUNDS_US]
         rows.append([str(cpu), *(f"{v:.1f}" for v in per_s),
                      f"{max(gaps, default=0) / 1e6:.2f}",
-                     f"{100 * sum(gaps) / (a.seconds * 1e9):.2f} %"])
+                     f"{lost_pct(gaps, a.seconds):.2f} %"])
     common.table(header, rows)
     print("a chain pinned to one CPU at R Hz misses at least (gaps > 1/R per second) / R of "
           "its periods")

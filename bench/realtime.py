@@ -9,7 +9,9 @@ a tick, an agent is *missing* when no command answering the state just integrate
 arrived (``agent_j.missing``), *late* when it answers an older step; and its step timer's
 ticks that never came (``ticks_skipped``: the sim itself stalled past a period, the plant fell
 behind the wall clock by as many steps), as a share of the wall clock's periods (steps +
-skipped).
+skipped). Before each rate, ``--host-seconds`` of ``host_jitter``'s pinned busy loops say what
+each CPU lost to the host just then: the targets of docs/performance.md hold on a host losing
+less than 1 %.
 
 ``--probe`` adds a node in this process (same domain, CONTROL QoS) that stamps, on its own
 clock, the arrival of ``coquad/state`` step k and of the last ``agent_j/cmd`` answering step
@@ -25,12 +27,14 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
 from pathlib import Path
 import statistics
 import threading
 import time
 
 import common
+import host_jitter
 
 from coquad_bringup import placement as placements
 
@@ -128,7 +132,10 @@ def where(steps: list[int], rate_hz: float) -> dict[str, int]:
 
 
 def run(rate_hz: float, duration_s: float, domain_id: int, out: Path, n: int,
-        extra=(), probe_chain: bool = False) -> dict:
+        extra=(), probe_chain: bool = False, host_s: float = 0.0) -> dict:
+    cpus = sorted(os.sched_getaffinity(0))
+    host = ([host_jitter.lost_pct(g, host_s) for g in host_jitter.measure(host_s, cpus)]
+            if host_s > 0 else [])
     probe = Probe(n, domain_id, probe_chain)
     probe.period_s = 1.0 / rate_hz
     try:
@@ -147,7 +154,7 @@ def run(rate_hz: float, duration_s: float, domain_id: int, out: Path, n: int,
     logs = {p.stem: p.read_text(errors="replace") for p in (out / "logs").glob("*.log")}
     rate_seen = {k: (f"{rate_hz:g} Hz" in v) for k, v in logs.items()
                  if k in ("sim", "controller")}
-    res = {"rate_hz": rate_hz, "rc": rc, "steps": steps,
+    res = {"rate_hz": rate_hz, "rc": rc, "steps": steps, "host_lost_pct": host,
            "answered": int(d.get("answered_steps", 0)),
            **{f"{k}_ms": float(d.get(f"answer_{k}_ms", "nan")) for k in ("p50", "p99", "max")},
            "missed_pct_sim": 100.0 * max(missing) / steps, "missing": missing, "late": late,
@@ -186,6 +193,8 @@ def main() -> None:
     ap.add_argument("--probe", action="store_true",
                     help="also stamp the state and the commands on a probe node (a reader more "
                     "on each: the chain's cost rises)")
+    ap.add_argument("--host-seconds", type=float, default=3.0,
+                    help="the host's busy-loop check before each rate [s] (0: none)")
     a = ap.parse_args()
     from coquad_ros.graph import NODE_NAMES
     placement = placements.parse_placements(a.priority, a.cpus, NODE_NAMES, a.fifo)
@@ -196,15 +205,16 @@ def main() -> None:
     extra += ["--fifo", str(a.fifo)] if a.fifo is not None else []
     extra += ["--cpu-latency", str(a.cpu_latency)] if a.cpu_latency is not None else []
     extra += common.forward("--set", a.set)
-    res = [run(r, a.duration, a.domain_id, a.out / f"{r:g}", a.agents, extra, a.probe)
-           for r in a.rates]
+    res = [run(r, a.duration, a.domain_id, a.out / f"{r:g}", a.agents, extra, a.probe,
+               a.host_seconds) for r in a.rates]
     print(f"\nreal-time mode, set-point mission, {a.duration:g} s, {a.agents} agents; latency = "
           "state k published -> every agent has answered step k (the sim's clock)")
     common.table(["control rate", "answered steps", "p50 [ms]", "p99 [ms]", "max [ms]",
-                  "missed periods", "skipped periods"],
+                  "missed periods", "skipped periods", "host lost, per CPU"],
                  [[f"{r['rate_hz']:g} Hz", str(r["answered"]), f"{r['p50_ms']:.3f}",
                    f"{r['p99_ms']:.3f}", f"{r['max_ms']:.2f}", f"{r['missed_pct_sim']:.3f} %",
-                   f"{r['skipped_pct_sim']:.3f} %"] for r in res])
+                   f"{r['skipped_pct_sim']:.3f} %",
+                   " / ".join(f"{x:.2f} %" for x in r["host_lost_pct"]) or "-"] for r in res])
     for r in res:
         print(f"  {r['rate_hz']:g} Hz: missing per agent {r['missing']}, late {r['late']}, "
               f"step timer {r['ticks']}, rate in node logs {r['rate_in_logs']}")
