@@ -72,7 +72,7 @@ done
 # 5. colcon build (symlink-install: editing Python sources needs no rebuild)
 cd "$ROOT"
 build_inputs=$( (find src -type f \( -name package.xml -o -name CMakeLists.txt -o -name setup.py \
-  -o -name setup.cfg -o -name '*.msg' -o -name '*.srv' -o -path '*/resource/*' \
+  -o -name setup.cfg -o -name '*.c' -o -name '*.msg' -o -name '*.srv' -o -path '*/resource/*' \
   -o -path '*/config/vehicles/*' -o -path '*/config/profiles/*' \); \
   echo scripts/venv_local_setup.sh) | sort)
 py_files=$(find src -name '*.py' -not -path '*/test/*' | sort)

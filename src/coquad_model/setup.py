@@ -1,4 +1,4 @@
-from setuptools import find_packages, setup
+from setuptools import Extension, find_packages, setup
 
 PACKAGE = "coquad_model"
 
@@ -10,8 +10,13 @@ setup(
         ("share/ament_index/resource_index/packages", ["resource/" + PACKAGE]),
         ("share/" + PACKAGE, ["package.xml"]),
     ],
+    # the RK4 step compiled, bit for bit the Python kernel's (coquad_model/_kernel.c): no
+    # contraction into fused multiply-adds, no reordering
+    ext_modules=[Extension(PACKAGE + "._kernel", [PACKAGE + "/_kernel.c"],
+                           extra_compile_args=["-O2", "-ffp-contract=off", "-fno-fast-math"],
+                           optional=True)],
     install_requires=["setuptools"],
-    zip_safe=True,
+    zip_safe=False,
     maintainer="coquad maintainers",
     maintainer_email="maintainers@coquad.org",
     description=(

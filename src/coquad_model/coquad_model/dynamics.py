@@ -20,11 +20,18 @@ numpy's per-call overhead, and this runs 16 times per control step. A wrench is 
 body, moments about the CG in body FRD (eq. 14), rotor momentum about body z and its rate
 (non-zero only while the motor lag spins rotors up or down). The readable, term-by-term form
 of the same equations is the tests' oracle (test/test_physics_kernel.py), equal to ~1e-12.
+
+The RK4 step is also compiled (``_kernel.c``, built with the package): the same double
+operations in the same order, so the same results bit for bit, at a twelfth of the cost.
+``make_rk4`` returns it when it is built and agrees with the Python step on a test state,
+else the Python step (``COQUAD_PYTHON_KERNEL=1`` asks for the Python step).
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass
+import os
+import warnings
 
 import numpy as np
 
@@ -93,12 +100,38 @@ def make_derivative(body: RigidBody):
     return derivative
 
 
-def make_rk4(body: RigidBody):
+def make_rk4(body: RigidBody, compiled: bool | None = None):
     """One classical RK4 step of the kernel, fused for the hot path (no per-stage lists).
 
     Returns ``rk4(x, h, w0, wm, w1, force_ext_ned_n) -> list of 13 floats`` (not normalised),
     where ``w0``, ``wm``, ``w1`` are the wrenches at the start, middle and end of the step.
+    ``compiled``: True the compiled step (ImportError if it is not built), False the Python
+    one, None the compiled one if it is built and agrees (see the module), else Python's.
     """
+    python = _make_python_rk4(body)
+    if compiled is False or (compiled is None and os.environ.get("COQUAD_PYTHON_KERNEL")):
+        return python
+    try:
+        from coquad_model._kernel import Rk4
+    except ImportError:
+        if compiled:
+            raise
+        return python
+    fast = Rk4(1.0 / body.mass_kg, body.gravity_m_s2, body.inertia_kg_m2, body.inertia_inv)
+    if compiled is None and fast(*_PROBE) != python(*_PROBE):
+        warnings.warn("coquad_model._kernel disagrees with the Python RK4 step (built with "
+                      "other floating-point flags?): the Python step is used", RuntimeWarning)
+        return python
+    return fast
+
+
+#: a state, step and wrenches (motor lag, rotor momentum, wind) that use every term
+_PROBE = ([0.3, -1.2, -4.0, 0.5, -0.25, 0.125, 0.97, 0.11, -0.17, 0.13, 0.7, -0.4, 0.3], 1e-3,
+          (21.0, (0.12, -0.31, 0.013), 0.002, -0.05), (21.5, (0.1, -0.3, 0.012), 0.0021, -0.04),
+          (22.0, (0.08, -0.29, 0.011), 0.0022, -0.03), (0.7, -0.4, 1.1))
+
+
+def _make_python_rk4(body: RigidBody):
     f = _make_rates(body)
 
     def rk4(x, h, w0, wm, w1, fe):

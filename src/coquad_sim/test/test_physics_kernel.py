@@ -71,10 +71,12 @@ def test_kernel_derivative_equals_the_oracle(irregular_model):
                                    rtol=1e-12, atol=1e-12)
 
 
-def test_fused_rk4_equals_rk4_of_the_oracle(irregular_model):
-    """The plant's fused RK4 (dynamics.make_rk4) is the classical RK4 of the equations."""
+@pytest.mark.parametrize("compiled", [False, True])
+def test_fused_rk4_equals_rk4_of_the_oracle(irregular_model, compiled):
+    """The plant's fused RK4 (dynamics.make_rk4, in Python and compiled) is the classical
+    RK4 of the equations."""
     body = dynamics.RigidBody.from_model(irregular_model())
-    rk4 = dynamics.make_rk4(body)
+    rk4 = dynamics.make_rk4(body, compiled=compiled)
     rng = np.random.default_rng(12)
     h = 1e-3
     for _ in range(50):
@@ -88,6 +90,47 @@ def test_fused_rk4_equals_rk4_of_the_oracle(irregular_model):
         expected = [a + h / 6.0 * (b + 2.0 * (c + d) + e)
                     for a, b, c, d, e in zip(x, k1, k2, k3, k4)]
         np.testing.assert_allclose(rk4(x, h, w0, wm, w1, fe), expected, rtol=1e-12, atol=1e-12)
+
+
+def test_the_compiled_rk4_step_is_the_python_one_bit_for_bit(irregular_model, monkeypatch):
+    """Same double operations in the same order: equal, not close, on 2000 random states and
+    wrenches (numpy scalars and ints as Python passes them too), and over a 5 s flight of
+    the plant; the default is the compiled step."""
+    body = dynamics.RigidBody.from_model(irregular_model())
+    python, compiled = (dynamics.make_rk4(body, compiled=c) for c in (False, True))
+    assert type(dynamics.make_rk4(body)) is type(compiled)
+    rng = np.random.default_rng(3)
+    for n in range(2000):
+        x, w0, fe = random_case(rng)
+        wm = (w0[0] * 1.01, tuple(v * 0.9 for v in w0[1]), w0[2] * 1.1, w0[3] * 0.9)
+        w1 = (np.float64(w0[0] * 1.02), w0[1], w0[2] * 1.2, 0)
+        h = float(rng.choice([1e-3, 2e-3, 1.0 / 1200.0]))
+        args = (list(x), h, w0, wm, w1, tuple(fe) if n % 2 else np.asarray(fe))
+        assert compiled(*args) == python(*args)
+    flights = []
+    for python_kernel in ("1", ""):
+        monkeypatch.setenv("COQUAD_PYTHON_KERNEL", python_kernel)
+        plant = Plant(irregular_model(), PlantConfig(initial_position_ned_m=(0.0, 0.0, -5.0)))
+        u = np.zeros((3, 4))
+        u[:, 0] = plant.body.mass_kg * plant.body.gravity_m_s2 / 3 * 1.01
+        for k in range(5 * 250):
+            u[:, 1] = 0.02 * np.sin(0.01 * k)
+            plant.advance(u)
+        flights.append(plant.rigid_state.tolist())
+    assert flights[0] == flights[1]
+
+
+def test_the_compiled_rk4_step_refuses_malformed_arguments_by_name(irregular_model):
+    rk4 = dynamics.make_rk4(dynamics.RigidBody.from_model(irregular_model()), compiled=True)
+    x, w, fe = [0.0] * 6 + [1.0] + [0.0] * 6, (10.0, (0.0, 0.0, 0.0), 0.0, 0.0), (0.0,) * 3
+    for bad, match in ((([0.0] * 12, 1e-3, w, w, w, fe), "the state x"),
+                       ((x, 1e-3, (10.0, (0.0, 0.0), 0.0, 0.0), w, w, fe), "moment"),
+                       ((x, 1e-3, w, (10.0, 0.0), w, fe), "a wrench"),
+                       ((x, 1e-3, w, w, w, (0.0, "1", 0.0)), "value 1 is not a number"),
+                       ((x, 1e-3, w, w, ("10", (0.0,) * 3, 0.0, 0.0), fe), "are numbers"),
+                       ((x, 1e-3, w, w, w, None), "external force")):
+        with pytest.raises((ValueError, TypeError), match=match):
+            rk4(*bad)
 
 
 # ---------------------------------------------------------------- conservation
