@@ -120,7 +120,8 @@ def make_rk4(body: RigidBody, compiled: bool | None = None):
     fast = Rk4(1.0 / body.mass_kg, body.gravity_m_s2, body.inertia_kg_m2, body.inertia_inv)
     if compiled is None and fast(*_PROBE) != python(*_PROBE):
         warnings.warn("coquad_model._kernel disagrees with the Python RK4 step (built with "
-                      "other floating-point flags?): the Python step is used", RuntimeWarning)
+                      "other floating-point flags?): the Python step is used", RuntimeWarning,
+                      stacklevel=2)
         return python
     return fast
 
