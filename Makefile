@@ -29,3 +29,4 @@ bench: setup
 
 clean:
 	rm -rf build install log runs
+	find src -name "*.so" -delete
