@@ -22,9 +22,10 @@ body, moments about the CG in body FRD (eq. 14), rotor momentum about body z and
 of the same equations is the tests' oracle (test/test_physics_kernel.py), equal to ~1e-12.
 
 The RK4 step is also compiled (``_kernel.c``, built with the package): the same double
-operations in the same order, so the same results bit for bit, at a twelfth of the cost.
-``make_rk4`` returns it when it is built and agrees with the Python step on a test state,
-else the Python step (``COQUAD_PYTHON_KERNEL=1`` asks for the Python step).
+operations in the same order, so the same results bit for bit, at about 0.8 us a step
+against 13 (docs/decisions/0019). ``make_rk4`` returns it when it is built and agrees with
+the Python step on a test state, else the Python step (``COQUAD_PYTHON_KERNEL=1`` asks for
+the Python step).
 """
 
 from __future__ import annotations

@@ -1,4 +1,5 @@
-"""Bookkeeping of command arrivals and ticks: the lockstep barrier, real-time lateness counters.
+"""Bookkeeping of command arrivals and ticks: the lockstep barrier, real-time lateness counters
+and the real-time answers' latency.
 
 Pure and clock-free (docs/interfaces.md, "The step protocol"). Agent indices are 0-based here;
 the node names agents 1-based (``agent_j``).
