@@ -156,11 +156,12 @@ def test_a_replaced_sim_needs_an_estimator_that_steps_without_its_manifest():
     plan("--without", "sim", "--without", "estimator", "--sensing", "mocap")
 
 
-def test_the_mode_tells_the_estimator_whether_the_plant_waits():
-    assert plan("--sensing", "odometry").node_parameters["estimator"]["lockstep"] is True
-    assert plan("--mode", "realtime").node_parameters["estimator"]["lockstep"] is False
-    with pytest.raises(UsageError, match="use --mode"):
-        plan("--set", "estimator:lockstep=false")
+def test_the_mode_tells_the_estimator_and_the_controller_whether_the_plant_waits():
+    for node in ("estimator", "controller"):
+        assert plan("--sensing", "odometry").node_parameters[node]["lockstep"] is True
+        assert plan("--mode", "realtime").node_parameters[node]["lockstep"] is False
+        with pytest.raises(UsageError, match="use --mode"):
+            plan("--set", f"{node}:lockstep=false")
 
 
 def test_a_request_in_code_plans_as_the_same_options_do(tmp_path):

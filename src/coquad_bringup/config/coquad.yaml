@@ -418,6 +418,10 @@
     failsafe_thrust_ratio: 0.95
     # [m/s] descent rate of the failsafe when the state is usable ([0, inf]; may change in flight)
     failsafe_descent_rate_m_s: 0.5
+    # a state waits for the reference of step k-1 (reference_timeout_s): deterministic; false (real
+    # time, set by the launcher's --mode): it takes the newest reference at once, never waiting for
+    # guidance
+    lockstep: true
 
 /**/allocator:
   ros__parameters:

@@ -29,7 +29,7 @@ if TYPE_CHECKING:
 
 #: --set NODE:NAME that an option of the launcher owns -> that option
 OWNED_BY_OPTION = {("sim", "mode"): "--mode", ("sim", "duration_s"): "--duration",
-                   ("estimator", "lockstep"): "--mode",
+                   ("estimator", "lockstep"): "--mode", ("controller", "lockstep"): "--mode",
                    ("controller", "controller"): "--controller",
                    ("guidance", "mission"): "--scenario"}
 
@@ -227,7 +227,7 @@ def build_overrides(args: LaunchRequest) -> Plan:
     sections: dict[str, dict[str, Any]] = {
         "/**": shared,
         "sim": {"mode": mode, "duration_s": float(duration)},
-        "controller": {"controller": controller},
+        "controller": {"controller": controller, "lockstep": mode == "lockstep"},
         "guidance": {"mission": scenario},
         "estimator": {"lockstep": mode == "lockstep"},
     }

@@ -162,7 +162,7 @@ class ControllerCore:
             ("controller", c.controller), ("tlqr.design", c.tlqr.design),
             ("control_rate_hz", f"{c.rate_hz:g}"), ("mode", self.mode), ("steps", steps),
             ("bad_input_steps", self.bad_input_steps), ("failsafe_steps", self.failsafe_steps),
-            ("reference_timeouts", matcher.timeouts),
+            ("reference_timeouts", matcher.timeouts), ("stale_references", matcher.stale),
             ("newest_reference_step", matcher.newest_step)))
 
     def update(self, t_s: float, x: np.ndarray, ref: np.ndarray | None) -> str:

@@ -3,9 +3,10 @@
 Thin: reads the messages' bytes into float lists (``coquad_ros.conversions``'s CDR readers
 and writers: rclpy's message objects cost more than the node's own work), pairs states and
 references with ``ReferenceMatcher`` (the step protocol: state k + the reference computed
-from state k-1), calls ``ControllerCore``, publishes. A state whose reference has not
-arrived waits for at most ``reference_timeout_s`` of wall time, after which the newest
-reference is used and a warning is logged (throttled) and counted. With no reference ever
+from state k-1), calls ``ControllerCore``, publishes. In lockstep a state whose reference
+has not arrived waits for at most ``reference_timeout_s`` of wall time, after which the
+newest reference is used and a warning is logged (throttled) and counted; in real time
+(``lockstep`` false) it takes the newest at once (counted). With no reference ever
 received and no reference publisher in the graph, it commands zero thrust at once.
 """
 
@@ -67,7 +68,7 @@ class ControllerNode(Node):
                                  qos.CONTROL, raw=True)
         self._step_clock = StepClock(self)
 
-        self.matcher = ReferenceMatcher()
+        self.matcher = ReferenceMatcher(wait=bool(values["lockstep"]))
         self.steps = 0
         self._reported_mode = None
         steady = Clock(clock_type=ClockType.STEADY_TIME)

@@ -81,7 +81,12 @@ CONTROLLER_PARAMETERS: tuple[ParameterSpec, ...] = tuple(map(_in_flight, (
                   "open-loop failsafe thrust (no usable state) as a fraction of M g"),
     ParameterSpec("failsafe_descent_rate_m_s", 0.5,
                   "[m/s] descent rate of the failsafe when the state is usable"),
-)))
+))) + (
+    ParameterSpec("lockstep", True,
+                  "a state waits for the reference of step k-1 (reference_timeout_s): "
+                  "deterministic; false (real time, set by the launcher's --mode): it takes "
+                  "the newest reference at once, never waiting for guidance"),
+)
 
 ALLOCATOR_PARAMETERS: tuple[ParameterSpec, ...] = (   # all may change in flight
     ParameterSpec("mode", "weighted",

@@ -9,11 +9,15 @@ with its reference:
   the vehicle stays on the ground), even if reference 0 is already here: it was computed
   from state 0 itself, and using it would depend on which message won the race;
 * reference k-1 was lost but a newer one is here: use the newest;
-* otherwise the state waits (``pending``) until a reference of step >= k-1 arrives
-  (``add_reference`` returns the pair) or the caller gives up (``time_out``: the newest).
-  After a time-out the reference source counts as *lost*: the next states take the newest
-  reference at once (``None`` if there never was one: zero thrust), so a dead or absent
-  guidance costs one time-out, not one per step, until a reference arrives.
+* otherwise, in lockstep (``wait``), the state waits (``pending``) until a reference of step
+  >= k-1 arrives (``add_reference`` returns the pair) or the caller gives up (``time_out``:
+  the newest). After a time-out the reference source counts as *lost*: the next states take
+  the newest reference at once (``None`` if there never was one: zero thrust), so a dead or
+  absent guidance costs one time-out, not one per step, until a reference arrives;
+* in real time (``wait`` false) the state never waits: it takes the newest reference at once
+  (``None`` if there never was one), counted in ``stale``. Guidance then stays off the
+  critical path in real time too: a reference a period late costs the step a reference one
+  period older, not its command a period late (a missed period).
 Nothing here depends on discovery (who publishes what), which lags: lockstep runs stay
 bit-identical.
 
@@ -33,8 +37,9 @@ class ReferenceMatcher:
     """Pairs states with references by step (see module). States and references are opaque to
     it (the controller node passes messages and lists of floats)."""
 
-    def __init__(self, buffer_size: int = BUFFER_SIZE) -> None:
+    def __init__(self, buffer_size: int = BUFFER_SIZE, wait: bool = True) -> None:
         self._size = buffer_size
+        self.wait = wait               # lockstep: a state waits for its reference
         self._refs: dict[int, Any] = {}
         self.newest: Any = None        # newest reference received, or None
         self.newest_step = -1
@@ -42,6 +47,7 @@ class ReferenceMatcher:
         self.pending_step = -1
         self.timeouts = 0              # states given up on (``time_out`` with one pending)
         self.lost = False              # timed out, and no reference since
+        self.stale = 0                 # real time: states controlled without their k-1
 
     def add_reference(self, step: int, ref: Any) -> tuple[Any, Any] | None:
         """Store the reference of ``step``; return ``(state, ref)`` if it releases the pending
@@ -72,6 +78,9 @@ class ReferenceMatcher:
             return state, self.newest      # the source is gone: the newest, or None
         if self.newest is not None and self.newest_step >= step - 1:
             return state, self.newest      # k-1 was lost; the newest is newer
+        if not self.wait:
+            self.stale += 1
+            return state, self.newest      # real time: the newest, now
         self.pending, self.pending_step = state, step
         return None
 

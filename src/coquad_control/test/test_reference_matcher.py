@@ -79,3 +79,18 @@ def test_the_buffer_keeps_the_newest_references():
         m.add_reference(k, f"r{k}")
     assert m.add_state(7, "x7") == ("x7", "r6")
     assert m.add_state(3, "x3") == ("x3", "r9")          # r2 dropped: the newest
+
+
+def test_in_real_time_a_state_never_waits_it_takes_the_newest_reference():
+    """wait=False: reference k-1 late -> the newest (k-2) at once, counted as stale; none
+    yet -> None at once; its late reference then releases nothing and the next state has
+    its own k-1 again."""
+    m = ReferenceMatcher(wait=False)
+    assert m.add_state(0, "x0") == ("x0", None)
+    assert m.add_state(1, "x1") == ("x1", None) and m.stale == 1
+    m.add_reference(0, "r0")
+    assert m.add_state(2, "x2") == ("x2", "r0") and m.stale == 2     # r1 late: r0
+    assert m.add_reference(1, "r1") is None and m.pending is None
+    m.add_reference(2, "r2")
+    assert m.add_state(3, "x3") == ("x3", "r2") and m.stale == 2
+    assert m.timeouts == 0 and not m.lost
