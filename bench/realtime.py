@@ -9,9 +9,10 @@ a tick, an agent is *missing* when no command answering the state just integrate
 arrived (``agent_j.missing``), *late* when it answers an older step; and its step timer's
 ticks that never came (``ticks_skipped``: the sim itself stalled past a period, the plant fell
 behind the wall clock by as many steps), as a share of the wall clock's periods (steps +
-skipped). Before each rate, ``--host-seconds`` of ``host_jitter``'s pinned busy loops say what
-each CPU lost to the host just then: the targets of docs/performance.md hold on a host losing
-less than 1 %.
+skipped); the controller's references that came too late for their state
+(``stale_references``). Before each rate, ``--host-seconds`` of ``host_jitter``'s pinned busy
+loops say what each CPU lost to the host just then: the targets of docs/performance.md hold
+on a host losing less than 1 %.
 
 ``--probe`` adds a node in this process (same domain, CONTROL QoS) that stamps, on its own
 clock, the arrival of ``coquad/state`` step k and of the last ``agent_j/cmd`` answering step
@@ -61,6 +62,7 @@ class Probe:
         self.over_steps: list[int] = []          # steps answered later than ``period_s``
         self.period_s = float("inf")
         self.sim_diag: dict[str, str] = {}
+        self.controller_diag: dict[str, str] = {}
         if chain:
             self.node.create_subscription(SystemState, topics.STATE, self._on_state,
                                           qos.CONTROL)
@@ -103,6 +105,8 @@ class Probe:
         for s in msg.status:
             if s.name.startswith("sim"):
                 self.sim_diag = {kv.key: kv.value for kv in s.values}
+            elif s.name == "controller":
+                self.controller_diag = {kv.key: kv.value for kv in s.values}
 
     def close(self) -> None:
         self._stop = True
@@ -160,6 +164,8 @@ def run(rate_hz: float, duration_s: float, domain_id: int, out: Path, n: int,
            "missed_pct_sim": 100.0 * max(missing) / steps, "missing": missing, "late": late,
            "skipped_pct_sim": 100.0 * skipped / (steps + skipped),
            "ticks": {k: d.get(k) for k in ("ticks_late", "ticks_skipped", "tick_late_max_ms")},
+           "references": {k: probe.controller_diag.get(k)
+                          for k in ("stale_references", "reference_timeouts")},
            "rate_in_logs": rate_seen}
     lat = probe.latency_s
     if probe_chain and lat:
@@ -217,7 +223,8 @@ def main() -> None:
                    " / ".join(f"{x:.2f} %" for x in r["host_lost_pct"]) or "-"] for r in res])
     for r in res:
         print(f"  {r['rate_hz']:g} Hz: missing per agent {r['missing']}, late {r['late']}, "
-              f"step timer {r['ticks']}, rate in node logs {r['rate_in_logs']}")
+              f"step timer {r['ticks']}, controller {r['references']}, rate in node logs "
+              f"{r['rate_in_logs']}")
         q = r.get("probe")
         if q:
             print(f"  probe: {q['samples']} samples, p50 {q['p50_ms']:.2f} ms, p99 "
