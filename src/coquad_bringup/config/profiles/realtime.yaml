@@ -1,6 +1,6 @@
-# realtime: the real-time set-up of docs/performance.md ("Real time": 500 Hz, the real-time
-# set-up: p99 1.7 to 1.8 ms, 0.4 % missed periods on a quiet host). SCHED_FIFO needs
-# CAP_SYS_NICE and the CPU latency request root: the launcher refuses it where it may not.
+# realtime: the real-time set-up of docs/performance.md ("Real time": 500 Hz; its numbers,
+# and what the host must lose at most for them). SCHED_FIFO needs CAP_SYS_NICE and the CPU
+# latency request root: the launcher refuses it where it may not.
 #   python scripts/coquad_launch.py --profile realtime --duration 60
 description: >-
   The real-time set-up (docs/performance.md, "Real time"): wall-clock mode at 500 Hz, the
