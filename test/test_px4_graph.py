@@ -104,7 +104,8 @@ def _vehicles_side(plant: Px4StandInPlant, logs: list[Path]) -> str:
     lines = [f"stand-in at step {plant.step}, {plant.lockstep_timeouts} lockstep time-outs"]
     for v in plant.vehicles:
         c = v.cmdr
-        lines.append(f"px4_{v.n}: nav_state {c.nav_state}, arming {c.arming_state}, "
+        lines.append(f"px4_{v.n}: heartbeat heard {c.heard}, nav_state {c.nav_state}, "
+                     f"arming {c.arming_state}, "
                      f"offboard losses {c.offboard_losses}, land commands {c.land_commands}, "
                      f"late ticks {c.late_ticks}")
     for log in logs:
@@ -154,9 +155,8 @@ def test_two_agents_fly_the_setpoint_mission_through_px4_bridges(px4_release, re
         f"launcher --without sim (PX4 {px4_release} bridges)")
     try:
         assert plant.all_armed.wait(60.0), (
-            f"the bridges never got both stand-in PX4s armed in offboard; "
-            f"vehicles {[(v.cmdr.nav_state, v.cmdr.arming_state) for v in plant.vehicles]}"
-            f"\n{launcher.output}")
+            f"the bridges never got both stand-in PX4s armed in offboard\n{launcher.output}"
+            f"\n{_vehicles_side(plant, logs)}")
         code = launcher.wait(TIMEOUT_S, "end of the mission flown through the PX4 bridges")
         assert code in ((0,) if full else (0, EXIT_OUT_OF_TOLERANCE)), (
             f"launcher exit {code}:\n{launcher.output}\n{_vehicles_side(plant, logs)}")

@@ -77,6 +77,11 @@ class StandInCommander:
     def flying_offboard(self) -> bool:
         return self.armed and self.nav_state == NAV_STATE_OFFBOARD
 
+    @property
+    def heard(self) -> bool:
+        """Has an offboard heartbeat (thrust and torque) come yet?"""
+        return self._last_beat_s is not None
+
     def on_heartbeat(self, now_s: float, thrust_and_torque: bool) -> None:
         if not thrust_and_torque:
             return                      # other control modes are not what we stand in for

@@ -18,8 +18,10 @@ For tests without PX4 (there is none here). It replaces the ``sim`` (``--without
 Stepping: lockstep like the sim, the setpoints of state k being recognised by their
 ``timestamp_sample`` (= t_k in us, set by the bridge). The plant holds state 0 until every
 vehicle is armed in offboard (``hold_until_armed``; the real procedure: arm, then fly the
-mission), so the arming sequence, which runs on the wall clock, costs no simulated time.
-A vehicle that is not flying offboard (disarmed, landing) is not waited for.
+mission), so the arming sequence, which runs on the wall clock, costs no simulated time;
+meanwhile a vehicle whose bridge has not been heard from gets state 0's odometry again every
+``ODOMETRY_RESEND_S`` (PX4 streams it; one best-effort sample can miss a late reader). A
+vehicle that is not flying offboard (disarmed, landing) is not waited for.
 """
 
 from __future__ import annotations
@@ -43,6 +45,9 @@ from coquad_ros import topics
 from coquad_testing.px4_commander import StandInCommander
 from coquad_testing.standins import RigidBody, StartOnce, StepPublisher
 
+#: [s] held at state 0, a vehicle whose bridge has not answered gets state 0's odometry again
+ODOMETRY_RESEND_S = 0.5
+
 
 class _Vehicle:
     def __init__(self, n: int, node: Node, px4):
@@ -57,6 +62,7 @@ class _Vehicle:
         self.torque_us: int | None = None
         self.last_status: tuple | None = None
         self.land_commanded = threading.Event()      # a NAV_LAND was accepted
+        self.odometry_sent_s = 0.0                   # [s] steady clock, the last odometry
 
 
 class Px4StandInPlant(StartOnce, Node):
@@ -154,9 +160,16 @@ class Px4StandInPlant(StartOnce, Node):
 
     def _tick(self) -> None:
         with self._lock:
+            now = self._wall()
             for i, v in enumerate(self.vehicles):
-                v.cmdr.tick(self._wall())
+                v.cmdr.tick(now)
                 self._publish_status(v, force=(i == 0 and self.step % 50 == 0))
+                if (self.step == 0 and not v.cmdr.heard
+                        and now - v.odometry_sent_s > ODOMETRY_RESEND_S):
+                    # held at state 0 and not heard from: its bridge may have matched the
+                    # odometry writer after state 0's one best-effort sample (a real PX4
+                    # streams it), and would never answer
+                    self._publish_odometry(v, self._t_us(0))
             if all(v.cmdr.flying_offboard for v in self.vehicles):
                 self.all_armed.set()
             self._maybe_advance()
@@ -227,3 +240,4 @@ class Px4StandInPlant(StartOnce, Node):
         o.angular_velocity = (rot_z(psi).T @ self.body.w).tolist()
         o.position_variance = o.orientation_variance = o.velocity_variance = [1e-4] * 3
         v.odom_pub.publish(o)
+        v.odometry_sent_s = self._wall()
