@@ -202,6 +202,8 @@ def main() -> None:
     ap.add_argument("--host-seconds", type=float, default=3.0,
                     help="the host's busy-loop check before each rate [s] (0: none)")
     a = ap.parse_args()
+    if a.host_seconds < 0:
+        ap.error(f"--host-seconds {a.host_seconds:g}: must be >= 0")
     from coquad_ros.graph import NODE_NAMES
     placement = placements.parse_placements(a.priority, a.cpus, NODE_NAMES, a.fifo)
     # the probe (this process) keeps the default: with --fifo it shares the CPUs the chain

@@ -82,6 +82,8 @@ def test_options_and_the_parameters_file_say_what_flies(tmp_path):
                                                         "(did you mean 'sim'?)"),
     ("sim:\n  mode: lockstep\n", "has no ros__parameters"),
     ("sim:\n  ros__parameters:\n    modee: lockstep\n", "'modee' (did you mean 'mode'?)"),
+    ("controller:\n  ros__parameters:\n    lockstep: maybe\n",
+     "controller: lockstep: must be a boolean"),
 ])
 def test_bad_parameters_file_refused(tmp_path, text, says):
     params = tmp_path / "bad.yaml"

@@ -10,9 +10,9 @@ setup(
         ("share/ament_index/resource_index/packages", ["resource/" + PACKAGE]),
         ("share/" + PACKAGE, ["package.xml"]),
     ],
-    # the RK4 step compiled, bit for bit the Python kernel's (coquad_model/_kernel.c): no
+    # the RK4 step compiled, bit for bit the Python kernel's (coquad_model/rk4_kernel.c): no
     # contraction into fused multiply-adds, no reordering
-    ext_modules=[Extension(PACKAGE + "._kernel", [PACKAGE + "/_kernel.c"],
+    ext_modules=[Extension(PACKAGE + ".rk4_kernel", [PACKAGE + "/rk4_kernel.c"],
                            extra_compile_args=["-O2", "-ffp-contract=off", "-fno-fast-math"],
                            optional=True)],
     install_requires=["setuptools"],

@@ -167,7 +167,18 @@ def _load_file(path) -> dict[str, dict[str, Any]]:
             raise UsageError(f"--params {path}: section {key!r} has no ros__parameters")
         for name in flatten(section["ros__parameters"] or {}):
             schema.check_name("**" if key == "/**" else node, name, f"--params {path}")
-    return {n: node_parameters(doc, n) for n in NODE_NAMES}
+    values = {n: node_parameters(doc, n) for n in NODE_NAMES}
+    # an option's own parameter is replaced by the option, not merged: check it here, so a
+    # wrong one is named rather than silently overridden
+    from coquad_model.schema import check_value
+    specs = schema.schemas()
+    for node, name in OWNED_BY_OPTION:
+        if name in values[node]:
+            try:
+                check_value(specs[node][name], values[node][name])
+            except (ValueError, TypeError) as exc:
+                raise UsageError(f"--params {path}: {node}: {exc}") from None
+    return values
 
 
 def typed_like(value, template):

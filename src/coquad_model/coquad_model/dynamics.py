@@ -21,7 +21,7 @@ body, moments about the CG in body FRD (eq. 14), rotor momentum about body z and
 (non-zero only while the motor lag spins rotors up or down). The readable, term-by-term form
 of the same equations is the tests' oracle (test/test_physics_kernel.py), equal to ~1e-12.
 
-The RK4 step is also compiled (``_kernel.c``, built with the package): the same double
+The RK4 step is also compiled (``rk4_kernel.c``, built with the package): the same double
 operations in the same order, so the same results bit for bit, at about 0.8 us a step
 against 13 (docs/decisions/0019). ``make_rk4`` returns it when it is built and agrees with
 the Python step on a test state, else the Python step (``COQUAD_PYTHON_KERNEL=1`` asks for
@@ -113,14 +113,14 @@ def make_rk4(body: RigidBody, compiled: bool | None = None):
     if compiled is False or (compiled is None and os.environ.get("COQUAD_PYTHON_KERNEL")):
         return python
     try:
-        from coquad_model._kernel import Rk4
+        from coquad_model.rk4_kernel import Rk4
     except ImportError:
         if compiled:
             raise
         return python
     fast = Rk4(1.0 / body.mass_kg, body.gravity_m_s2, body.inertia_kg_m2, body.inertia_inv)
     if compiled is None and fast(*_PROBE) != python(*_PROBE):
-        warnings.warn("coquad_model._kernel disagrees with the Python RK4 step (built with "
+        warnings.warn("coquad_model.rk4_kernel disagrees with the Python RK4 step (built with "
                       "other floating-point flags?): the Python step is used", RuntimeWarning,
                       stacklevel=2)
         return python

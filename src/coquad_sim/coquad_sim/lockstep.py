@@ -122,7 +122,7 @@ class RealtimeArrivals:
 
     def answered(self, published_step: int) -> bool:
         """Has every agent answered ``published_step`` (or a newer step)?"""
-        return min(self.last_step) >= published_step
+        return self.answered_step >= published_step
 
     def tick(self, published_step: int) -> None:
         """Called before integrating from ``published_step``: count agents that did not answer."""

@@ -1,6 +1,7 @@
-/* The physics kernel's RK4 step (coquad_model.dynamics), compiled.
+/* The physics kernel's RK4 step (coquad_model.dynamics: eq. 12-16 of the paper with errata
+ * 5-6, the full inertia tensor and the rotors' momentum), compiled.
  *
- * The same equations as dynamics._make_rates and make_rk4, the same IEEE double operations
+ * The same equations as the Python step of dynamics.make_rk4, the same IEEE double operations
  * in the same order (each Python float operation is one rounded double operation; built
  * with -ffp-contract=off and without -ffast-math, the compiler neither fuses nor reorders
  * them), so it returns the Python kernel's results bit for bit
@@ -8,7 +9,7 @@
  * reference; this one is its speed: one call costs about what one Python float operation
  * costs per state, not 40 of them.
  *
- *   rk4 = _kernel.Rk4(inv_m, gravity, inertia (9 floats), inertia_inv (9 floats))
+ *   rk4 = rk4_kernel.Rk4(inv_m, gravity, inertia (9 floats), inertia_inv (9 floats))
  *   x_next = rk4(x, h, w0, wm, w1, force_ext_ned_n)   # list of 13 floats, not normalised
  *
  * A wrench is (U_F, (U_Mx, U_My, U_Mz), h_z, h_z_dot), as in dynamics.
@@ -178,7 +179,7 @@ static int Rk4_init(PyObject *self, PyObject *args, PyObject *kwargs)
 
 static PyTypeObject Rk4Type = {
     PyVarObject_HEAD_INIT(NULL, 0)
-    .tp_name = "coquad_model._kernel.Rk4",
+    .tp_name = "coquad_model.rk4_kernel.Rk4",
     .tp_doc = PyDoc_STR("Rk4(inv_m, gravity, inertia, inertia_inv): the compiled RK4 step; "
                         "rk4(x, h, w0, wm, w1, force_ext_ned_n) -> list of 13 floats"),
     .tp_basicsize = sizeof(Rk4),
@@ -190,12 +191,12 @@ static PyTypeObject Rk4Type = {
 
 static struct PyModuleDef module = {
     PyModuleDef_HEAD_INIT,
-    .m_name = "_kernel",
+    .m_name = "rk4_kernel",
     .m_doc = "The physics kernel's RK4 step, compiled (coquad_model.dynamics).",
     .m_size = -1,
 };
 
-PyMODINIT_FUNC PyInit__kernel(void)
+PyMODINIT_FUNC PyInit_rk4_kernel(void)
 {
     if (PyType_Ready(&Rk4Type) < 0)
         return NULL;
