@@ -12,7 +12,8 @@ behind the wall clock by as many steps), as a share of the wall clock's periods 
 skipped); the controller's references that came too late for their state
 (``stale_references``). Before each rate, ``--host-seconds`` of ``host_jitter``'s pinned busy
 loops say what each CPU lost to the host just then: the targets of docs/performance.md hold
-on a host losing less than 1 %.
+on a host losing less than 1 %; and ``/proc/stat``'s steal over the launch, start to exit,
+what the host took while the graph ran (a pause of the whole VM shows as skipped periods).
 
 ``--probe`` adds a node in this process (same domain, CONTROL QoS) that stamps, on its own
 clock, the arrival of ``coquad/state`` step k and of the last ``agent_j/cmd`` answering step
@@ -142,6 +143,7 @@ def run(rate_hz: float, duration_s: float, domain_id: int, out: Path, n: int,
             if host_s > 0 else [])
     probe = Probe(n, domain_id, probe_chain)
     probe.period_s = 1.0 / rate_hz
+    steal = host_jitter.steal_ms()
     try:
         rc, log = common.fly(n, duration_s, out, domain_id,
                              ["--mode", "realtime", "--set", f"**:control_rate_hz={rate_hz}",
@@ -149,6 +151,7 @@ def run(rate_hz: float, duration_s: float, domain_id: int, out: Path, n: int,
         time.sleep(0.2)
     finally:
         probe.close()
+    steal_after = host_jitter.steal_ms()
     d = probe.sim_diag
     steps = int(d.get("step", 0)) or 1
     missing = [int(d.get(f"agent_{j + 1}.missing", 0)) for j in range(n)]
@@ -159,6 +162,7 @@ def run(rate_hz: float, duration_s: float, domain_id: int, out: Path, n: int,
     rate_seen = {k: (f"{rate_hz:g} Hz" in v) for k, v in logs.items()
                  if k in ("sim", "controller")}
     res = {"rate_hz": rate_hz, "rc": rc, "steps": steps, "host_lost_pct": host,
+           "host_steal_ms": [steal_after[c] - steal[c] for c in cpus if c in steal_after],
            "answered": int(d.get("answered_steps", 0)),
            **{f"{k}_ms": float(d.get(f"answer_{k}_ms", "nan")) for k in ("p50", "p99", "max")},
            "missed_pct_sim": 100.0 * max(missing) / steps, "missing": missing, "late": late,
@@ -218,11 +222,13 @@ def main() -> None:
     print(f"\nreal-time mode, set-point mission, {a.duration:g} s, {a.agents} agents; latency = "
           "state k published -> every agent has answered step k (the sim's clock)")
     common.table(["control rate", "answered steps", "p50 [ms]", "p99 [ms]", "max [ms]",
-                  "missed periods", "skipped periods", "host lost, per CPU"],
+                  "missed periods", "skipped periods", "host lost, per CPU",
+                  "host steal in the run [ms]"],
                  [[f"{r['rate_hz']:g} Hz", str(r["answered"]), f"{r['p50_ms']:.3f}",
                    f"{r['p99_ms']:.3f}", f"{r['max_ms']:.2f}", f"{r['missed_pct_sim']:.3f} %",
                    f"{r['skipped_pct_sim']:.3f} %",
-                   " / ".join(f"{x:.2f} %" for x in r["host_lost_pct"]) or "-"] for r in res])
+                   " / ".join(f"{x:.2f} %" for x in r["host_lost_pct"]) or "-",
+                   " / ".join(f"{x:.0f}" for x in r["host_steal_ms"]) or "-"] for r in res])
     for r in res:
         print(f"  {r['rate_hz']:g} Hz: missing per agent {r['missing']}, late {r['late']}, "
               f"step timer {r['ticks']}, controller {r['references']}, rate in node logs "
