@@ -28,12 +28,17 @@ def _equal(a, b, what: str) -> None:
         assert np.array_equal(a[name], b[name], equal_nan=True), f"{what}.{name} differs"
 
 
-def test_a_faulty_flight_in_the_graph_is_the_runners_bit_for_bit(ros_domain, tmp_path):
+@pytest.mark.parametrize("namespace", ["", "team_a"])
+def test_a_faulty_flight_in_the_graph_is_the_runners_bit_for_bit(ros_domain, tmp_path,
+                                                                  namespace):
     args = ["--duration", "2", *set_args({"sim:faults": FAULTS, "sim:watchdog_timeout_s": 0.2,
                                           "**:vehicle.quad.motor_time_constant_s": 0.009})]
     runner = read_run(fly(args, tmp_path / "runner")["directory"])
-    r = launch(tmp_path / "graph", ros_domain, *args, "--no-report")
+    where = ["--namespace", namespace] if namespace else []
+    r = launch(tmp_path / "graph", ros_domain, *args, *where, "--no-report")
     assert (r.out / "run.mcap").exists(), r.output
+    # under a namespace the run's report writers get their profile from the run's own file
+    assert (r.out / "fastdds.xml").exists() == bool(namespace)
     graph = read_run(r.out)
     _equal(graph.state, runner.state, "state")
     for j in (1, 2):

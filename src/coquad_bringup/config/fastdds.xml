@@ -19,7 +19,9 @@
   reader). A lost sample (UDP across hosts) is repaired within about 30 ms, where a lockstep
   step waited for the 3 s heartbeat before.
 
-  And the agents' report writers (/agent_j/status, j = 1..16, the graph without a namespace)
+  And the agents' report writers (/agent_j/status, j = 1..16, the graph without a namespace;
+  a run under a namespace or with more agents writes its own copy of this file naming its
+  report topics: coquad_bringup.config.run_fastdds_profile)
   send a heartbeat every 1 ms while a report is unacknowledged (Fast DDS: 3 s): their readers
   then acknowledge a report within a few ms, which the sim waits for in lockstep before the
   state of the report's step (docs/decisions/0012-agent-status-heartbeat.md). With every

@@ -126,6 +126,8 @@ def fly(request: LaunchRequest) -> int:
         try:
             rundir.set_aside(out, say)
             rundir.write_text(out / "launch_params.yaml", plan.overrides_yaml)
+            if plan.middleware_profile is not None:
+                rundir.write_text(out / config.RUN_FASTDDS_PROFILE, plan.middleware_profile)
         except rundir.RunDirError as exc:
             return rundir.fail(exc)
         try:

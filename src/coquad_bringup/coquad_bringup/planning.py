@@ -5,6 +5,7 @@
     p.nodes, p.placement["sim"]         # the nodes to start, in order; their OS scheduling
     p.node_parameters["sim"]            # each node's effective parameters (file + options)
     p.overrides_yaml, p.environment     # the second parameters file; the children's env
+    p.middleware_profile                # the run's own Fast DDS profile (None: installed's)
 
 The command line (``cli.parse_args``) makes a ``LaunchRequest`` of its options, the campaign
 (``coquad_campaign.case``) one of a case's launcher arguments (``cli.request_from_argv``).
@@ -26,7 +27,8 @@ from coquad_bringup import config, cpu_latency, placement, profiles, sensing
 from coquad_bringup.overrides import Plan, build_overrides
 from coquad_bringup.schema import UsageError
 from coquad_model.schema import number
-from coquad_ros.graph import NODE_NAMES, SENSING_PROFILES, START_ORDER, nodes_for
+from coquad_ros import topics
+from coquad_ros.graph import NODE_NAMES, SENSING_PROFILES, START_ORDER, nodes_for, resolve
 
 #: [s] the longest flight (simulated) the launcher accepts: a day
 MAX_DURATION_S = 86400.0
@@ -207,7 +209,12 @@ def plan(r: LaunchRequest, base_environment: Mapping[str, str] | None = None) ->
     except ValueError as exc:
         raise UsageError(str(exc)) from None
     started = r.started()
+    env = environment(r, os.environ if base_environment is None else base_environment)
+    own = config.run_fastdds_profile(
+        config.middleware_environment(env),
+        [resolve(topics.agent_status(j), r.namespace) for j in range(1, p.n_agents + 1)])
+    if own is not None:
+        env[config.FASTDDS_PROFILE_VARIABLES[0]] = str(r.out.resolve()
+                                                       / config.RUN_FASTDDS_PROFILE)
     return replace(p, request=r, nodes=tuple(n for n in START_ORDER if n in started),
-                   placement=where,
-                   environment=environment(r, os.environ if base_environment is None
-                                           else base_environment))
+                   placement=where, environment=env, middleware_profile=own)

@@ -6,7 +6,10 @@ import subprocess
 import sys
 import xml.etree.ElementTree as ET
 
-from coquad_bringup import config
+import pytest
+
+from coquad_bringup import config, planning
+from coquad_bringup.cli import parse_args
 
 NS = {"f": "http://www.eprosima.com"}
 ROOT = Path(__file__).resolve().parents[3]
@@ -45,8 +48,8 @@ def test_the_workspace_shell_points_at_the_same_file():
     assert _profile_in_shell(dict(env, FASTRTPS_DEFAULT_PROFILES_FILE="/my/p.xml")) == "unset"
 
 
-def _writers() -> dict:
-    tree = ET.parse(config.fastdds_profile_file())
+def _writers(path: Path | None = None) -> dict:
+    tree = ET.parse(path or config.fastdds_profile_file())
     return {w.get("profile_name"): w for w in tree.getroot().findall("f:profiles/f:data_writer",
                                                                      NS)}
 
@@ -70,14 +73,22 @@ def test_every_other_writer_acknowledges_in_batches():
         qos.CONTROL.depth / 500.0)
 
 
-def test_fast_dds_reads_the_whole_profile(ros_domain):
+def _run_profile(tmp_path) -> Path:
+    path = tmp_path / config.RUN_FASTDDS_PROFILE
+    path.write_text(config.fastdds_profile_for(["/team_a/agent_1/status", "/agent_17/status"]))
+    return path
+
+
+@pytest.mark.parametrize("which", ["installed", "a run's own"])
+def test_fast_dds_reads_the_whole_profile(ros_domain, tmp_path, which):
     """Fast DDS ignores a profile it cannot parse, saying so on stderr: a misspelt tag would
     leave every writer on its defaults."""
+    path = config.fastdds_profile_file() if which == "installed" else _run_profile(tmp_path)
     code = ("import rclpy; from rclpy.node import Node; from std_msgs.msg import String; "
             "rclpy.init(); n = Node('profile_check'); "
             "n.create_publisher(String, 'profile_check', 10).publish(String()); "
             "n.create_subscription(String, 'profile_check', print, 10); print('created')")
-    env = dict(os.environ, FASTDDS_DEFAULT_PROFILES_FILE=str(config.fastdds_profile_file()),
+    env = dict(os.environ, FASTDDS_DEFAULT_PROFILES_FILE=str(path),
                ROS_AUTOMATIC_DISCOVERY_RANGE="LOCALHOST")
     r = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True,
                        timeout=60)
@@ -93,3 +104,46 @@ def test_every_agent_report_writer_heartbeats_every_millisecond():
         period = w.find("f:times/f:heartbeat_period", NS)
         assert (period.find("f:sec", NS).text, period.find("f:nanosec", NS).text) == (
             "0", "1000000")
+
+
+def _canonical(element) -> str:
+    return ET.canonicalize(ET.tostring(element), strip_text=True)
+
+
+def test_a_runs_own_profile_names_its_report_writers_and_keeps_the_rest(tmp_path):
+    path = _run_profile(tmp_path)
+    installed, own = _writers(), _writers(path)
+    named = {k for k, w in own.items() if w.get("is_default_profile") != "true"}
+    assert named == {"/team_a/agent_1/status", "/agent_17/status"}
+    template = _canonical(installed["/agent_1/status"].find("f:times", NS))
+    assert all(_canonical(own[name].find("f:times", NS)) == template for name in named)
+    # the participant and the default writer as installed
+    for xpath in ("f:profiles/f:participant", "f:profiles/f:data_writer[@is_default_profile]"):
+        assert _canonical(ET.parse(path).getroot().find(xpath, NS)) == _canonical(
+            ET.parse(config.fastdds_profile_file()).getroot().find(xpath, NS))
+
+
+@pytest.mark.parametrize(("argv", "own"), [
+    ([], False),                                   # agents 1, 2 without a namespace: installed
+    (["--agents", "16"], False),
+    (["--agents", "17"], True),
+    (["--namespace", "team_a"], True),
+])
+def test_a_run_the_installed_profile_does_not_cover_gets_its_own(tmp_path, argv, own):
+    out = tmp_path / "run"
+    base = {k: v for k, v in os.environ.items() if k not in config.FASTDDS_PROFILE_VARIABLES}
+    p = planning.plan(parse_args(["--out", str(out), *argv]), base)
+    profile = p.environment["FASTDDS_DEFAULT_PROFILES_FILE"]
+    if own:
+        assert profile == str(out.resolve() / config.RUN_FASTDDS_PROFILE)
+        ns = "/team_a" if "--namespace" in argv else ""
+        writers = ET.fromstring(p.middleware_profile).iter(f"{{{NS['f']}}}data_writer")
+        assert {w.get("profile_name") for w in writers if not w.get("is_default_profile")} == {
+            f"{ns}/agent_{j}/status" for j in range(1, p.n_agents + 1)}
+    else:
+        assert profile == str(config.fastdds_profile_file()) and p.middleware_profile is None
+    # a profile the user names is kept, whatever the run
+    mine = planning.plan(parse_args(["--out", str(out), *argv]),
+                         dict(base, FASTDDS_DEFAULT_PROFILES_FILE="/my/profiles.xml"))
+    assert mine.environment["FASTDDS_DEFAULT_PROFILES_FILE"] == "/my/profiles.xml"
+    assert mine.middleware_profile is None
