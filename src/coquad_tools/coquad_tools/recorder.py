@@ -14,7 +14,8 @@ rclpy's time source drops its ``/clock`` reader (its timers run on the wall cloc
 It is part of the step protocol's back-pressure (docs/interfaces.md): it publishes
 ``coquad/record_progress``, the newest step that every per-step topic it has seen has reached
 in the record (``coquad_ros.graph.STEP_TOPICS``, agent commands, and by its stamps the
-odometry), every ``PROGRESS_EVERY_STEPS`` steps and every ``PROGRESS_PERIOD_S`` if it moved.
+odometry; ``coquad_tools.record_progress``), on entering each block of
+``PROGRESS_EVERY_STEPS`` steps and every ``PROGRESS_PERIOD_S`` if it moved.
 In lockstep the sim does not run further ahead than ``sim.record_window_steps``, so no
 writer's history (``CONTROL``/``TELEMETRY``: keep last 100) is overwritten before the
 recorder has it, however busy the machine, and a sample the transport dropped is repaired
@@ -64,21 +65,12 @@ from coquad_ros.node_main import make_executor
 from coquad_ros.wire import header_step, stamp_ns
 from coquad_ros.writer_gate import WriterGate
 from coquad_ros.writers import UNKNOWN_NODE
+from coquad_tools.record_progress import ProgressTracker
 from coquad_tools.recording import REFUSED_METADATA
 
 # Discovery is periodic: topics that appear later (a node started late) are still recorded.
 DISCOVERY_PERIOD_S = 0.2
 FLUSH_PERIOD_S = 1.0
-PROGRESS_EVERY_STEPS = 10
-#: [s] a per-step topic silent this long (its writer died) stops holding the progress back; a
-#: sample the transport dropped is resent well within it (DDS heartbeats)
-SILENT_TOPIC_S = 5.0
-#: a per-step topic more than BEHIND_STEPS behind the newest and silent for BEHIND_SILENT_S
-#: [s] stops holding it back at once: in lockstep every per-step topic is within a step of the
-#: others unless its writer stopped (a dead command-path node, the sim flying the failsafe
-#: without it), and a live topic of a busy recorder still delivers. The sim can then run at
-#: most its record window plus BEHIND_STEPS past that topic, within the writers' history.
-BEHIND_STEPS, BEHIND_SILENT_S = 10, 0.2
 PROGRESS_PERIOD_S = 0.2
 EXIT_WRITE_FAILED = 3
 DRAIN_QUIET_S, DRAIN_MAX_S = 0.3, 10.0
@@ -120,11 +112,7 @@ class Recorder(Node):
         #: map to steps
         self._step_stamp: tuple[int, int] | None = None
         self._agent_topic = re.compile(re.escape(resolve("", ns)) + AGENT_COMMAND_PATTERN + "$")
-        self._reached: dict[str, int] = {}    # per-step topic -> newest step recorded
-        self._heard: dict[str, float] = {}    # per-step topic -> wall time of its last message
-        self.recorded_step = -1
-        self._reported_step = -1
-        self._moved = False        # a message moved a per-step topic since update_progress
+        self.progress = ProgressTracker()
         self._progress_msg = RecordProgress()
         self._progress_pub = self.create_publisher(RecordProgress, topics.RECORD_PROGRESS,
                                                    qos.CONTROL)
@@ -217,16 +205,15 @@ class Recorder(Node):
 
     def _tracker(self, topic: str):
         """What a message of ``topic`` says of the record's progress (None: nothing)."""
-        reached, heard = self._reached, self._heard
+        reached = self.progress.reached
         if topic in self._step_topics or self._agent_topic.match(topic):
             is_state = topic == self._state_topic
 
             def track(data: bytes) -> None:
-                k = reached[topic] = header_step(data)
-                heard[topic] = self.last_message_wall
+                k = header_step(data)
+                reached(topic, k, self.last_message_wall)
                 if is_state and k > 0:
                     self._step_stamp = (k, stamp_ns(data))
-                self._moved = True
         elif topic in self._stamped_topics:
             # the step from the stamp, not from a count: a subscription that matched after
             # the first messages (or a sample the transport lost for good) would leave a count
@@ -243,9 +230,7 @@ class Recorder(Node):
                 if not sim_writer or self._step_stamp is None:
                     return                      # not the sim's, or no state with its stamp yet
                 k_ref, ns_ref = self._step_stamp
-                reached[topic] = round(stamp_ns(data) * k_ref / ns_ref)
-                heard[topic] = self.last_message_wall
-                self._moved = True
+                reached(topic, round(stamp_ns(data) * k_ref / ns_ref), self.last_message_wall)
         else:
             return None
         return track
@@ -259,33 +244,22 @@ class Recorder(Node):
         return len(infos) == 1 and infos[0].node_name == "sim" and \
             infos[0].node_namespace == self.get_namespace()
 
+    @property
+    def recorded_step(self) -> int:
+        """The newest step every live per-step topic has reached in the record."""
+        return self.progress.recorded_step
+
     def update_progress(self) -> None:
         """The record's progress from what the messages taken since the last call moved (once
         per batch: ``drain``)."""
-        if self._moved:
-            self._moved = False
-            self._progressed()
-
-    def _progressed(self) -> None:
-        now = time.monotonic()
-        newest = max(self._reached.values())
-        live = [k for t, k in self._reached.items() if now - self._heard[t] < (
-            SILENT_TOPIC_S if newest - k <= BEHIND_STEPS else BEHIND_SILENT_S)]
-        # all silent: the sim is held by a topic that will not come; what is here is written
-        k = min(live) if live else max(self._reached.values())
-        if k != self.recorded_step:
-            self.recorded_step = k
-            # a batch may move it several steps at once: report on entering each block
-            if k // PROGRESS_EVERY_STEPS != self._reported_step // PROGRESS_EVERY_STEPS:
-                self._publish_progress()
+        if self.progress.update(time.monotonic()):
+            self._publish_progress()
 
     def _publish_progress(self) -> None:
-        if self._reached:
-            self._progressed()       # a writer that went silent no longer holds it back
-        if self.recorded_step == self._reported_step or self.failed is not None:
+        if not self.progress.due(time.monotonic()) or self.failed is not None:
             return
         m = self._progress_msg
-        m.step = self._reported_step = self.recorded_step
+        m.step = self.progress.reported()
         m.messages = sum(self.counts.values())
         m.header.stamp.sec, m.header.stamp.nanosec = divmod(self.sim_time_ns, 1_000_000_000)
         self._progress_pub.publish(m)

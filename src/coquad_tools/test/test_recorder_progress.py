@@ -9,7 +9,8 @@ from rclpy.serialization import serialize_message
 
 from coquad_interfaces.msg import AttitudeReference, SystemState
 from coquad_ros import qos, topics
-from coquad_tools.recorder import PROGRESS_EVERY_STEPS, Recorder
+from coquad_tools.record_progress import PROGRESS_EVERY_STEPS
+from coquad_tools.recorder import Recorder
 
 
 def test_progress_is_the_slowest_topic_reported_once_per_block(ros_context, tmp_path):
@@ -65,8 +66,8 @@ def test_the_sims_odometry_moves_the_progress_past_a_dead_state_writer(
     from nav_msgs.msg import Odometry
 
     from coquad_ros.writers import UNKNOWN_NODE
-    import coquad_tools.recorder as recorder
-    monkeypatch.setattr(recorder, "BEHIND_SILENT_S", 0.0)
+    import coquad_tools.record_progress as record_progress
+    monkeypatch.setattr(record_progress, "BEHIND_SILENT_S", 0.0)
     odom = "/" + topics.ODOMETRY
     helper = rclpy.create_node("estimator", context=ros_context)
     sim = rclpy.create_node("sim", context=ros_context)
