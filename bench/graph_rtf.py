@@ -3,8 +3,8 @@
 (bench/floor.py), N agents.
 
 For each N, alternates ring, floor and graph runs (same machine, same minute: the machine is
-shared and noisy), ``--repeat`` times each, and prints medians, the ratios graph/ring (issue
-17's reference: the least a process-per-node lockstep loop pays) and graph/floor (of medians
+shared and noisy), ``--repeat`` times each, and prints medians, the ratios graph/ring (the
+reference: the least a process-per-node lockstep loop pays) and graph/floor (of medians
 and the median of the paired ratios), the per-node CPU per step and the lossless check of the
 flight record (every per-step topic recorded once per step). ``--sensing`` (not ideal) flies
 the graph with the estimator and compares it with the four-process ring. ``--direct`` adds, in

@@ -1,4 +1,4 @@
-# Issue 14's wind targets, every direction: the set-point and the circle in a 5 m/s wind from
+# The wind targets of docs/robustness.md, every direction: the set-point and the circle in a 5 m/s wind from
 # 8 directions with moderate Dryden turbulence, two Dryden seeds, flown by TLQR + integral with
 # the profile of docs/robustness.md (--profile wind). 32 in-process flights, about 5 minutes on
 # 2 cores:

@@ -4,20 +4,20 @@
   FASTDDS_DEFAULT_PROFILES_FILE (or FASTRTPS_DEFAULT_PROFILES_FILE) is set already
   (coquad_bringup.config.middleware_environment; scripts/env.sh).
 
-  One change from Fast DDS's defaults: a participant announces itself every 1 s instead of
+  Three changes from Fast DDS's defaults. A participant announces itself every 1 s instead of
   every 3 s (leaseAnnouncement; the lease itself stays 20 s). A process that starts after its
   peers' first announcements were sent otherwise waits up to 3 s to be discovered
-  (docs/decisions/0005-fast-dds-profile.md). Only the timing of discovery changes:
-  a participant without this profile (a driver, another host) discovers and is discovered.
+  (docs/decisions/0005-fast-dds-profile.md). A participant without this profile (a driver,
+  another host) discovers and is discovered all the same.
 
-  Every other writer (the per-step topics, telemetry, services) acknowledges in batches
-  (docs/decisions/0017-writer-acknowledgements.md): no heartbeat rides on each sample (Fast
+  Every writer but the agents' reports (the per-step topics, telemetry, services) acknowledges
+  in batches (docs/decisions/0017-writer-acknowledgements.md): no heartbeat rides on each sample (Fast
   DDS adds one to every sample once a writer's history is full, its 100 samples after 100
   steps, and every reader answers it with an acknowledgement), a heartbeat every 20 ms
   while a sample is unacknowledged instead (Fast DDS: 3 s), and a sample sent is not resent
   on a request for 10 ms (Fast DDS: 0, a wake-up of the writer's event thread per sample and
-  reader). A lost sample (UDP across hosts) is repaired within about 30 ms, where a lockstep
-  step waited for the 3 s heartbeat before.
+  reader). A lost sample (UDP across hosts) is repaired within about 30 ms (Fast DDS's 3 s
+  heartbeat would hold a lockstep step that long).
 
   And the agents' report writers (/agent_j/status, j = 1..16, the graph without a namespace;
   a run under a namespace or with more agents writes its own copy of this file naming its

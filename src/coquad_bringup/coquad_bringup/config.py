@@ -60,7 +60,8 @@ def shipped_or_path(option: str, spec: str, directory: Path) -> Path:
 
 
 def fastdds_profile_file() -> Path:
-    """config/fastdds.xml: announce every 1 s (the file says why)."""
+    """config/fastdds.xml: discovery, the writers' acknowledgements and the report writers'
+    heartbeat (the file says why)."""
     return _share() / "fastdds.xml"
 
 
