@@ -21,7 +21,9 @@ import sys
 import threading
 import time
 
-RATE_HZ = 250.0                     # the default control rate (src/coquad_bringup/config)
+from coquad_model.params import DEFAULT_CONTROL_RATE_HZ as RATE_HZ
+from coquad_ros import topics
+
 NODES = ("sim", "guidance", "controller", "allocator", "recorder")
 _TICK = os.sysconf("SC_CLK_TCK")
 
@@ -184,8 +186,9 @@ def fly(n: int, duration_s: float, out: Path, domain_id: int, extra=(),
 
 # --- the flight record -------------------------------------------------------------------
 
-PER_STEP = ("/coquad/state", "/coquad/reference", "/coquad/position_reference")
-ANSWERS = ("/coquad/system_command", "/coquad/tracking_error")
+PER_STEP = tuple("/" + t for t in (topics.STATE, topics.REFERENCE, topics.POSITION_REFERENCE))
+ANSWERS = tuple("/" + t for t in (topics.SYSTEM_COMMAND, topics.TRACKING_ERROR))
+ODOMETRY = "/" + topics.ODOMETRY
 
 
 def odometry_decimation() -> int:
@@ -199,9 +202,9 @@ def lossless(counts: dict, steps: int, n: int) -> tuple[bool, str]:
     ``odometry_decimation`` steps; every answer has one per state the graph answered before
     shutdown (steps or steps+1)."""
     bad = [f"{t}={counts.get(t)}" for t in PER_STEP if counts.get(t) != steps + 1]
-    if counts.get("/coquad/odom") != steps // odometry_decimation() + 1:
-        bad.append(f"/coquad/odom={counts.get('/coquad/odom')}")
-    answers = list(ANSWERS) + [f"/agent_{j + 1}/cmd" for j in range(n)]
+    if counts.get(ODOMETRY) != steps // odometry_decimation() + 1:
+        bad.append(f"{ODOMETRY}={counts.get(ODOMETRY)}")
+    answers = list(ANSWERS) + ["/" + topics.agent_command(j + 1) for j in range(n)]
     bad += [f"{t}={counts.get(t)}" for t in answers if counts.get(t) not in (steps, steps + 1)]
     return not bad, ", ".join(bad) or "ok"
 

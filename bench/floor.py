@@ -300,7 +300,7 @@ def main() -> None:
     ap.add_argument("--role", choices=ROLES)
     ap.add_argument("--agents", type=int, default=2)
     ap.add_argument("--steps", type=int, default=5000)
-    ap.add_argument("--rate", type=float, default=250.0)
+    ap.add_argument("--rate", type=float, default=common.RATE_HZ)
     ap.add_argument("--out", type=Path)
     ap.add_argument("--domain-id", type=int, default=121)
     ap.add_argument("--repeat", type=int, default=1)

@@ -1,9 +1,10 @@
 """Hardware swap: the graph flies with a node replaced by one written from the contract only.
 
-The replacements (test/standins.py) know nothing of coquad_sim or coquad_control: a plant
-with its own rigid-body physics instead of ``sim`` (what a hardware driver and a state
-source do), and a plain PD instead of ``controller``. The launcher runs the rest with
-``--without NODE``; the vehicle must take off and reach a close set-point goal.
+The replacements (src/coquad_testing/coquad_testing/standins.py) know nothing of coquad_sim
+or coquad_control: a plant with its own rigid-body physics instead of ``sim`` (what a
+hardware driver and a state source do), and a plain PD instead of ``controller``. The
+launcher runs the rest with ``--without NODE``; the vehicle must take off and reach a close
+set-point goal.
 """
 
 from __future__ import annotations

@@ -17,6 +17,7 @@
   <exec_depend>coquad_interfaces</exec_depend>
   <exec_depend>coquad_guidance</exec_depend>
   <exec_depend>coquad_model</exec_depend>
+  <test_depend>coquad_sim</test_depend>
   <test_depend>nav_msgs</test_depend>
   <test_depend>python3-pytest</test_depend>
 

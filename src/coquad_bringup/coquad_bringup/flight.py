@@ -166,7 +166,7 @@ def fly(request: LaunchRequest) -> int:
         say(f"{reason}; its log: {c.log_path}\n{c.tail()}")
         if died.in_flight and request.death_grace_s > 0 and on_death(c.name) != END_RUN:
             # stopping everything at once would hide what the failsafes do
-            _keep_for_grace(request, plan, monitor, children, interrupted)
+            keep_for_grace(request, plan, monitor, children, interrupted)
     except KeyboardInterrupt:
         code, reason = EXIT_INTERRUPTED, "interrupted"
         say("interrupted: stopping the graph")
@@ -203,7 +203,7 @@ def fly(request: LaunchRequest) -> int:
     return code if code != EXIT_OK else verdict_code
 
 
-def _keep_for_grace(request, plan, monitor: Monitor, children: list[Child],
+def keep_for_grace(request, plan, monitor: Monitor, children: list[Child],
                     interrupted: dict) -> None:
     """After a node's death in flight: keep the others for the death grace (``Grace``), so
     that the record has what their failsafes do."""

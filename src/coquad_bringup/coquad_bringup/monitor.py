@@ -304,13 +304,13 @@ class Monitor:
         deadline = time.monotonic() + timeout_s
         try:
             if not client.wait_for_service(timeout_sec=timeout_s):
-                return False, "coquad/start not available"
+                return False, f"{topics.START} not available"
             while True:
                 fut = client.call_async(Trigger.Request())
                 self.executor.spin_until_future_complete(
                     fut, timeout_sec=max(0.1, deadline - time.monotonic()))
                 if not fut.done():
-                    return False, "coquad/start did not answer"
+                    return False, f"{topics.START} did not answer"
                 ok, message = fut.result().success, fut.result().message
                 if ok or not message.startswith("not matched yet") \
                         or time.monotonic() > deadline:

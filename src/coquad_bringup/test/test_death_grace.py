@@ -72,7 +72,7 @@ def grace_flown(clock: Clock, frozen_s: float, grace_s: float = 3.0) -> float:
     sim = FrozenThenCatchingUpSim(clock, frozen_s)
     request = SimpleNamespace(death_grace_s=grace_s)
     plan = SimpleNamespace(duration_s=30.0)
-    flight._keep_for_grace(request, plan, sim, [Alive()], {"flag": False})
+    flight.keep_for_grace(request, plan, sim, [Alive()], {"flag": False})
     return sim.flown_s
 
 

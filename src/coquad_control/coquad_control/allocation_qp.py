@@ -78,7 +78,8 @@ def check_effectiveness(eff, n_agents: int) -> np.ndarray:
 
 
 def effectiveness_map(model: VehicleModel, eff: np.ndarray) -> np.ndarray:
-    """``K = A blockdiag(G) diag(e)`` (4, 4N): squared rotor speeds -> system wrench."""
+    """``K = A blockdiag(G) diag(e)`` (4, 4N): squared rotor speeds -> system wrench
+    (``A`` the mixing of eq. 14 in NED/FRD, errata 7; ``G`` the rotor matrix of eq. 21)."""
     g = model.rotor_matrix
     blocks = [model.mixing[:, 4 * j: 4 * j + 4] @ g for j in range(model.n_agents)]
     return np.hstack(blocks) * np.asarray(eff, float).ravel()

@@ -25,15 +25,17 @@ from scipy.optimize import linprog, minimize
 from coquad_control.allocation_qp import effectiveness_map, effort_matrix
 from coquad_control.allocator import equal_effort_ratio
 from coquad_model.model import VehicleModel
+from coquad_model.params import DEFAULT_CONTROL_RATE_HZ
 from coquad_model.vehicle import AgentPlacement, PayloadSpec, VehicleDescription
 
 #: [s] period of the bench's command sequences (the default control rate, 250 Hz)
-DT_S = 0.004
+DT_S = 1.0 / DEFAULT_CONTROL_RATE_HZ
 
 
 def square4() -> VehicleDescription:
     """Four agents at the corners (+-0.6, +-0.6, -0.06) m of a 1.2 m x 1.2 m x 0.02 m, 1.5 kg
-    plate (the issue's square4); agent 1 at (+0.6, +0.6), then clockwise seen from above."""
+    plate (src/coquad_bringup/config/vehicles/square4.yaml); agent 1 at (+0.6, +0.6), then
+    counter-clockwise seen from above (front-left, back-left, back-right)."""
     corners = ((0.6, 0.6), (0.6, -0.6), (-0.6, -0.6), (-0.6, 0.6))
     return VehicleDescription(
         payload=PayloadSpec(mass_kg=1.5, width_m=1.2, height_m=0.02, length_m=1.2),

@@ -50,6 +50,7 @@ from coquad_control.capability import Capability, capability
 from coquad_control.yaw_reaction import YawReactionCompensator, reaction_time_constant_s
 from coquad_model.agent_health import healthy
 from coquad_model.model import VehicleModel
+from coquad_model.params import DEFAULT_CONTROL_RATE_HZ
 
 MODES = ("weighted", "paper")
 #: what a saturated command of a healthy vehicle gets: today's scaling (yaw, then roll/pitch,
@@ -67,7 +68,10 @@ def equal_effort_ratio(arm_length_m: float) -> float:
 
 
 def weighted_right_inverse(a: np.ndarray, ratio: float) -> np.ndarray:
-    """``D = W^-1 A^T (A W^-1 A^T)^-1`` (errata 9), ``W = blockdiag(1, r, r, r)``; (4N, 4)."""
+    """``D = W^-1 A^T (A W^-1 A^T)^-1`` (errata 9), ``W = blockdiag(1, r, r, r)``; (4N, 4).
+
+    The general form of eq. 17's columns, so that ``u = D U`` is eq. 18 for any layout.
+    """
     if not (math.isfinite(ratio) and ratio > 0.0):
         raise AllocationError(f"moment_force_weight_ratio: must be > 0, got {ratio}")
     n = a.shape[1] // 4
@@ -163,7 +167,7 @@ class AllocatorConfig:
     mode: str = "weighted"
     moment_force_weight_ratio: float = 0.0
     yaw_reaction_compensation: bool = True
-    dt_s: float = 0.004
+    dt_s: float = 1.0 / DEFAULT_CONTROL_RATE_HZ
     desaturation: str = "scaling"
 
     def __post_init__(self) -> None:
@@ -209,7 +213,7 @@ class AllocationResult:
 
 
 class Allocator:
-    """``u = D U`` with per-agent rotor limits (see module docstring).
+    """``u = D U`` (eq. 18) with per-agent rotor limits (errata 11; see module docstring).
 
     Precomputes ``D`` and, per column, the squared rotor speeds it produces, so one allocation
     is three (4N,)-vector combinations and a few bounds; the constrained allocation is built
@@ -308,7 +312,8 @@ class Allocator:
         return (self.d @ np.asarray(command, float)).reshape(self.n_agents, 4)
 
     def allocate(self, command: np.ndarray) -> AllocationResult:
-        """Allocate ``U = (U_F, U_Mx, U_My, U_Mz)`` within the rotor limits.
+        """Allocate ``U = (U_F, U_Mx, U_My, U_Mz)`` by eq. 18 within the rotor limits (the
+        saturation of errata 11: scaling or the constrained allocation, see module).
 
         Returns the reused ``AllocationResult`` (copy it to keep it). Non-finite input raises
         ``ValueError``: the caller decides what to do (never mix NaN into rotor commands).

@@ -84,6 +84,7 @@ import numpy as np
 from coquad_control.detector_config import DetectorConfig, Isolation, ResidualSample
 from coquad_model.agent_health import ROTORS_PER_AGENT
 from coquad_model.model import VehicleModel
+from coquad_model.params import DEFAULT_CONTROL_RATE_HZ
 from coquad_model.rotors import RotorModel
 
 
@@ -91,7 +92,7 @@ class ResidualDetector:
     """The law of the module docstring for one vehicle ``model`` at ``rate_hz``."""
 
     def __init__(self, model: VehicleModel, config: DetectorConfig | None = None,
-                 rate_hz: float = 250.0) -> None:
+                 rate_hz: float = DEFAULT_CONTROL_RATE_HZ) -> None:
         if not (math.isfinite(rate_hz) and rate_hz > 0):
             raise ValueError(f"rate_hz: must be > 0, got {rate_hz}")
         config = config or DetectorConfig()

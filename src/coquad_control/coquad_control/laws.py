@@ -72,6 +72,7 @@ import numpy as np
 from coquad_control.law import LawOutput
 from coquad_control.lqr_design import TlqrGains
 from coquad_model import layout as ly
+from coquad_model.params import DEFAULT_CONTROL_RATE_HZ
 from coquad_model.rotations import wrap_angle
 
 # first indices in the coquad_model.layout vectors, as ints for the per-step loop
@@ -105,7 +106,8 @@ class PdGains:
                                  f"altitude), got {list(v)}")
 
     def matrices(self) -> tuple[np.ndarray, np.ndarray]:
-        """``(K_att (3, 6), K_alt (1, 2))`` of the equivalent ``U = -K e`` law."""
+        """``(K_att (3, 6), K_alt (1, 2))`` of the equivalent ``U = -K e`` law: eq. 23-24
+        written in eq. 34's form (``K_alt`` negated: eq. 24 acts on altitude up)."""
         k_att = np.zeros((3, 6))
         for i in range(3):
             k_att[i, 2 * i: 2 * i + 2] = self.kp[i], self.kd[i]
@@ -113,7 +115,8 @@ class PdGains:
 
 
 class FeedbackLaw:
-    """``U = -K (X - X_d) + feed-forward`` on the attitude and altitude errors (see module).
+    """``U = -K (X - X_d) + feed-forward`` on the attitude and altitude errors (see module):
+    eq. 34 (TLQR) or eq. 22-24 (PD), plus the hover feed-forward of errata 12.
 
     Args:
         k_att: (3, 6) attitude gain, block-diagonal (axis i uses columns 2i, 2i+1).
@@ -133,7 +136,8 @@ class FeedbackLaw:
     def __init__(self, k_att: np.ndarray, k_alt: np.ndarray, inertia_kg_m2: np.ndarray,
                  mass_kg: float, gravity_m_s2: float, thrust_max_n: float, *,
                  accel_feedforward: bool = True, min_tilt_cos: float = 0.5,
-                 k_int_att=(0.0, 0.0, 0.0), k_int_alt: float = 0.0, dt_s: float = 0.004,
+                 k_int_att=(0.0, 0.0, 0.0), k_int_alt: float = 0.0,
+                 dt_s: float = 1.0 / DEFAULT_CONTROL_RATE_HZ,
                  integral_limits=(math.inf,) * 4, integral_min_altitude_m: float = 0.05,
                  description: str = "feedback law") -> None:
         k_att, k_alt = np.asarray(k_att, float), np.asarray(k_alt, float)
@@ -187,7 +191,8 @@ class FeedbackLaw:
         return self._description
 
     def compute(self, x: np.ndarray, ref: np.ndarray, u_out: list, e_out: list) -> None:
-        """Write ``(U1, U2, U3, U4)`` into ``u_out`` and the 8 errors into ``e_out``.
+        """Write ``(U1, U2, U3, U4)`` into ``u_out`` and the 8 errors into ``e_out``: eq. 34
+        (or eq. 23-24) with the hover and acceleration feed-forward of errata 12.
 
         ``x``: (15,) state (``coquad_model.layout``); ``ref``: (12,) reference
         (``coquad_model.layout``); arrays or lists of floats.

@@ -37,6 +37,7 @@ from coquad_control.laws import PdGains, pd_law
 from coquad_control.lqr_design import zoh
 from coquad_model.layout import make_reference, make_state
 from coquad_model.model import VehicleModel
+from coquad_model.params import DEFAULT_CONTROL_RATE_HZ
 from coquad_model.vehicle import VehicleDescription
 
 ATTITUDE_STEP_RAD = 0.2       # design step for roll, pitch, yaw (11.5 deg)
@@ -174,7 +175,8 @@ def response_metrics(y: np.ndarray, step: float, dt_s: float) -> dict:
 
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--rate-hz", type=float, default=250.0, help="control rate [Hz]")
+    ap.add_argument("--rate-hz", type=float, default=DEFAULT_CONTROL_RATE_HZ,
+                    help="control rate [Hz]")
     args = ap.parse_args(argv)
     dt = 1.0 / args.rate_hz
     model = VehicleModel.from_description(VehicleDescription())

@@ -5,15 +5,15 @@ from __future__ import annotations
 
 from functools import partial
 
-from coquad_model import validation
+from coquad_model import validation, vehicle
 from coquad_model.validation import finite
 
 __all__ = ["GRAVITY_M_S2", "GuidanceConfigError", "clamp", "finite", "positive", "require",
            "triple"]
 
-#: [m/s^2] standard gravity. Paparazzi states the vertical limits in g; the guidance works in
-#: accelerations and angles and needs no vehicle description, so it uses the standard value.
-GRAVITY_M_S2 = 9.81
+#: [m/s^2] Paparazzi states the vertical limits in g; the guidance works in accelerations and
+#: angles and needs no vehicle description, so it uses the vehicle description's default g
+GRAVITY_M_S2 = vehicle.GRAVITY_M_S2
 
 
 class GuidanceConfigError(validation.ConfigError):

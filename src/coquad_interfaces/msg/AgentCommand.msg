@@ -4,7 +4,7 @@
 # header.frame_id is the agent frame, "agent_j".
 std_msgs/Header header
 
-# Lockstep step index of the SystemState this command answers.
+# [-] lockstep step index of the SystemState this command answers.
 uint64 step
 
 # [N] collective rotor thrust, along -z of the agent frame (>= 0).

@@ -6,7 +6,7 @@
 # header.stamp: the time of the observation (sim time in lockstep); header.frame_id "agent_j".
 std_msgs/Header header
 
-# Lockstep step of the observation (the SystemState step it belongs to).
+# [-] lockstep step of the observation (the SystemState step it belongs to).
 uint64 step
 
 uint8 HEALTH_OK = 0

@@ -1,8 +1,9 @@
 # Desired states of the tracking controller (eq. 25 and 32, X_d of eq. 34) with feed-forward.
-# header.stamp: stamp of the SystemState this reference was computed from (sim time).
+# header.stamp: stamp of the SystemState this reference was computed from (sim time);
+# header.frame_id: "ned" (world frame, as z_ned_m).
 std_msgs/Header header
 
-# Step index of the SystemState this reference was computed from.
+# [-] step index of the SystemState this reference was computed from.
 uint64 step
 
 # [rad] desired ZYX Euler angles phi_d, theta_d, psi_d (body FRD -> NED).

@@ -2,7 +2,7 @@
 # header.stamp: stamp of the SystemState it was computed from (sim time); frame_id "ned".
 std_msgs/Header header
 
-# Step index of the SystemState this reference was computed from.
+# [-] step index of the SystemState this reference was computed from.
 uint64 step
 
 # [m] reference position of the CG in the world NED frame.

@@ -4,8 +4,8 @@
 # header.stamp: stamp of the newest state written (sim time); header.frame_id: "".
 std_msgs/Header header
 
-# Step of the newest coquad/state message written to the record.
+# [-] step of the newest coquad/state message written to the record.
 uint64 step
 
-# Messages written so far, every topic.
+# [-] messages written so far, every topic.
 uint64 messages

@@ -4,7 +4,7 @@
 # header.stamp: sim time t_k of the step; header.frame_id: "ned".
 std_msgs/Header header
 
-# Lockstep step index k.
+# [-] lockstep step index k.
 uint64 step
 
 # Relative names of the sensor topics published at this step (e.g. "agent_1/imu").

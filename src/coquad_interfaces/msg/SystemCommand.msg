@@ -2,7 +2,7 @@
 # header.stamp: stamp of the SystemState this command answers (sim time); frame_id "base_frd".
 std_msgs/Header header
 
-# Step index of the SystemState this command answers.
+# [-] step index of the SystemState this command answers.
 uint64 step
 
 # [N] total thrust U_F = U1, along -z of the body FRD frame.

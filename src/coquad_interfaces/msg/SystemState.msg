@@ -2,7 +2,7 @@
 # header.stamp: sim time of this state; header.frame_id: "ned" (world frame).
 std_msgs/Header header
 
-# Lockstep step index (counts control periods since the start; answered by every command).
+# [-] lockstep step index (counts control periods since the start; answered by every command).
 uint64 step
 
 # [m] position of the system CG in the world NED frame (x north, y east, z down).

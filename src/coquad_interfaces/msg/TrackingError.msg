@@ -1,8 +1,9 @@
 # Tracking errors X - X_d of the controller (eq. 34), for logging.
-# header.stamp: stamp of the SystemState they were computed from (sim time).
+# header.stamp: stamp of the SystemState they were computed from (sim time);
+# header.frame_id: "" (no spatial frame: errors of Euler angles and of NED z).
 std_msgs/Header header
 
-# Step index of the SystemState they were computed from.
+# [-] step index of the SystemState they were computed from.
 uint64 step
 
 # [rad] Euler angle errors phi - phi_d, theta - theta_d, psi - psi_d (psi wrapped to [-pi, pi)).

@@ -19,7 +19,8 @@ numpy's per-call overhead, and this runs 16 times per control step. A wrench is 
 ``w = (U_F [N], (U_Mx, U_My, U_Mz) [N m], h_z [kg m^2/s], h_z_dot [N m])``: thrust along -z
 body, moments about the CG in body FRD (eq. 14), rotor momentum about body z and its rate
 (non-zero only while the motor lag spins rotors up or down). The readable, term-by-term form
-of the same equations is the tests' oracle (test/test_physics_kernel.py), equal to ~1e-12.
+of the same equations is the tests' oracle (src/coquad_sim/test/test_physics_kernel.py),
+equal to ~1e-12.
 
 The RK4 step is also compiled (``rk4_kernel.c``, built with the package): the same double
 operations in the same order, so the same results bit for bit, at about 0.8 us a step
@@ -92,7 +93,8 @@ def _make_rates(body: RigidBody):
 
 def make_derivative(body: RigidBody):
     """``derivative(x, w, force_ext_ned_n) -> list of 13 floats``: the time derivative of the
-    state under wrench ``w`` (see module) and external force [N] (world NED)."""
+    state under wrench ``w`` (see module) and external force [N] (world NED); eq. 12-16 in
+    full nonlinear body-rate form (errata 5-6)."""
     rates = _make_rates(body)
 
     def derivative(x, w, fe):

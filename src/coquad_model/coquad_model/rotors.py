@@ -37,7 +37,9 @@ class RotorTransient:
     h_d: float
 
     def wrench(self, s: float) -> tuple:
-        """``(U_F, (U_Mx, U_My, U_Mz), h_z, h_z_dot)`` at ``s`` [s] (``dynamics.py``'s form)."""
+        """``(U_F, (U_Mx, U_My, U_Mz), h_z, h_z_dot)`` at ``s`` [s] (``dynamics.py``'s form):
+        eq. 9 and 13 (= eq. 21) mixed by eq. 14; ``h_z`` is ``J_r`` times eq. 11 summed over
+        the agents (errata 6)."""
         e = math.exp(-s / self.time_constant_s)
         a, b, c = self.w_c, self.w_cd, self.w_dd
         e2 = e * e
@@ -93,7 +95,7 @@ class RotorModel:
         return omega2
 
     def speeds(self, agent_commands: np.ndarray) -> np.ndarray:
-        """(N, 4) rotor speed set-points [rad/s] of the commands (clipped)."""
+        """(N, 4) rotor speed set-points [rad/s] of the commands: eq. 21 inverted, clipped."""
         return np.sqrt(self.squared_speeds(agent_commands))
 
     def produced_commands(self, omega2: np.ndarray) -> np.ndarray:

@@ -132,6 +132,11 @@ class AgentPlacement:
     yaw_rad: float = 0.0
 
 
+#: [m/s^2] gravitational acceleration: the vehicle description's default, and the guidance's
+#: g (it states Paparazzi's vertical limits in g and needs no vehicle description)
+GRAVITY_M_S2 = 9.81
+
+
 @dataclass(frozen=True)
 class VehicleDescription:
     """The whole rigid system: agents, their placement, the payload, gravity."""
@@ -142,7 +147,7 @@ class VehicleDescription:
         AgentPlacement((0.5, 0.0, -0.06)),
         AgentPlacement((-0.5, 0.0, -0.06)),
     )
-    gravity_m_s2: float = param(9.81, "[m/s^2] gravitational acceleration")
+    gravity_m_s2: float = param(GRAVITY_M_S2, "[m/s^2] gravitational acceleration")
     aero: AeroSpec = field(default_factory=AeroSpec)
 
     def __post_init__(self) -> None:

@@ -6,10 +6,11 @@ sources; ``telemetry.marker_specs`` says what the markers are).
 Every marker but the trail has a fixed size, and the trail is the last marker, its points
 the only part of variable length (each 24 bytes: what follows them keeps its alignment): the
 message is a template, built once, whose stamps, poses and thrust segments are packed in
-place, then the trail's points and the template's tail. test_marker_wire.py checks it against
-``rclpy.serialization``.
+place, then the trail's points and the template's tail.
+src/coquad_ros/test/test_telemetry_markers.py checks it against ``rclpy.serialization``.
 
-Pure: no rclpy, no message classes.
+No rclpy, and no message objects are built or used: the marker specs (``telemetry``) are plain
+tuples. Importing it imports ``geometry_msgs`` though, through ``telemetry`` (its wind message).
 """
 
 from __future__ import annotations

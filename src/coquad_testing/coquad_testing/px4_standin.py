@@ -35,6 +35,7 @@ from rclpy.clock import ClockType
 from rclpy.node import Node
 
 from coquad_model.model import VehicleModel
+from coquad_model.params import DEFAULT_CONTROL_RATE_HZ
 from coquad_model.rotations import quat_from_matrix, rot_z
 from coquad_px4 import px4_qos
 from coquad_px4 import topics as px4_topics
@@ -68,7 +69,8 @@ class _Vehicle:
 class Px4StandInPlant(StartOnce, Node):
     """Lockstep plant behind N stand-in PX4s (see the module docstring)."""
 
-    def __init__(self, model: VehicleModel, duration_s: float, control_rate_hz: float = 250.0,
+    def __init__(self, model: VehicleModel, duration_s: float,
+                 control_rate_hz: float = DEFAULT_CONTROL_RATE_HZ,
                  lockstep_timeout_s: float = 2.0, hold_until_armed: bool = True,
                  estimator: bool = False, px4_release: str = DEFAULT_LINE, **kwargs):
         super().__init__("px4_standin_plant", **kwargs)

@@ -38,7 +38,11 @@ from coquad_interfaces.msg import (
     SystemState,
 )
 from coquad_model.model import VehicleModel
-from coquad_model.params import load_node_parameters, vehicle_from_parameters
+from coquad_model.params import (
+    DEFAULT_CONTROL_RATE_HZ,
+    load_node_parameters,
+    vehicle_from_parameters,
+)
 from coquad_ros import qos, topics
 from coquad_ros.conversions import fill_state
 
@@ -195,8 +199,8 @@ class StandInPlant(StartOnce, Node):
 
     RECORD_WINDOW_STEPS = 50
 
-    def __init__(self, model: VehicleModel, duration_s: float, control_rate_hz: float = 250.0,
-                 **kwargs):
+    def __init__(self, model: VehicleModel, duration_s: float,
+                 control_rate_hz: float = DEFAULT_CONTROL_RATE_HZ, **kwargs):
         super().__init__("hardware_plant", **kwargs)
         self.body = RigidBody(model)
         self.n = model.n_agents

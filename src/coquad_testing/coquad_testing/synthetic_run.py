@@ -68,7 +68,7 @@ def make_run(directory: Path, traj=setpoint_traj, ref_offset=None, setpoint_fn=N
     euler = np.column_stack([0.1 * np.sin(t), 0.05 * np.cos(t), 0 * t])
     for k in range(n_steps):
         t_ns = round(k * DT * 1e9)
-        s.add("/clock", t_ns, Clock(clock=Time(sec=t_ns // 10**9, nanosec=t_ns % 10**9)))
+        s.add(topics.CLOCK, t_ns, Clock(clock=Time(sec=t_ns // 10**9, nanosec=t_ns % 10**9)))
         if k not in drop_steps:
             m = state_cls(step=k)
             stamp(m, t_ns)
@@ -76,34 +76,34 @@ def make_run(directory: Path, traj=setpoint_traj, ref_offset=None, setpoint_fn=N
             m.velocity_ned_m_s = vel[k].tolist()
             m.euler_rad = euler[k].tolist()
             m.euler_rate_rad_s = [0.1 * math.cos(t[k]), -0.05 * math.sin(t[k]), 0.0]
-            s.add("/coquad/state", t_ns, m)
+            s.add("/" + topics.STATE, t_ns, m)
         if k >= REF_START:
             r = posref_cls(step=k)
             stamp(r, t_ns)
             r.position_ned_m = (pos[k] - off[k]).tolist()
             r.setpoint_ned_m = sp[k].tolist()
-            s.add("/coquad/position_reference", t_ns, r)
+            s.add("/" + topics.POSITION_REFERENCE, t_ns, r)
             a = attref_cls(step=k)
             stamp(a, t_ns)
             a.euler_rad = (euler[k] - EULER_ERR).tolist()
             a.z_ned_m = float(pos[k, 2])
-            s.add("/coquad/reference", t_ns, a)
+            s.add("/" + topics.REFERENCE, t_ns, a)
             e = error_cls(step=k)
             stamp(e, t_ns)
             e.euler_error_rad = list(EULER_ERR)
             e.z_error_m = 0.1 * math.cos(2 * math.pi * t[k] / 2.0)
-            s.add("/coquad/tracking_error", t_ns, e)
+            s.add("/" + topics.TRACKING_ERROR, t_ns, e)
         c = command_cls(step=k)
-        stamp(c, t_ns, "base_frd")
+        stamp(c, t_ns, topics.BODY_FRAME_FRD)
         thrust1 = 10.0 + 2.0 * math.sin(2 * math.pi * t[k] / 2.0)
         c.thrust_n = thrust1 + 8.0
         c.moment_frd_nm = [0.01 * math.sin(t[k]), 0.0, 0.0]
-        s.add("/coquad/system_command", t_ns, c)
+        s.add("/" + topics.SYSTEM_COMMAND, t_ns, c)
         for j, thrust, sat in ((1, thrust1, SAT1), (2, 8.0, SAT2)):
             ac = agent_cls(step=k, thrust_n=thrust, moment_x_nm=0.001 * j,
                               saturated=k in sat)
-            stamp(ac, t_ns, f"agent_{j}")
-            s.add(f"/agent_{j}/cmd", t_ns, ac)
+            stamp(ac, t_ns, topics.agent_frame(j))
+            s.add("/" + topics.agent_command(j), t_ns, ac)
         if k % 50 == 0:
             d = DiagnosticArray()
             stamp(d, t_ns, "")
@@ -115,7 +115,7 @@ def make_run(directory: Path, traj=setpoint_traj, ref_offset=None, setpoint_fn=N
                     KeyValue(key="mode", value="lockstep")]),
                 DiagnosticStatus(name="controller", values=[
                     KeyValue(key="rejected_references", value="99")])]
-            s.add("/diagnostics", t_ns, d)
+            s.add("/" + topics.DIAGNOSTICS, t_ns, d)
     return s.write(directory, run, chunk_size)
 
 

@@ -11,6 +11,7 @@ from pathlib import Path
 
 import numpy as np
 
+from coquad_model.params import DEFAULT_CONTROL_RATE_HZ
 from coquad_tools.recording import Flight, read_run
 
 #: the state fields compared, in this order: position, velocity, Euler angles, body rates
@@ -42,7 +43,8 @@ def read_statuses(run: Path | Flight, name: str) -> list[tuple[float, int, str, 
     return sorted(flight_of(run).status_history.get(name, []), key=lambda s: s[0])
 
 
-def estimate_vs_truth(run: Path | Flight, skip_s: float = 0.0, rate_hz: float = 250.0) -> dict:
+def estimate_vs_truth(run: Path | Flight, skip_s: float = 0.0,
+                      rate_hz: float = DEFAULT_CONTROL_RATE_HZ) -> dict:
     """RMS and max of the estimation error per state (position [m], velocity [m/s], attitude
     [deg], body rates [rad/s]) over the common steps after ``skip_s``; degraded steps (NaN
     position) counted apart."""

@@ -33,6 +33,8 @@ import math
 
 import numpy as np
 
+from coquad_guidance.missions.base import rms  # noqa: F401
+
 # the missions' own metric functions and thresholds, kept importable from here
 from coquad_guidance.missions.circle import (  # noqa: F401
     JOIN_RADIAL_M,
@@ -45,13 +47,6 @@ from coquad_guidance.missions.waypoints import ARRIVAL_RADIUS_M, waypoint_arriva
 BAND_FRAC = 0.02
 BAND_MIN_M = 0.1
 
-
-def rms(x) -> float | None:
-    """Root mean square over every element; None for an empty input."""
-    x = np.asarray(x, dtype=float)
-    if x.size == 0:
-        return None
-    return float(np.sqrt(np.mean(np.square(x))))
 
 
 def settling_time(t_s: np.ndarray, error: np.ndarray, band: float) -> float | None:

@@ -63,3 +63,15 @@ def test_every_topic_silent_reports_what_is_written():
     p.reached(CMD, 29, 0.0)
     p.due(SILENT_TOPIC_S + 1.0)
     assert p.recorded_step == 30
+
+
+def test_the_sims_record_window_leaves_the_writers_history_room():
+    """In lockstep the sim runs at most its record window ahead of the progress, and a topic
+    released as far behind lags it by BEHIND_STEPS more: within the writers' history, the
+    recorder still gets every sample (DDS resends it)."""
+    from coquad_model.schema import field_specs
+    from coquad_ros import qos
+    from coquad_sim.config import NodeConfig
+
+    (window,) = [s for name, s in field_specs(NodeConfig) if name == "record_window_steps"]
+    assert window.max_value + BEHIND_STEPS <= min(qos.CONTROL.depth, qos.TELEMETRY.depth)

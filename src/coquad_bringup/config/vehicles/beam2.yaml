@@ -1,5 +1,5 @@
 # beam2: the paper's vehicle and coquad's default (what config/coquad.yaml flies without
-# --vehicle): two OS4 quadrotors (0.65 kg, 25.3 N at 450 rad/s each: vehicle.quad.*, the
+# --vehicle): two OS4 quadrotors (0.65 kg, 25.4 N at 450 rad/s each: vehicle.quad.*, the
 # parameters file's) on a 1.5 m x 5 cm x 5 cm beam of 1 kg, mounted 6 cm above its axis at
 # x = +-0.5 m. Total 2.3 kg: 22.6 N, hovering at 44 % of the 50.7 N the agents can lift.
 # Losing an agent is not survivable: the other one's thrust acts 0.5 m from the CG.
