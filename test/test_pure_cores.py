@@ -11,9 +11,9 @@ import sys
 
 SRC = Path(__file__).resolve().parents[1] / "src"
 PACKAGES = ["coquad_model", "coquad_sim", "coquad_control", "coquad_guidance", "coquad_estimation",
-            "coquad_viz"]
+            "coquad_viz", "coquad_px4"]
 BLOCKED = ["rclpy", "coquad_interfaces", "builtin_interfaces", "std_msgs", "nav_msgs",
-           "geometry_msgs", "rcl_interfaces", "coquad_ros", "sensor_msgs"]
+           "geometry_msgs", "rcl_interfaces", "coquad_ros", "sensor_msgs", "px4_msgs"]
 
 
 def core_modules():
@@ -27,7 +27,7 @@ def core_modules():
 
 def test_core_modules_import_without_rclpy():
     modules = list(core_modules())
-    assert "coquad_model.mixing" in modules
+    assert {"coquad_model.mixing", "coquad_px4.offboard"} <= set(modules)
     code = "\n".join([
         "import sys",
         *(f"sys.modules[{m!r}] = None" for m in BLOCKED),

@@ -152,15 +152,15 @@ PAIR = """
 import json, sys, time
 import rclpy
 from rclpy.node import Node
-from coquad_px4 import px4_qos, topics
+from coquad_px4 import qos_ros, topics
 from coquad_px4.messages_ros import px4_class
 from coquad_px4.releases import RELEASES
 topic = RELEASES[sys.argv[1]].topic(topics.VEHICLE_STATUS)
 rclpy.init()
 node = Node("px4_status_pair", namespace="px4_1")
 got = []
-node.create_subscription(px4_class(topic), topic.name, got.append, px4_qos.FROM_PX4)
-writer = node.create_publisher(px4_class(topic), topic.name, px4_qos.PX4_WRITER)
+node.create_subscription(px4_class(topic), topic.name, got.append, qos_ros.FROM_PX4)
+writer = node.create_publisher(px4_class(topic), topic.name, qos_ros.PX4_WRITER)
 sample = writer.msg_type(nav_state=14, arming_state=2, failsafe=True, pre_flight_checks_pass=True)
 deadline = time.monotonic() + 10.0
 while not got and time.monotonic() < deadline:

@@ -5,7 +5,7 @@ from __future__ import annotations
 
 import time
 
-from coquad_px4 import px4_qos
+from coquad_px4 import qos_ros
 from coquad_px4 import topics as px4_topics
 from coquad_px4.messages_ros import px4_class
 from coquad_testing.px4_standin import ODOMETRY_RESEND_S, Px4StandInPlant
@@ -38,7 +38,7 @@ def test_held_at_state_0_a_vehicle_not_heard_from_gets_its_odometry_again(ros_co
     t = plant.release.topic(px4_topics.VEHICLE_ODOMETRY)
     heard: list[int] = []
     peer.create_subscription(px4_class(t), f"{v1.ns}/{t.name}",
-                             lambda msg: heard.append(msg.timestamp_sample), px4_qos.PX4_READER)
+                             lambda msg: heard.append(msg.timestamp_sample), qos_ros.PX4_READER)
     assert _spin_until(ex, lambda: len(heard) >= 1, 5.0 + 2 * ODOMETRY_RESEND_S), \
         "state 0's odometry was never sent again"
     assert set(heard) == {0} and plant.step == 0

@@ -22,7 +22,7 @@ from std_srvs.srv import Trigger
 
 from coquad_interfaces.msg import AgentCommand, AgentStatus
 from coquad_model.model import VehicleModel
-from coquad_px4 import px4_qos, releases
+from coquad_px4 import qos_ros, releases
 from coquad_px4 import topics as px4_topics
 from coquad_px4.config import BRIDGE_PARAMETERS, bridge_config
 from coquad_px4.health import ReportClock, px4_report
@@ -76,7 +76,7 @@ class Px4BridgeNode(Node):
                               (px4_topics.VEHICLE_COMMAND_ACK, self._on_ack),
                               (px4_topics.VEHICLE_ODOMETRY, self._on_odom)):
             t = px4.topic(base)
-            self.create_subscription(px4_class(t), t.name, handler, px4_qos.FROM_PX4)
+            self.create_subscription(px4_class(t), t.name, handler, qos_ros.FROM_PX4)
         for name, handler in (("~/engage", self.seq.request_engage),
                               ("~/land", self.seq.request_land),
                               ("~/disarm", self.seq.request_disarm)):

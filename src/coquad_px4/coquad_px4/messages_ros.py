@@ -8,7 +8,7 @@ from __future__ import annotations
 from nav_msgs.msg import Odometry
 
 from coquad_model.status import ERROR, OK, WARN, Status
-from coquad_px4 import px4_qos
+from coquad_px4 import qos_ros
 from coquad_px4 import topics as px4_topics
 from coquad_px4.odometry import px4_stamp_ns, px4_to_rep103
 from coquad_px4.offboard import Phase
@@ -31,7 +31,7 @@ class ToPx4:
 
     def __init__(self, node, release) -> None:
         self.mode_pub, self.thrust_pub, self.torque_pub, self.command_pub = (
-            node.create_publisher(px4_class(t), t.name, px4_qos.TO_PX4) for t in map(
+            node.create_publisher(px4_class(t), t.name, qos_ros.TO_PX4) for t in map(
                 release.topic, (px4_topics.OFFBOARD_CONTROL_MODE, px4_topics.THRUST_SETPOINT,
                                 px4_topics.TORQUE_SETPOINT, px4_topics.VEHICLE_COMMAND)))
         self.thrust, self.torque = self.thrust_pub.msg_type(), self.torque_pub.msg_type()

@@ -37,7 +37,7 @@ from rclpy.node import Node
 from coquad_model.model import VehicleModel
 from coquad_model.params import DEFAULT_CONTROL_RATE_HZ
 from coquad_model.rotations import quat_from_matrix, rot_z
-from coquad_px4 import px4_qos
+from coquad_px4 import qos_ros
 from coquad_px4 import topics as px4_topics
 from coquad_px4.messages_ros import px4_class
 from coquad_px4.normalisation import Px4Allocation, geometry_from_quadrotor
@@ -56,7 +56,7 @@ class _Vehicle:
         self.cmdr = StandInCommander(system_id=n + 1)
         self.ns = ns = px4_topics.vehicle_namespace(n)
         self.ack_pub, self.status_pub, self.odom_pub = (
-            node.create_publisher(px4_class(t), f"{ns}/{t.name}", px4_qos.PX4_WRITER)
+            node.create_publisher(px4_class(t), f"{ns}/{t.name}", qos_ros.PX4_WRITER)
             for t in map(px4.topic, (px4_topics.VEHICLE_COMMAND_ACK, px4_topics.VEHICLE_STATUS,
                                      px4_topics.VEHICLE_ODOMETRY)))
         self.thrust_us: int | None = None
@@ -103,7 +103,7 @@ class Px4StandInPlant(StartOnce, Node):
                                   (px4_topics.VEHICLE_COMMAND, self._on_command)):
                 t = px4.topic(base)
                 self.create_subscription(px4_class(t), f"{v.ns}/{t.name}",
-                                         partial(handler, v), px4_qos.PX4_READER)
+                                         partial(handler, v), qos_ros.PX4_READER)
         self._out = StepPublisher(self, control_rate_hz,
                                   topics.GROUND_TRUTH if estimator else topics.STATE)
         self._serve_start()
