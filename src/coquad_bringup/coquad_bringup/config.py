@@ -43,17 +43,14 @@ def shipped_or_path(option: str, spec: str, directory: Path) -> Path:
     """The file ``option spec`` names (``--vehicle``, ``--profile``): the shipped
     ``directory/spec.yaml``, else the path ``spec``; raises ``UsageError`` listing the shipped
     ones."""
-    import difflib
-
-    from coquad_bringup.schema import UsageError
+    from coquad_bringup.schema import UsageError, did_you_mean
     names = shipped(directory)
     if spec in names:
         return directory / f"{spec}.yaml"
     path = Path(spec)
     if path.is_file():
         return path
-    near = difflib.get_close_matches(spec, names, n=1, cutoff=0.6)
-    hint = f" (did you mean {near[0]!r}?)" if near else ""
+    hint = did_you_mean(spec, names)
     kind = option.removeprefix("--")
     raise UsageError(f"{option} {spec}: no shipped {kind} of that name and no such file"
                      f"{hint}; shipped: {', '.join(names)}")

@@ -12,7 +12,6 @@ option the launcher has for the same parameter; the run's record (run.json) stat
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-import difflib
 import math
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
@@ -20,7 +19,7 @@ from typing import TYPE_CHECKING, Any
 import yaml
 
 from coquad_bringup import schema
-from coquad_bringup.schema import UsageError
+from coquad_bringup.schema import UsageError, did_you_mean
 from coquad_model.params import load_yaml
 from coquad_ros.graph import NODE_NAMES
 
@@ -112,11 +111,6 @@ def parse_value(text: str):
     return load_yaml(text)
 
 
-def _closest(word: str, choices) -> str:
-    near = difflib.get_close_matches(word, list(choices), n=1, cutoff=0.6)
-    return f" (did you mean {near[0]!r}?)" if near else ""
-
-
 def _parse_set(item: str) -> tuple[str, str, Any]:
     node, sep, rest = item.partition(":")
     name, sep2, value = rest.partition("=")
@@ -131,7 +125,7 @@ def _parse_set(item: str) -> tuple[str, str, Any]:
 
 def check_node(node: str, where: str) -> None:
     if node != "**" and node not in NODE_NAMES:
-        raise UsageError(f"{where}: unknown node {node!r}{_closest(node, NODE_NAMES)}; "
+        raise UsageError(f"{where}: unknown node {node!r}{did_you_mean(node, NODE_NAMES)}; "
                          f"nodes are {', '.join(NODE_NAMES)} or '**'")
 
 
@@ -163,7 +157,7 @@ def _load_file(path) -> dict[str, dict[str, Any]]:
         node = str(key).split("/")[-1]
         if key != "/**" and node not in NODE_NAMES:
             raise UsageError(f"--params {path}: section {key!r} names no coquad node"
-                             f"{_closest(node, NODE_NAMES)}")
+                             f"{did_you_mean(node, NODE_NAMES)}")
         if not isinstance(section, dict) or "ros__parameters" not in section:
             raise UsageError(f"--params {path}: section {key!r} has no ros__parameters")
         for name in flatten(section["ros__parameters"] or {}):

@@ -19,12 +19,11 @@ flown (``Profile.record``).
 from __future__ import annotations
 
 from dataclasses import dataclass
-import difflib
 from pathlib import Path
 from typing import Any
 
 from coquad_bringup import config
-from coquad_bringup.schema import UsageError
+from coquad_bringup.schema import UsageError, did_you_mean
 
 #: a profile's launcher options: key -> (the ``LaunchRequest`` field, the command line's option)
 OPTIONS = {"mode": ("mode", "--mode"), "sensing": ("sensing", "--sensing"),
@@ -115,8 +114,7 @@ def _option(key: str, value, where: str):
     from coquad_ros.graph import NODE_NAMES, SENSING_PROFILES
     from coquad_sim.config import MODES
     if key not in OPTIONS:
-        near = difflib.get_close_matches(key, list(OPTIONS), n=1, cutoff=0.6)
-        hint = f" (did you mean {near[0]!r}?)" if near else ""
+        hint = did_you_mean(key, OPTIONS)
         raise UsageError(f"{where}: options.{key}: not a profile option{hint}; they are "
                          f"{', '.join(OPTIONS)}")
     option = OPTIONS[key][1]

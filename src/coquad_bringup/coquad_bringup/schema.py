@@ -21,6 +21,13 @@ class UsageError(ValueError):
     """A start-up error the user can fix: one line."""
 
 
+def did_you_mean(word: str, choices) -> str:
+    """`` (did you mean 'x'?)`` with the closest of ``choices`` to ``word``, or ``""``: the hint
+    of every refusal of a misspelt name."""
+    near = difflib.get_close_matches(word, sorted(choices), n=1, cutoff=0.6)
+    return f" (did you mean {near[0]!r}?)" if near else ""
+
+
 def _specs(role) -> tuple:
     """The parameter schema a role names (``NodeSpec.parameters``, ``module:NAME``)."""
     if not role.parameters:
@@ -59,8 +66,7 @@ def check_name(node: str, name: str, where: str) -> None:
     for n, specs in schemas().items():
         if node in ("**", n):
             pool |= set(specs)
-    near = difflib.get_close_matches(name, sorted(pool), n=1, cutoff=0.6)
-    hint = f" (did you mean {near[0]!r}?)" if near else ""
+    hint = did_you_mean(name, pool)
     whose = "no node has a" if node == "**" else f"node {node!r} has no"
     raise UsageError(f"{where}: {whose} parameter {name!r}{hint}")
 

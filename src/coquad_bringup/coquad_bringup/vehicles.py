@@ -18,13 +18,12 @@ and air density to it). Being a parameters file, one also works without the laun
 from __future__ import annotations
 
 from dataclasses import dataclass
-import difflib
 from pathlib import Path
 from typing import Any
 
 from coquad_bringup import config
 from coquad_bringup.overrides import read_named_yaml, typed_like
-from coquad_bringup.schema import UsageError
+from coquad_bringup.schema import UsageError, did_you_mean
 
 #: the parameters that place the agents: a file that sets one sets them all (one per agent)
 AGENT_COLUMNS = tuple(f"vehicle.agent_{c}" for c in ("x_m", "y_m", "z_m", "yaw_rad"))
@@ -68,8 +67,7 @@ def load(spec: str) -> VehicleFile:
     values = {}
     for name, value in flatten(doc["/**"]["ros__parameters"]).items():
         if name not in specs:
-            near = difflib.get_close_matches(name, list(specs), n=1, cutoff=0.6)
-            hint = f" (did you mean {near[0]!r}?)" if near else ""
+            hint = did_you_mean(name, specs)
             raise UsageError(f"{where}: {name!r} is not a vehicle parameter{hint}; they are "
                              f"{', '.join(specs)}")
         values[name] = typed_like(value, specs[name].default)

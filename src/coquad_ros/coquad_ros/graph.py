@@ -203,9 +203,9 @@ STEP_TOPICS = (topics.STATE, topics.REFERENCE, topics.POSITION_REFERENCE,
 #: topics with one message per step and no step field: their stamp (t_k) says how far they are
 STAMPED_STEP_TOPICS = (topics.ODOMETRY,)
 #: agent command topics (``agent_j/cmd``): per step, with its step
-AGENT_COMMAND_PATTERN = r"agent_\d+/cmd"
+AGENT_COMMAND_PATTERN = topics.agent_topic_pattern("cmd")
 #: agent status topics (``agent_j/status``): on change and at the driver's heartbeat
-AGENT_STATUS_PATTERN = r"agent_\d+/status"
+AGENT_STATUS_PATTERN = topics.agent_topic_pattern("status")
 
 
 SERVICES = (

@@ -6,6 +6,7 @@ rclpy's time source always listens there.
 """
 
 from collections.abc import Callable
+import re
 
 from coquad_model.sensor_kinds import CHANNELS
 
@@ -36,6 +37,12 @@ def _agent(j: int, rest: str = "") -> str:
     """Agent ``j``'s name, ``agent_j``, and ``rest`` after it: the one form of every topic in
     its namespace and of its frames."""
     return f"agent_{j}{rest}"
+
+
+def agent_topic_pattern(path: str = "") -> str:
+    """A regular expression of agent ``j``'s topic ``agent_j/path`` for every j (group 1: j;
+    ``path`` empty: the ``agent_j/`` of every agent topic), ``_agent``'s form matched."""
+    return r"agent_(\d+)/" + re.escape(path)
 
 
 def agent_command(j: int) -> str:

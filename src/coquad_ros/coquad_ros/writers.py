@@ -27,7 +27,7 @@ from coquad_ros import topics
 UNKNOWN_NODE = "_NODE_NAME_UNKNOWN_"
 #: open topics: anyone may write them (see the module docstring)
 OPEN_TOPICS = (topics.DIAGNOSTICS,)
-_AGENT = re.compile(r"agent_\d+/")
+_AGENT = re.compile(topics.agent_topic_pattern())
 
 OWN, REPLACEMENT, FOREIGN, UNIDENTIFIED = "own", "replacement", "foreign", "unidentified"
 

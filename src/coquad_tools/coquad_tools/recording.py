@@ -27,8 +27,8 @@ RUN_JSON_NAME = "run.json"
 #: the recorder's metadata record of the writers it refused (coquad_tools.recorder)
 REFUSED_METADATA = "coquad.refused_writers"
 
-_AGENT_RE = re.compile(r"(?:^|/)agent_(\d+)/cmd$")
-_STATUS_RE = re.compile(r"(?:^|/)agent_(\d+)/status$")
+_AGENT_RE = re.compile(r"(?:^|/)" + topics.agent_topic_pattern("cmd") + "$")
+_STATUS_RE = re.compile(r"(?:^|/)" + topics.agent_topic_pattern("status") + "$")
 # suffix -> key of the series it feeds
 _SUFFIXES = {"/" + name: key for name, key in (
     (topics.STATE, "state"),
