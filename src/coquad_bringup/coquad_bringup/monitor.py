@@ -7,6 +7,7 @@ import time
 from typing import TYPE_CHECKING
 
 from coquad_bringup.readiness import expected_endpoints
+from coquad_model.stamps import time_s
 
 if TYPE_CHECKING:
     from coquad_bringup.planning import LaunchRequest
@@ -130,7 +131,7 @@ class Monitor:
         p = msg.pose.pose.position
         self.position_ned_m = (p.y, p.x, -p.z)
         st = msg.header.stamp
-        self.odometry_time_s = st.sec + 1e-9 * st.nanosec
+        self.odometry_time_s = time_s(st)
 
     def _on_state(self, msg) -> None:
         """A replacement plant's coquad/state: position, step and time."""
@@ -138,7 +139,7 @@ class Monitor:
         self.position_ned_m = tuple(msg.position_ned_m)
         self.plant_step = int(msg.step)
         st = msg.header.stamp
-        self.plant_time_s = st.sec + 1e-9 * st.nanosec
+        self.plant_time_s = time_s(st)
 
     def _on_status(self, status) -> None:
         """The sim's and the guidance's statuses: run state, step, time; the set-point."""
@@ -251,7 +252,7 @@ class Monitor:
         for arr in taken:
             for status in arr.status:
                 values = {kv.key: kv.value for kv in status.values}
-                t = arr.header.stamp.sec + 1e-9 * arr.header.stamp.nanosec
+                t = time_s(arr.header.stamp)
                 for topic, writer, _n in foreign_findings(values):
                     if (topic, writer) not in self._foreign_said:
                         self._foreign_said.add((topic, writer))

@@ -12,6 +12,7 @@ from __future__ import annotations
 from collections.abc import Iterator
 
 from coquad_campaign import record as rec
+from coquad_model.stamps import time_ns
 from coquad_ros import topics
 
 
@@ -74,8 +75,7 @@ def step_messages(r, types: dict) -> Iterator[tuple[str, int, bytes]]:
             yield rec.MARKERS, ns, m[rec.MARKERS].pack(x, sec, nsec, thrusts)
         if k in r.winds:
             yield rec.WIND, ns, ser(telemetry.fill_wind(m[rec.WIND], r.winds[k][1], sec, nsec))
-        while di < len(diags) and (diags[di].header.stamp.sec * 1_000_000_000
-                                   + diags[di].header.stamp.nanosec) <= ns:
+        while di < len(diags) and time_ns(diags[di].header.stamp) <= ns:
             yield rec.DIAGNOSTICS, ns, ser(diags[di])
             di += 1
         a = answers.get(k)
@@ -110,4 +110,4 @@ def step_messages(r, types: dict) -> Iterator[tuple[str, int, bytes]]:
             yield t, ns, ser(cv.fill_agent_command(msg, row[2:6], row[6]))
     for d in diags[di:]:
         st = d.header.stamp
-        yield rec.DIAGNOSTICS, st.sec * 1_000_000_000 + st.nanosec, ser(d)
+        yield rec.DIAGNOSTICS, time_ns(st), ser(d)

@@ -23,6 +23,7 @@ import numpy as np
 from coquad_estimation.estimator import Estimator, Measurement
 from coquad_estimation.odometry_fusion import OdometryFusion
 from coquad_model.model import VehicleModel
+from coquad_model.stamps import time_ns
 from coquad_model.status import ERROR, OK, WARN, Event, Status
 
 #: the data keys a filter takes as arrays
@@ -192,5 +193,5 @@ def read(topic, msg, config) -> Reading:
     """The reading of ``msg`` received on ``topic`` (a ``coquad_ros.sensor_messages
     .SensorTopic``), parsed with the estimator's ``config``."""
     st = msg.header.stamp
-    return Reading(topic.channel.name, topic.agent, st.sec * 1_000_000_000 + st.nanosec,
+    return Reading(topic.channel.name, topic.agent, time_ns(st),
                    topic.channel.parse(msg, config))

@@ -43,12 +43,13 @@ from coquad_estimation.params import ESTIMATOR_NODE_PARAMETERS, estimator_config
 from coquad_interfaces.msg import AgentCommand, SensorStep, SystemState
 from coquad_model.model import VehicleModel
 from coquad_model.params import vehicle_from_parameters
+from coquad_model.stamps import time_ns
 from coquad_ros import qos, topics
 from coquad_ros.conversions import fill_state, new_state
 from coquad_ros.diagnostics import DiagnosticsPublisher
 from coquad_ros.node_main import configure_or_destroy, log_events, node_main
 from coquad_ros.parameters import declare_specs
-from coquad_ros.sensor_messages import sensor_topics, stamp_ns
+from coquad_ros.sensor_messages import sensor_topics
 from coquad_ros.step_clock import StepClock
 from coquad_ros.writer_gate import WriterGate, msg_step, with_values
 
@@ -115,7 +116,7 @@ class EstimatorNode(Node):
                                          f.stamp_ns)
 
     def _on_command(self, j: int, msg: AgentCommand) -> None:
-        self._publish(self.assembler.command(j, stamp_ns(msg.header.stamp), [
+        self._publish(self.assembler.command(j, time_ns(msg.header.stamp), [
             msg.thrust_n, msg.moment_x_nm, msg.moment_y_nm, msg.moment_z_nm]))
 
     def _on_sensor(self, name: str, msg) -> None:
@@ -123,7 +124,7 @@ class EstimatorNode(Node):
                                                        self.config)))
 
     def _on_manifest(self, msg: SensorStep) -> None:
-        self._publish(self.assembler.manifest(msg.step, stamp_ns(msg.header.stamp),
+        self._publish(self.assembler.manifest(msg.step, time_ns(msg.header.stamp),
                                               dict(zip(msg.topics, msg.counts))))
 
     def _on_timer(self) -> None:

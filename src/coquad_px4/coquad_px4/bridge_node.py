@@ -22,6 +22,7 @@ from std_srvs.srv import Trigger
 
 from coquad_interfaces.msg import AgentCommand, AgentStatus
 from coquad_model.model import VehicleModel
+from coquad_model.stamps import time_ns
 from coquad_px4 import qos_ros, releases
 from coquad_px4 import topics as px4_topics
 from coquad_px4.config import BRIDGE_PARAMETERS, bridge_config
@@ -117,8 +118,7 @@ class Px4BridgeNode(Node):
         self._step = msg.step
         self.counters["commands"] += 1
         self.counters["clamped"] += out.clamped
-        self._to_px4.set((msg.header.stamp.sec * 1_000_000_000
-                             + msg.header.stamp.nanosec) // 1000, out)
+        self._to_px4.set(time_ns(msg.header.stamp) // 1000, out)
         self.seq.on_command(self._now_node_s(), self._now_wall_s())
         if self.seq.phase in (Phase.IDLE, Phase.SETTING_OFFBOARD, Phase.ARMING, Phase.ACTIVE):
             self._to_px4.publish(self.get_clock().now().nanoseconds // 1000)

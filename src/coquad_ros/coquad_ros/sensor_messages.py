@@ -24,16 +24,12 @@ from coquad_ros.msgdefs import message_class
 
 __all__ = ["KIND_CHANNELS", "Channel", "SensorMessageConfig", "SensorTopic", "fill_agent_odometry",
            "fill_manifest", "frd", "ned", "new_manifest", "odometry_data", "sample_messages",
-           "sensor_topics", "stamp_ns"]
+           "sensor_topics"]
 
 frd, ned = kind.frd, kind.ned
 #: ``agent_j/odometry``: an agent's odometry sample into its message (the PX4 bridge's too),
 #: and back into the odometry reading
 fill_agent_odometry, odometry_data = odometry.fill, odometry.parse
-
-
-def stamp_ns(stamp) -> int:
-    return stamp.sec * 1_000_000_000 + stamp.nanosec
 
 
 def _from_sensing(cls, c):

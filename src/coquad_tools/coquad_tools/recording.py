@@ -19,6 +19,7 @@ from mcap.reader import NonSeekingReader
 from mcap_ros2.decoder import DecoderFactory
 import numpy as np
 
+from coquad_model.stamps import time_s
 from coquad_ros import topics
 from coquad_ros.agent_status import read_agent_status
 
@@ -95,7 +96,7 @@ class Flight:
 
 
 def _stamp_s(header) -> float:
-    return header.stamp.sec + header.stamp.nanosec * 1e-9
+    return time_s(header.stamp)
 
 
 def _row_state(m):
