@@ -204,7 +204,7 @@ def fly(request: LaunchRequest) -> int:
 
 
 def keep_for_grace(request, plan, monitor: Monitor, children: list[Child],
-                    interrupted: dict) -> None:
+                   interrupted: dict) -> None:
     """After a node's death in flight: keep the others for the death grace (``Grace``), so
     that the record has what their failsafes do."""
     say(f"keeping the other nodes {request.death_grace_s:g} s for their failsafes")

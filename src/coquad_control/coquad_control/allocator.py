@@ -53,7 +53,7 @@ from coquad_model.model import VehicleModel
 from coquad_model.params import DEFAULT_CONTROL_RATE_HZ
 
 MODES = ("weighted", "paper")
-#: what a saturated command of a healthy vehicle gets: today's scaling (yaw, then roll/pitch,
+#: what a saturated command of a healthy vehicle gets: the scaling (yaw, then roll/pitch,
 #: then clipping) or the constrained allocation with priorities (allocation_qp.py)
 DESATURATIONS = ("scaling", "priorities")
 

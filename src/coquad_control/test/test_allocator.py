@@ -200,7 +200,7 @@ def test_desaturation_setting():
     with pytest.raises(AllocationError, match="desaturation"):
         AllocatorConfig(desaturation="clip")
     assert allocator_config({"desaturation": "priorities"}).desaturation == "priorities"
-    assert allocator_config({}).desaturation == "scaling"        # today's scaling by default
+    assert allocator_config({}).desaturation == "scaling"        # the scaling by default
 
 
 def test_priorities_desaturation_keeps_roll_pitch_and_thrust_exactly():
