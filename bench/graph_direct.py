@@ -30,7 +30,7 @@ _STAMP = re.compile(r"\[(\d+\.\d+)\] \[sim\]: (start|finished)")
 
 
 def run_direct(n: int, duration_s: float, domain_id: int, out: Path, extra=(),
-               timeout_s: float = 600.0) -> dict:
+               timeout_s: float = 600.0, rate_hz: float = common.RATE_HZ) -> dict:
     out.mkdir(parents=True, exist_ok=True)
     args = cli.parse_args(["--duration", str(duration_s), "--agents", str(n), "--out", str(out),
                            "--set", "sim:autostart=true", *extra])
@@ -66,7 +66,7 @@ def run_direct(n: int, duration_s: float, domain_id: int, out: Path, extra=(),
         raise RuntimeError(f"the sim did not start and finish; see {out / 'sim.log'}")
     counts = json.loads((out / "record_counts.json").read_text())
     return {"rtf": duration_s / (stamps["finished"] - stamps["start"]), "counts": counts,
-            "cpu_ms_per_step": sampler.cpu_ms_per_step(common.steps_of(duration_s)),
+            "cpu_ms_per_step": sampler.cpu_ms_per_step(common.steps_of(duration_s, rate_hz)),
             "rss_mib": dict(sampler.rss)}
 
 

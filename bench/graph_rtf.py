@@ -29,17 +29,18 @@ from coquad_bringup import placement as placements
 from coquad_ros.graph import SENSING_PROFILES
 
 
-def run_graph(n: int, duration_s: float, domain_id: int, out: Path, extra=()) -> dict:
+def run_graph(n: int, duration_s: float, domain_id: int, out: Path, extra=(),
+              rate_hz: float = common.RATE_HZ) -> dict:
     s = common.Sampler(0.2).start()
     rc, log = common.fly(n, duration_s, out, domain_id, extra, s)
     s.stop()
     run = json.loads((out / "run.json").read_text())
     counts = json.loads((out / "record_counts.json").read_text())
-    steps = common.steps_of(duration_s)
+    steps = common.steps_of(duration_s, rate_hz)
     ok, why = common.lossless(counts, steps, n)
     return {"rc": rc, "rtf": run["real_time_factor"], "lossless": ok, "loss": why,
             "cpu_ms_per_step": s.cpu_ms_per_step(steps),
-            "steady_cpu_ms_per_step": s.steady_cpu_ms_per_step(duration_s),
+            "steady_cpu_ms_per_step": s.steady_cpu_ms_per_step(duration_s, rate_hz),
             "rss_mib": dict(s.rss)}
 
 
@@ -48,6 +49,8 @@ def main() -> None:
     ap.add_argument("--agents", type=int, nargs="+", default=[2, 4, 8])
     ap.add_argument("--repeat", type=int, default=3)
     ap.add_argument("--duration", type=float, default=20.0)
+    ap.add_argument("--rate", type=float, default=common.RATE_HZ,
+                    help="control rate [Hz] of the graph, the ring and the floor")
     ap.add_argument("--domain-id", type=int, default=122)
     ap.add_argument("--out", type=Path, default=Path("/tmp/bench-graph"))
     ap.add_argument("--json", type=Path, help="write the results here")
@@ -65,26 +68,27 @@ def main() -> None:
     ap.add_argument("--sensing", choices=SENSING_PROFILES, default="ideal",
                     help="the graph's --sensing; not ideal: the reference is the 4-process ring")
     a = ap.parse_args()
-    extra = (common.forward("--set", a.set) + common.forward("--priority", a.priority)
+    extra = (["--set", f"**:control_rate_hz={a.rate:g}"] + common.forward("--set", a.set)
+             + common.forward("--priority", a.priority)
              + common.forward("--cpus", a.cpus) + ["--sensing", a.sensing])
     ring_shape = "ring" if a.sensing == "ideal" else "ring4"
     from coquad_ros.graph import NODE_NAMES
     placement = placements.parse_placements(a.priority, a.cpus, NODE_NAMES)
     floor_placement = placement if a.floor_scheduling == "same" else {}
     print(common.scheduling_line(placement) + f" (floor: {a.floor_scheduling})", flush=True)
-    steps = common.steps_of(a.duration)
+    steps = common.steps_of(a.duration, a.rate)
     results = {}
     for n in a.agents:
         fl, gr, ratios, cpus, loss, dr, dcpus, dloss = [], [], [], [], [], [], [], []
         steady = []
         rings, ring_ratios = [], []
         for r in range(a.repeat):
-            ring = floor.run_floor(n, steps, common.RATE_HZ, a.domain_id + 3,
+            ring = floor.run_floor(n, steps, a.rate, a.domain_id + 3,
                                    a.out / f"ring{n}", placement=floor_placement,
                                    shape=ring_shape)["real_time_factor"]
-            f = floor.run_floor(n, steps, common.RATE_HZ, a.domain_id + 1, a.out / f"floor{n}",
+            f = floor.run_floor(n, steps, a.rate, a.domain_id + 1, a.out / f"floor{n}",
                                 placement=floor_placement)
-            g = run_graph(n, a.duration, a.domain_id, a.out / f"graph{n}", extra)
+            g = run_graph(n, a.duration, a.domain_id, a.out / f"graph{n}", extra, a.rate)
             fl.append(f["real_time_factor"])
             gr.append(g["rtf"])
             ratios.append(g["rtf"] / f["real_time_factor"])
@@ -98,7 +102,7 @@ def main() -> None:
                     f"graph/floor {ratios[-1]:.2f}  record {g['loss']}")
             if a.direct:
                 d = graph_direct.run_direct(n, a.duration, a.domain_id + 2,
-                                            a.out / f"direct{n}", extra)
+                                            a.out / f"direct{n}", extra, rate_hz=a.rate)
                 ok, why = common.lossless(d["counts"], steps, n)
                 dr.append(d["rtf"] / f["real_time_factor"])
                 dcpus.append(d["cpu_ms_per_step"])
@@ -124,7 +128,7 @@ def main() -> None:
             results[n]["direct_loss"] = dloss
             results[n]["direct_cpu_ms_per_step"] = {
                 k: statistics.median(c[k] for c in dcpus) for k in dcpus[0]}
-    print(f"\nlockstep RTF, set-point mission, {a.duration:g} s at 250 Hz, sensing "
+    print(f"\nlockstep RTF, set-point mission, {a.duration:g} s at {a.rate:g} Hz, sensing "
           f"{a.sensing}, median of {a.repeat} alternating runs")
     common.table(["agents", f"{ring_shape} RTF", "floor RTF", "graph RTF",
                   f"graph/{ring_shape} (median paired)", "graph/floor (median paired)",
