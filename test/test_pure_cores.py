@@ -37,3 +37,22 @@ def test_core_modules_import_without_rclpy():
     ])
     r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
     assert r.returncode == 0, r.stderr
+
+
+def test_the_in_process_runner_flies_without_rclpy():
+    """The runner loops over the same cores as the nodes, and keeps the flight's record in
+    memory, with rclpy unavailable (only writing the record's CDR bytes needs rclpy's
+    serializer)."""
+    code = "\n".join([
+        "import sys",
+        "sys.modules['rclpy'] = None",
+        "from coquad_campaign.case import plan_of",
+        "from coquad_campaign.record import Record",
+        "from coquad_campaign.runner import Flight",
+        "f = Flight(plan_of(['--duration', '0.2']).node_parameters)",
+        "f.run(Record(f.model))",
+        "print('steps', f.steps)",
+    ])
+    r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
+    assert r.returncode == 0, r.stderr
+    assert r.stdout.split() == ["steps", "50"], r.stdout

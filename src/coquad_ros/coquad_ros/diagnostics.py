@@ -1,5 +1,6 @@
 """One diagnostic status as a DiagnosticArray: the form every coquad node publishes, and the
-publisher every node publishes it with."""
+publisher every node publishes it with. The message form needs no rclpy (the in-process
+runner writes the same statuses into its record without a ROS graph)."""
 
 from __future__ import annotations
 
@@ -8,7 +9,7 @@ from typing import Any
 
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 
-from coquad_ros import qos, topics
+from coquad_ros import topics
 
 OK, WARN, ERROR = DiagnosticStatus.OK, DiagnosticStatus.WARN, DiagnosticStatus.ERROR
 
@@ -35,6 +36,7 @@ class DiagnosticsPublisher:
     QoS TELEMETRY), one status per message."""
 
     def __init__(self, node, topic: str = topics.DIAGNOSTICS) -> None:
+        from coquad_ros import qos
         self.node = node
         self.publisher = node.create_publisher(DiagnosticArray, topic, qos.TELEMETRY)
 
