@@ -167,7 +167,8 @@ def run(rate_hz: float, duration_s: float, domain_id: int, out: Path, n: int,
            **{f"{k}_ms": float(d.get(f"answer_{k}_ms", "nan")) for k in ("p50", "p99", "max")},
            "missed_pct_sim": 100.0 * max(missing) / steps, "missing": missing, "late": late,
            "skipped_pct_sim": 100.0 * skipped / (steps + skipped),
-           "ticks": {k: d.get(k) for k in ("ticks_late", "ticks_skipped", "tick_late_max_ms")},
+           "ticks": {k: d.get(k) for k in ("ticks_late", "ticks_skipped", "tick_late_max_ms",
+                                             "host_steal_ms")},
            "references": {k: probe.controller_diag.get(k)
                           for k in ("stale_references", "reference_timeouts")},
            "rate_in_logs": rate_seen}

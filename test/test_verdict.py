@@ -192,7 +192,7 @@ def test_real_time_drops_are_counted_in_the_verdict(tmp_path):
         KeyValue(key="agent_1.late", value="3"), KeyValue(key="agent_2.late", value="1"),
         KeyValue(key="agent_1.missing", value="2"), KeyValue(key="agent_2.missing", value="0"),
         KeyValue(key="ticks_skipped", value="5"), KeyValue(key="answer_p99_ms", value="1.25"),
-        KeyValue(key="answer_max_ms", value="7.5")])]
+        KeyValue(key="answer_max_ms", value="7.5"), KeyValue(key="host_steal_ms", value="20")])]
     rec.add("/diagnostics", (N - 1) * DT_NS, d)
     path = rec.write(tmp_path / "run", {"scenario": "setpoint", "mode": "realtime",
                                         "goal_ned_m": list(GOAL),
@@ -201,6 +201,7 @@ def test_real_time_drops_are_counted_in_the_verdict(tmp_path):
     assert v["status"] == "flown" and v["exit_code"] == 0
     assert "4 late and 2 missing agent commands" in v["summary"]
     assert "the step timer skipped 5 periods" in v["summary"]
+    assert "the host took 20 ms of the sim's CPUs (steal)" in v["summary"]
     assert "state to last command: p99 1.25 ms, max 7.5 ms" in v["summary"]
 
 

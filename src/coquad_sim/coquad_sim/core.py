@@ -78,7 +78,8 @@ class SimFacts:
     for (its start service), and the writers its subscriptions refused (``writers``: status
     values, ``coquad_ros.writers.TopicWriters.values``: ``foreign_writer TOPIC WRITER`` ->
     messages refused), and the changed agent reports whose readers did not acknowledge them
-    in time (``status_ack_timeouts``).
+    in time (``status_ack_timeouts``); in real time the step timer (``ticks``), the steps'
+    latency (``answers``) and what the host took from the sim's CPUs (``host_steal_ms``).
     """
 
     run_state: str
@@ -96,6 +97,7 @@ class SimFacts:
     status_ack_timeouts: int = 0
     ticks: object = None             # real time: the step timer's ``TickTiming``
     answers: object = None           # real time: the steps' ``AnswerLatency``
+    host_steal_ms: float | None = None   # real time: the host's steal of the sim's CPUs [ms]
 
 
 class SimCore:
@@ -277,6 +279,8 @@ class SimCore:
         if facts.ticks is not None:
             values += [("ticks_late", facts.ticks.late), ("ticks_skipped", facts.ticks.skipped),
                        ("tick_late_max_ms", round(facts.ticks.late_max_s * 1e3, 3))]
+        if facts.host_steal_ms is not None:
+            values.append(("host_steal_ms", round(facts.host_steal_ms)))
         if facts.answers is not None:
             a = facts.answers
             values += [("answered_steps", a.count),

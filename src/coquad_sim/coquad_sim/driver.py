@@ -70,12 +70,13 @@ class SimDriver:
                  waiting_for: str = "the start",
                  wall: Callable[[], float] = time.monotonic,
                  writer_values: Callable[[], tuple] = tuple,
-                 ack_timeouts: Callable[[], int] = int) -> None:
+                 ack_timeouts: Callable[[], int] = int, host_steal=None) -> None:
         c, n = core.config, core.n_agents
         self.core, self.graph, self.output, self.wall = core, graph, output, wall
         self.waiting_for = waiting_for
         self.writer_values = writer_values   # the refused writers' counters (status values)
         self.ack_timeouts = ack_timeouts     # changed reports not acknowledged in time
+        self.host_steal = host_steal         # real time: a ``host_steal.HostSteal``, or None
         self.lockstep = c.mode == "lockstep"
         self.barrier, self.arrivals = StepBarrier(n), RealtimeArrivals(n)
         self.ticks, self.answers = TickTiming(core.period_s), AnswerLatency()
@@ -135,6 +136,8 @@ class SimDriver:
         self._warming = False
         self.output.ticking(True)
         self.ticks.begin(self.wall())
+        if self.host_steal is not None:
+            self.host_steal.begin()
 
     def _finish(self) -> None:
         self._publish_deferred()
@@ -345,5 +348,6 @@ class SimDriver:
             self._ignored_idle, self._ignored_dead, self.gate.waits, self.gate.recorded,
             tuple(self._dead), tuple(self._conflicts), self.barrier, self.arrivals,
             self.waiting_for, self.writer_values(), self.ack_timeouts(),
-            None if self.lockstep else self.ticks, None if self.lockstep else self.answers)
+            None if self.lockstep else self.ticks, None if self.lockstep else self.answers,
+            None if self.lockstep or self.host_steal is None else self.host_steal.taken_ms())
         self.output.diagnostics(self.core.status(facts), self.core.stamp_ns(step))

@@ -10,6 +10,7 @@ idle diagnostics.
 from __future__ import annotations
 
 from functools import partial
+import os
 
 from rcl_interfaces.msg import SetParametersResult
 from rclpy.clock import Clock, ClockType
@@ -31,6 +32,7 @@ from coquad_sim.config import SIM_DYNAMIC_PARAMETERS, SIM_NODE_PARAMETERS
 from coquad_sim.core import SimCore, SimStep
 from coquad_sim.driver import SimDriver
 from coquad_sim.graph_ros import GraphChecks
+from coquad_sim.host_steal import HostSteal
 from coquad_sim.publishers_ros import SimPublishers
 
 #: parameters that may change at run time (the schema's dynamic ones; validated in the
@@ -71,7 +73,8 @@ class SimNode(Node):
         self.checks = GraphChecks(self, self.messages.state_pub, cmd_subs, progress)
         self.driver = SimDriver(core, self.checks, self, topics.START,
                                 writer_values=lambda: tuple(gate.values()),
-                                ack_timeouts=lambda: self.messages.ack_timeouts)
+                                ack_timeouts=lambda: self.messages.ack_timeouts,
+                                host_steal=HostSteal(os.sched_getaffinity(0)))
         self._step_timer = None
         self.create_service(NodeEvent, topics.NODE_EVENT, self._on_node_event,
                             qos_profile=qos.SERVICE)

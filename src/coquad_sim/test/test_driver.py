@@ -172,6 +172,31 @@ def test_real_time_status_counts_the_late_and_skipped_ticks():
     assert "ticks_late" not in out.values
 
 
+def test_real_time_status_says_what_the_host_took_from_the_step_timers_start():
+    """The host's steal of the sim's CPUs, counted from the step timer's start (a pause of the
+    VM before it is not the flight's); lockstep has no such value."""
+    from coquad_sim.host_steal import HostSteal
+
+    steal = {0: 40.0}
+    v = {s.name: s.default for s in SIM_NODE_PARAMETERS}
+    v.update(mode="realtime", duration_s=1.0, realtime_warmup_steps=0)
+    out = Output()
+    d = SimDriver(SimCore(v), Graph(), out, wall=lambda: 0.0,
+                  host_steal=HostSteal({0}, read=lambda: dict(steal)))
+    d.publish_diagnostics()
+    assert "host_steal_ms" not in out.values          # the timer has not started
+    d.request_start()
+    steal[0] = 140.0
+    d.publish_diagnostics()
+    assert out.values["host_steal_ms"] == 100
+    v.update(mode="lockstep")
+    d = SimDriver(SimCore(v), Graph(), out := Output(), wall=lambda: 0.0,
+                  host_steal=HostSteal({0}, read=lambda: dict(steal)))
+    d.request_start()
+    d.publish_diagnostics()
+    assert "host_steal_ms" not in out.values
+
+
 def test_real_time_status_gives_the_latency_from_each_state_to_its_last_command():
     """States out at each tick, answered 0.3 ms (agent 1) and 0.4 ms (agent 2) later, one
     step answered only after the next tick (at 1.05 periods): the latency is the last

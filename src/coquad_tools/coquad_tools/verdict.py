@@ -219,8 +219,9 @@ def _failsafe_findings(f: Flight, intervals, counts, excused: dict[str, int]) ->
 
 def _realtime_notes(f: Flight, m: dict) -> list[dict]:
     """Real time drops what comes late: the sim's late and missing commands, and the periods
-    its step timer skipped (the plant fell behind the wall clock), counted, with the loop's
-    latency from each state to its last command (p99, maximum) beside them."""
+    its step timer skipped (the plant fell behind the wall clock), counted, with what the host
+    took from the sim's CPUs (a virtual machine's steal) and the loop's latency from each
+    state to its last command (p99, maximum) beside them."""
     if m["run"].get("mode") != "realtime" or not f.sim_status_history:
         return []
     last = f.sim_status_history[-1][1]
@@ -232,16 +233,21 @@ def _realtime_notes(f: Flight, m: dict) -> list[dict]:
         return []
     text = (f"real time: {late} late and {missing} missing agent commands (the sim held the "
             "previous command)")
+    steal = last.get("host_steal_ms")
+    steal = steal if isinstance(steal, int) else None
     if skipped:
         text += (f"; the step timer skipped {skipped} periods (the plant fell that many steps "
                  "behind the wall clock)")
+        if steal:
+            text += f", the host took {steal} ms of the sim's CPUs (steal)"
     latency = {k: last[f"answer_{k}_ms"] for k in ("p99", "max")
                if isinstance(last.get(f"answer_{k}_ms"), (int, float))}
     if len(latency) == 2:
         text += (f"; state to last command: p99 {latency['p99']:g} ms, max "
                  f"{latency['max']:g} ms")
     return [{"kind": "realtime", "late": late, "missing": missing, "ticks_skipped": skipped,
-             **{f"answer_{k}_ms": v for k, v in latency.items()}, "text": text}]
+             "host_steal_ms": steal, **{f"answer_{k}_ms": v for k, v in latency.items()},
+             "text": text}]
 
 
 def _writer_findings(f: Flight) -> list[dict]:
