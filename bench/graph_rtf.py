@@ -68,7 +68,7 @@ def main() -> None:
     ap.add_argument("--sensing", choices=SENSING_PROFILES, default="ideal",
                     help="the graph's --sensing; not ideal: the reference is the 4-process ring")
     a = ap.parse_args()
-    extra = (["--set", f"**:control_rate_hz={a.rate:g}"] + common.forward("--set", a.set)
+    extra = (["--set", f"**:control_rate_hz={a.rate!r}"] + common.forward("--set", a.set)
              + common.forward("--priority", a.priority)
              + common.forward("--cpus", a.cpus) + ["--sensing", a.sensing])
     ring_shape = "ring" if a.sensing == "ideal" else "ring4"

@@ -5,8 +5,8 @@ every real-time number of docs/performance.md. Not a test.
 One busy loop per CPU, pinned, reads the monotonic clock back to back for ``--seconds``; a
 gap between two reads longer than ``GAP_US`` is time the loop did not run (an interrupt, the
 kernel, or, in a virtual machine, the hypervisor running something else). ``/proc/stat``'s
-steal column, where the hypervisor reports it, says how much of that was the host's: here
-the host pauses both vCPUs for about 100 ms about once a minute, and the steal shows it. A
+steal column, where the hypervisor reports it, says how much of that was the host's
+(``coquad_sim.host_steal``; docs/performance.md, "Real time", has what this host does). A
 control chain that must answer within a period misses it whenever such a gap on its CPU
 outlasts the slack it had, so the rate of gaps longer than a period bounds the missed
 periods from below whatever the graph does (cyclictest and hwlatdetect measure the same
@@ -19,10 +19,11 @@ from __future__ import annotations
 
 import argparse
 import os
-from pathlib import Path
 import time
 
 import common
+
+from coquad_sim.host_steal import read_steal_ms
 
 GAP_US = 50
 BOUNDS_US = (200, 1000, 2000, 4000)
@@ -62,22 +63,6 @@ def measure(seconds: float, cpus: list[int]) -> list[list[int]]:
     return results
 
 
-def steal_ms() -> dict[int, float]:
-    """Each CPU's steal so far [ms] (``/proc/stat``, USER_HZ ticks of 10 ms): the time the
-    hypervisor ran something else while the vCPU wanted to run; empty where not reported."""
-    tick_ms = 1000.0 / os.sysconf("SC_CLK_TCK")
-    out = {}
-    try:
-        lines = Path("/proc/stat").read_text().splitlines()
-    except OSError:
-        return out
-    for line in lines:
-        f = line.split()
-        if f and f[0].startswith("cpu") and f[0] != "cpu" and len(f) > 8:
-            out[int(f[0][3:])] = int(f[8]) * tick_ms
-    return out
-
-
 def lost_pct(gaps: list[int], seconds: float) -> float:
     """The share of wall time [%] the loop did not run."""
     return 100.0 * sum(gaps) / (seconds * 1e9)
@@ -88,9 +73,9 @@ def main() -> None:
     ap.add_argument("--seconds", type=float, default=10.0)
     ap.add_argument("--cpus", type=int, nargs="+", default=sorted(os.sched_getaffinity(0)))
     a = ap.parse_args()
-    before = steal_ms()
+    before = read_steal_ms()
     results = measure(a.seconds, a.cpus)
-    after = steal_ms()
+    after = read_steal_ms()
     print(f"gaps in a pinned busy loop, {a.seconds:g} s per CPU, all CPUs at once "
           f"(load average {os.getloadavg()[0]:.2f} after); per second of wall time")
     header = ["CPU", f"> {GAP_US} us", *(f"> {b / 1000:g} ms" for b in BOUNDS_US),

@@ -39,6 +39,7 @@ import common
 import host_jitter
 
 from coquad_bringup import placement as placements
+from coquad_sim.host_steal import read_steal_ms
 
 
 class Probe:
@@ -143,7 +144,7 @@ def run(rate_hz: float, duration_s: float, domain_id: int, out: Path, n: int,
             if host_s > 0 else [])
     probe = Probe(n, domain_id, probe_chain)
     probe.period_s = 1.0 / rate_hz
-    steal = host_jitter.steal_ms()
+    steal = read_steal_ms()
     try:
         rc, log = common.fly(n, duration_s, out, domain_id,
                              ["--mode", "realtime", "--set", f"**:control_rate_hz={rate_hz}",
@@ -151,7 +152,7 @@ def run(rate_hz: float, duration_s: float, domain_id: int, out: Path, n: int,
         time.sleep(0.2)
     finally:
         probe.close()
-    steal_after = host_jitter.steal_ms()
+    steal_after = read_steal_ms()
     d = probe.sim_diag
     steps = int(d.get("step", 0)) or 1
     missing = [int(d.get(f"agent_{j + 1}.missing", 0)) for j in range(n)]

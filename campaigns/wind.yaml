@@ -1,5 +1,5 @@
-# Integral action against wind: TLQR, TLQR + integral (LQI), PD, PD + integral (PID) side by side on the set-point
-# mission, in calm air, a steady 5 m/s wind from the north, the same wind with moderate Dryden
+# Integral action against wind: TLQR, TLQR + integral (LQI), PD, PD + integral (PID) side
+# by side on the set-point mission, in calm air, a steady 5 m/s wind from the north, the same wind with moderate Dryden
 # turbulence, a 5 m/s 1-cosine crosswind gust while holding, and a plant that is not the
 # vehicle the nodes believe (payload 20 % heavier, its CG 0.2 m along the beam, motors 20 ms).
 # The Dryden seed is fixed (sim:seed), so every controller meets the same air.

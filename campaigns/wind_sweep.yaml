@@ -1,5 +1,5 @@
-# The wind targets of docs/robustness.md, every direction: the set-point and the circle in a 5 m/s wind from
-# 8 directions with moderate Dryden turbulence, two Dryden seeds, flown by TLQR + integral with
+# The wind targets of docs/robustness.md, every direction: the set-point and the circle in a
+# 5 m/s wind from 8 directions with moderate Dryden turbulence, two Dryden seeds, flown by TLQR + integral with
 # the profile of docs/robustness.md (--profile wind). 32 in-process flights, about 5 minutes on
 # 2 cores:
 #   python scripts/coquad_campaign.py campaigns/wind_sweep.yaml --out runs/campaigns/wind_sweep

@@ -39,6 +39,7 @@ def test_a_faulty_flight_in_the_graph_is_the_runners_bit_for_bit(ros_domain, tmp
     assert (r.out / "run.mcap").exists(), r.output
     # under a namespace the run's report writers get their profile from the run's own file
     assert (r.out / "fastdds.xml").exists() == bool(namespace)
+    assert (f"Fast DDS profile: {r.out / 'fastdds.xml'}" in r.output) == bool(namespace)
     graph = read_run(r.out)
     _equal(graph.state, runner.state, "state")
     for j in (1, 2):

@@ -10,11 +10,11 @@
   (docs/decisions/0005-fast-dds-profile.md). A participant without this profile (a driver,
   another host) discovers and is discovered all the same.
 
-  Every writer but the agents' reports (the per-step topics, telemetry, services) acknowledges
-  in batches (docs/decisions/0017-writer-acknowledgements.md): no heartbeat rides on each sample (Fast
-  DDS adds one to every sample once a writer's history is full, its 100 samples after 100
-  steps, and every reader answers it with an acknowledgement), a heartbeat every 20 ms
-  while a sample is unacknowledged instead (Fast DDS: 3 s), and a sample sent is not resent
+  Every writer but the agents' reports (the per-step topics, telemetry, services)
+  acknowledges in batches (docs/decisions/0017-writer-acknowledgements.md): no heartbeat
+  rides on each sample (Fast DDS adds one to every sample once a writer's history is full,
+  its 100 samples after 100 steps, and every reader answers it with an acknowledgement), a
+  heartbeat every 20 ms while a sample is unacknowledged instead (Fast DDS: 3 s), and a sample sent is not resent
   on a request for 10 ms (Fast DDS: 0, a wake-up of the writer's event thread per sample and
   reader). A lost sample (UDP across hosts) is repaired within about 30 ms (Fast DDS's 3 s
   heartbeat would hold a lockstep step that long).

@@ -12,7 +12,7 @@ from ament_index_python.packages import get_package_share_directory
 #: Fast DDS reads its XML profiles from the first of these that is set (3.x, then 2.x's name)
 FASTDDS_PROFILE_VARIABLES = ("FASTDDS_DEFAULT_PROFILES_FILE", "FASTRTPS_DEFAULT_PROFILES_FILE")
 #: a run's own Fast DDS profile, in its output directory (``run_fastdds_profile``)
-RUN_FASTDDS_PROFILE = "fastdds.xml"
+RUN_FASTDDS_PROFILE = "fastdds.xml"     # rundir.RESULTS names it too
 _FASTDDS_NS = "http://www.eprosima.com"
 
 
@@ -111,7 +111,7 @@ def run_fastdds_profile(in_effect: str, report_topics: Iterable[str]) -> str | N
     import xml.etree.ElementTree as ET
 
     installed = fastdds_profile_file()
-    if Path(in_effect) != installed:
+    if Path(in_effect).resolve() != installed.resolve():
         return None
     topics = list(report_topics)
     named = {w.get("profile_name") for w in _named_writers(ET.parse(installed).getroot())}

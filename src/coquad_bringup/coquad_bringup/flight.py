@@ -126,8 +126,10 @@ def fly(request: LaunchRequest) -> int:
         try:
             rundir.set_aside(out, say)
             rundir.write_text(out / "launch_params.yaml", plan.overrides_yaml)
-            if plan.middleware_profile is not None:
-                rundir.write_text(out / config.RUN_FASTDDS_PROFILE, plan.middleware_profile)
+            if plan.fastdds_profile_xml is not None:
+                rundir.write_text(out / config.RUN_FASTDDS_PROFILE, plan.fastdds_profile_xml)
+                say(f"Fast DDS profile: {out / config.RUN_FASTDDS_PROFILE} (the installed one "
+                    "with this run's report topics)")
         except rundir.RunDirError as exc:
             return rundir.fail(exc)
         try:

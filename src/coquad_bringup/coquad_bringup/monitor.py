@@ -40,8 +40,7 @@ class Monitor:
         self.ctx = Context()
         rclpy.init(context=self.ctx, domain_id=domain_id, args=[])
         self.node = rclpy.create_node("launcher", context=self.ctx,
-                                      namespace="/" + args.namespace.strip("/")
-                                      if args.namespace else None)
+                                      namespace=args.ros_namespace or None)
         self.executor = SingleThreadedExecutor(context=self.ctx)
         self.executor.add_node(self.node)
         # the progress and the end of the flight from the planned writer's states only

@@ -50,7 +50,7 @@ class Plan:
     environment: dict[str, str] = field(default_factory=dict)  # the children's
     vehicle: Any = None                           # --vehicle's vehicles.VehicleFile, or None
     profiles: tuple = ()                          # --profile's profiles.Profile, in order
-    middleware_profile: str | None = None         # the run's own Fast DDS profile, or None
+    fastdds_profile_xml: str | None = None        # the run's own Fast DDS profile, or None
 
     @property
     def overrides_yaml(self) -> str:

@@ -5,7 +5,7 @@
     p.nodes, p.placement["sim"]         # the nodes to start, in order; their OS scheduling
     p.node_parameters["sim"]            # each node's effective parameters (file + options)
     p.overrides_yaml, p.environment     # the second parameters file; the children's env
-    p.middleware_profile                # the run's own Fast DDS profile (None: installed's)
+    p.fastdds_profile_xml               # the run's own Fast DDS profile (None: installed's)
 
 The command line (``cli.parse_args``) makes a ``LaunchRequest`` of its options, the campaign
 (``coquad_campaign.case``) one of a case's launcher arguments (``cli.request_from_argv``).
@@ -72,6 +72,12 @@ class LaunchRequest:
     fifo: int | None = None                 # --fifo P
     cpu_latency_us: int | None = None       # --cpu-latency US
     foxglove: int | None = None             # --foxglove [PORT]: the live view (viz node)
+
+    @property
+    def ros_namespace(self) -> str:
+        """``--namespace`` as the nodes get it (``/team_a``; "" for none)."""
+        ns = self.namespace.strip("/")
+        return f"/{ns}" if ns else ""
 
     def started(self) -> frozenset[str]:
         """The nodes this launcher starts."""
@@ -141,7 +147,7 @@ def check_request(r: LaunchRequest) -> None:
     if r.namespace:
         from rclpy.validate_namespace import validate_namespace
         try:
-            validate_namespace("/" + r.namespace.strip("/"))
+            validate_namespace(r.ros_namespace)
         except Exception as exc:  # noqa: BLE001 - rclpy's InvalidNamespaceException
             raise UsageError(f"--namespace {r.namespace!r}: {str(exc).splitlines()[0]}") \
                 from None
@@ -210,11 +216,14 @@ def plan(r: LaunchRequest, base_environment: Mapping[str, str] | None = None) ->
         raise UsageError(str(exc)) from None
     started = r.started()
     env = environment(r, os.environ if base_environment is None else base_environment)
+    in_effect = config.middleware_environment(env)
     own = config.run_fastdds_profile(
-        config.middleware_environment(env),
-        [resolve(topics.agent_status(j), r.namespace) for j in range(1, p.n_agents + 1)])
+        in_effect, [resolve(topics.agent_status(j), r.ros_namespace)
+                    for j in range(1, p.n_agents + 1)])
     if own is not None:
-        env[config.FASTDDS_PROFILE_VARIABLES[0]] = str(r.out.resolve()
-                                                       / config.RUN_FASTDDS_PROFILE)
+        # every variable that names the installed file: Fast DDS reads the first one set
+        for name in config.FASTDDS_PROFILE_VARIABLES:
+            if env.get(name) == in_effect:
+                env[name] = str(r.out.resolve() / config.RUN_FASTDDS_PROFILE)
     return replace(p, request=r, nodes=tuple(n for n in START_ORDER if n in started),
-                   placement=where, environment=env, middleware_profile=own)
+                   placement=where, environment=env, fastdds_profile_xml=own)

@@ -24,7 +24,7 @@ from coquad_bringup.exits import EXIT_IO, EXIT_REPORT
 
 #: what a previous run left that this run writes again (set aside, deleted when it starts)
 RESULTS = ("run.mcap", "metrics.json", "report.md", "run.json", "record_counts.json",
-           "launch_params.yaml")
+           "launch_params.yaml", "fastdds.xml")
 ASIDE = ".previous_run"
 
 

@@ -89,8 +89,8 @@ def node_command(name: str, args, overrides: Path, out: Path) -> list[str]:
         exe += ["--out", str(out / "run.mcap"), "--summary", str(out / "record_counts.json")]
     ros = ["--ros-args", "-r", f"__node:={name}", "--params-file", str(args.params),
            "--params-file", str(overrides)]
-    if args.namespace:
-        ros += ["-r", f"__ns:=/{args.namespace.strip('/')}"]
+    if args.ros_namespace:
+        ros += ["-r", f"__ns:={args.ros_namespace}"]
     return exe + ros
 
 

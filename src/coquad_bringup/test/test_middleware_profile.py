@@ -137,13 +137,13 @@ def test_a_run_the_installed_profile_does_not_cover_gets_its_own(tmp_path, argv,
     if own:
         assert profile == str(out.resolve() / config.RUN_FASTDDS_PROFILE)
         ns = "/team_a" if "--namespace" in argv else ""
-        writers = ET.fromstring(p.middleware_profile).iter(f"{{{NS['f']}}}data_writer")
+        writers = ET.fromstring(p.fastdds_profile_xml).iter(f"{{{NS['f']}}}data_writer")
         assert {w.get("profile_name") for w in writers if not w.get("is_default_profile")} == {
             f"{ns}/agent_{j}/status" for j in range(1, p.n_agents + 1)}
     else:
-        assert profile == str(config.fastdds_profile_file()) and p.middleware_profile is None
+        assert profile == str(config.fastdds_profile_file()) and p.fastdds_profile_xml is None
     # a profile the user names is kept, whatever the run
     mine = planning.plan(parse_args(["--out", str(out), *argv]),
                          dict(base, FASTDDS_DEFAULT_PROFILES_FILE="/my/profiles.xml"))
     assert mine.environment["FASTDDS_DEFAULT_PROFILES_FILE"] == "/my/profiles.xml"
-    assert mine.middleware_profile is None
+    assert mine.fastdds_profile_xml is None

@@ -1,6 +1,6 @@
 """A ROS time stamp (anything with ``sec`` and ``nanosec``: builtin_interfaces/Time, a
-decoded record's) as one number, on the integer nanoseconds every coquad step time is kept in.
-No message import."""
+decoded record's) as one number: integer nanoseconds, as every coquad step time is kept, or
+seconds. No message import."""
 
 from __future__ import annotations
 
@@ -13,5 +13,6 @@ def time_ns(stamp) -> int:
 
 
 def time_s(stamp) -> float:
-    """[s] of ``stamp`` (a float: for progress and log lines, never for a step's time)."""
+    """[s] of ``stamp`` (a float, for time series and progress: exact step arithmetic takes
+    ``time_ns``)."""
     return stamp.sec + 1e-9 * stamp.nanosec

@@ -32,6 +32,7 @@ from typing import Protocol
 
 from coquad_model.status import Event, Status
 from coquad_sim.core import SimCore, SimFacts, SimStep
+from coquad_sim.host_steal import HostSteal
 from coquad_sim.lockstep import (
     AnswerLatency,
     Arrival,
@@ -70,7 +71,8 @@ class SimDriver:
                  waiting_for: str = "the start",
                  wall: Callable[[], float] = time.monotonic,
                  writer_values: Callable[[], tuple] = tuple,
-                 ack_timeouts: Callable[[], int] = int, host_steal=None) -> None:
+                 ack_timeouts: Callable[[], int] = int,
+                 host_steal: HostSteal | None = None) -> None:
         c, n = core.config, core.n_agents
         self.core, self.graph, self.output, self.wall = core, graph, output, wall
         self.waiting_for = waiting_for
@@ -143,6 +145,8 @@ class SimDriver:
         self._publish_deferred()
         self._running, self._finished = False, True
         self.output.ticking(False)
+        if self.host_steal is not None:
+            self.host_steal.end()
         self.output.log(Event("finished", "info",
                               f"finished: duration_s = {self.core.config.duration_s:g} s reached "
                               f"at step {self.core.step}; the sim stops stepping and keeps "

@@ -4,9 +4,10 @@ ran something else). A host that pauses the VM stalls the step timer whatever th
 does: the periods it skips (``TickTiming.skipped``) are then the host's, and the status says
 so beside them.
 
-    steal = HostSteal(os.sched_getaffinity(0))
+    steal = HostSteal()      # the CPUs this process may run on when the timer starts
     steal.begin()            # the step timer starts
     steal.taken_ms()         # [ms] since, summed over those CPUs (None: not reported here)
+    steal.end()              # the flight ended: taken_ms() stays what it was then
 """
 
 from __future__ import annotations
@@ -34,14 +35,25 @@ def read_steal_ms(stat: Path = STAT) -> dict[int, float]:
     return out
 
 
-class HostSteal:
-    """The steal of ``cpus`` since ``begin`` (a ``read`` of every CPU's steal so far, [ms])."""
+def own_cpus() -> frozenset[int]:
+    """The CPUs this process may run on now (its affinity; empty where not known)."""
+    try:
+        return frozenset(os.sched_getaffinity(0))
+    except (AttributeError, OSError):
+        return frozenset()
 
-    def __init__(self, cpus: Iterable[int],
+
+class HostSteal:
+    """The steal of ``cpus`` from ``begin`` to ``end`` (``read``: every CPU's steal so far,
+    [ms]). ``cpus`` None: this process's CPUs when ``begin`` is called (a launcher may place
+    the process after its start)."""
+
+    def __init__(self, cpus: Iterable[int] | None = None,
                  read: Callable[[], dict[int, float]] = read_steal_ms) -> None:
-        self.cpus = frozenset(cpus)
+        self.cpus = None if cpus is None else frozenset(cpus)
         self.read = read
         self._base: float | None = None
+        self._ended: float | None = None
 
     def _total(self) -> float | None:
         steal = self.read()
@@ -50,11 +62,17 @@ class HostSteal:
         return sum(steal[c] for c in self.cpus)
 
     def begin(self) -> None:
-        self._base = self._total()
+        if self.cpus is None:
+            self.cpus = own_cpus()
+        self._base, self._ended = self._total(), None
+
+    def end(self) -> None:
+        self._ended = self.taken_ms()
 
     def taken_ms(self) -> float | None:
-        """[ms] stolen from the CPUs since ``begin``; None before it or where not reported."""
-        if self._base is None:
-            return None
+        """[ms] stolen from the CPUs since ``begin`` (until ``end``); None before it or where
+        not reported."""
+        if self._ended is not None or self._base is None:
+            return self._ended
         now = self._total()
         return None if now is None else now - self._base

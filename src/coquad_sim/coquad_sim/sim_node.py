@@ -10,7 +10,6 @@ idle diagnostics.
 from __future__ import annotations
 
 from functools import partial
-import os
 
 from rcl_interfaces.msg import SetParametersResult
 from rclpy.clock import Clock, ClockType
@@ -74,7 +73,7 @@ class SimNode(Node):
         self.driver = SimDriver(core, self.checks, self, topics.START,
                                 writer_values=lambda: tuple(gate.values()),
                                 ack_timeouts=lambda: self.messages.ack_timeouts,
-                                host_steal=HostSteal(os.sched_getaffinity(0)))
+                                host_steal=HostSteal())
         self._step_timer = None
         self.create_service(NodeEvent, topics.NODE_EVENT, self._on_node_event,
                             qos_profile=qos.SERVICE)

@@ -38,10 +38,21 @@ def test_not_reported_where_the_host_says_nothing():
     assert steal.taken_ms() is None
 
 
-def test_this_machine_reads_its_own():
-    """Where /proc/stat reports steal, the sim's CPUs' is known and never runs backwards."""
-    steal = HostSteal(os.sched_getaffinity(0))
+def test_the_cpus_are_the_process_own_when_the_timer_starts():
+    """A launcher may place the sim after its start: its CPUs are read at ``begin``."""
+    readings = {c: 0.0 for c in range(64)}
+    steal = HostSteal(read=lambda: readings)
+    assert steal.cpus is None
     steal.begin()
-    taken = steal.taken_ms()
-    assert (taken is not None) == (os.sched_getaffinity(0) <= read_steal_ms().keys())
-    assert taken is None or taken >= 0.0
+    assert steal.cpus == frozenset(os.sched_getaffinity(0))
+
+
+def test_the_count_stops_when_the_flight_ends():
+    """A finished sim keeps publishing its status: the steal after the flight is not its."""
+    steal_ms = {0: 0.0}
+    steal = HostSteal({0}, read=lambda: dict(steal_ms))
+    steal.begin()
+    steal_ms[0] = 100.0
+    steal.end()
+    steal_ms[0] = 900.0
+    assert steal.taken_ms() == 100.0

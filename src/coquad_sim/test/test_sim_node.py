@@ -1,7 +1,6 @@
 """The sim node on a real (isolated) ROS graph: lockstep, start service, bad input, timeouts."""
 
 import math
-import os
 import time
 
 from diagnostic_msgs.msg import DiagnosticArray
@@ -225,8 +224,6 @@ def test_realtime_autostart_holds_latest_and_counts(ros_context):
         assert sim.arrivals.missing[1] >= 49 and sim.arrivals.missing[0] < sim.step
         # agent_2 never commanded: motors off until its watchdog gives the level failsafe
         assert sim.barrier.timeouts == [0, 0]
-        # what the host takes is counted over the CPUs the sim may run on
-        assert sim.driver.host_steal.cpus == os.sched_getaffinity(0)
     finally:
         teardown(sim, agents, ex)
 

@@ -33,9 +33,8 @@ import math
 
 import numpy as np
 
+# the missions' own metric functions and thresholds (and rms), kept importable from here
 from coquad_guidance.missions.base import rms  # noqa: F401
-
-# the missions' own metric functions and thresholds, kept importable from here
 from coquad_guidance.missions.circle import (  # noqa: F401
     JOIN_RADIAL_M,
     ON_CIRCLE_TOL_M,
@@ -46,7 +45,6 @@ from coquad_guidance.missions.waypoints import ARRIVAL_RADIUS_M, waypoint_arriva
 
 BAND_FRAC = 0.02
 BAND_MIN_M = 0.1
-
 
 
 def settling_time(t_s: np.ndarray, error: np.ndarray, band: float) -> float | None:

@@ -58,7 +58,7 @@ class ProgressTracker:
         return self.recorded_step != self.reported_step
 
     def reported(self) -> int:
-        """The recorder reported ``recorded_step``: returned."""
+        """Mark ``recorded_step`` as reported; returns it."""
         self.reported_step = self.recorded_step
         return self.reported_step
 

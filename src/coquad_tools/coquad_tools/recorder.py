@@ -15,7 +15,7 @@ It is part of the step protocol's back-pressure (docs/interfaces.md): it publish
 ``coquad/record_progress``, the newest step that every per-step topic it has seen has reached
 in the record (``coquad_ros.graph.STEP_TOPICS``, agent commands, and by its stamps the
 odometry; ``coquad_tools.record_progress``), on entering each block of
-``PROGRESS_EVERY_STEPS`` steps and every ``PROGRESS_PERIOD_S`` if it moved.
+``record_progress.PROGRESS_EVERY_STEPS`` steps and every ``PROGRESS_PERIOD_S`` if it moved.
 In lockstep the sim does not run further ahead than ``sim.record_window_steps``, so no
 writer's history (``CONTROL``/``TELEMETRY``: keep last 100) is overwritten before the
 recorder has it, however busy the machine, and a sample the transport dropped is repaired
