@@ -14,9 +14,9 @@
   acknowledges in batches (docs/decisions/0017-writer-acknowledgements.md): no heartbeat
   rides on each sample (Fast DDS adds one to every sample once a writer's history is full,
   its 100 samples after 100 steps, and every reader answers it with an acknowledgement), a
-  heartbeat every 20 ms while a sample is unacknowledged instead (Fast DDS: 3 s), and a sample sent is not resent
-  on a request for 10 ms (Fast DDS: 0, a wake-up of the writer's event thread per sample and
-  reader). A lost sample (UDP across hosts) is repaired within about 30 ms (Fast DDS's 3 s
+  heartbeat every 20 ms while a sample is unacknowledged instead (Fast DDS: 3 s), and a
+  sample sent is not resent on a request for 10 ms (Fast DDS: 0, a wake-up of the writer's
+  event thread per sample and reader). A lost sample (UDP across hosts) is repaired within about 30 ms (Fast DDS's 3 s
   heartbeat would hold a lockstep step that long).
 
   And the agents' report writers (/agent_j/status, j = 1..16, the graph without a namespace;
