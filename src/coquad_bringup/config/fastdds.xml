@@ -16,8 +16,8 @@
   its 100 samples after 100 steps, and every reader answers it with an acknowledgement), a
   heartbeat every 20 ms while a sample is unacknowledged instead (Fast DDS: 3 s), and a
   sample sent is not resent on a request for 10 ms (Fast DDS: 0, a wake-up of the writer's
-  event thread per sample and reader). A lost sample (UDP across hosts) is repaired within about 30 ms (Fast DDS's 3 s
-  heartbeat would hold a lockstep step that long).
+  event thread per sample and reader). A lost sample (UDP across hosts) is repaired within
+  about 30 ms (Fast DDS's 3 s heartbeat would hold a lockstep step that long).
 
   And the agents' report writers (/agent_j/status, j = 1..16, the graph without a namespace;
   a run under a namespace or with more agents writes its own copy of this file naming its
