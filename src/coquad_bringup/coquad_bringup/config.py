@@ -1,6 +1,7 @@
 """The launcher's installed configuration: the default parameters file, the shipped vehicle
 and profile files and the Fast DDS participant profile of the graph's processes, all in this
-package's share directory."""
+package's share directory; and a run's own copy of that profile where the installed one does
+not name its report topics."""
 
 from __future__ import annotations
 
