@@ -18,6 +18,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import math
 from pathlib import Path
 import statistics
 
@@ -68,6 +69,8 @@ def main() -> None:
     ap.add_argument("--sensing", choices=SENSING_PROFILES, default="ideal",
                     help="the graph's --sensing; not ideal: the reference is the 4-process ring")
     a = ap.parse_args()
+    if not (math.isfinite(a.rate) and a.rate > 0):
+        ap.error(f"--rate {a.rate:g}: must be a finite rate > 0 [Hz]")
     extra = (["--set", f"**:control_rate_hz={a.rate!r}"] + common.forward("--set", a.set)
              + common.forward("--priority", a.priority)
              + common.forward("--cpus", a.cpus) + ["--sensing", a.sensing])

@@ -29,6 +29,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import math
 import os
 from pathlib import Path
 import statistics
@@ -210,6 +211,9 @@ def main() -> None:
     a = ap.parse_args()
     if a.host_seconds < 0:
         ap.error(f"--host-seconds {a.host_seconds:g}: must be >= 0")
+    for r in a.rates:
+        if not (math.isfinite(r) and r > 0):
+            ap.error(f"--rates {r:g}: every rate must be a finite rate > 0 [Hz]")
     from coquad_ros.graph import NODE_NAMES
     placement = placements.parse_placements(a.priority, a.cpus, NODE_NAMES, a.fifo)
     # the probe (this process) keeps the default: with --fifo it shares the CPUs the chain
