@@ -15,6 +15,13 @@ from coquad_model.model import VehicleModel
 from coquad_model.vehicle import AgentPlacement, VehicleDescription
 
 RNG = np.random.default_rng(26)
+
+
+@pytest.fixture(autouse=True)
+def _seeded_draws():
+    """Every test draws the same numbers however the suite is ordered or split over workers."""
+    global RNG
+    RNG = np.random.default_rng(26)
 BEAM = VehicleModel.from_description(VehicleDescription())
 #: the bench's cases, short: every STRIDE-th command is compared with the reference
 CASES = cases(400)

@@ -24,6 +24,14 @@ RNG = np.random.default_rng(3)
 MODEL = VehicleModel.from_description(VehicleDescription())
 
 
+@pytest.fixture(autouse=True)
+def _seeded_draws():
+    """Every test draws the same numbers however the suite is ordered or split over workers
+    (one generator shared by the module made a test's layout depend on those before it)."""
+    global RNG
+    RNG = np.random.default_rng(3)
+
+
 def model_with(agents, payload=None):
     return VehicleModel.from_description(VehicleDescription(agents=tuple(agents),
                                                             payload=payload or PayloadSpec()))
